@@ -1,0 +1,3 @@
+from etrobo_dsl.cli.main import main
+
+raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Command-line interface (composition root). Commands live one module each."""
