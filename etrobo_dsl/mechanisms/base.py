@@ -7,7 +7,7 @@ Units: mm, deg, s, % power, normalised light (0 = black, 1 = white). Steering an
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 
 @dataclass(slots=True)
@@ -83,3 +83,26 @@ class Detector:
 
     def update(self, tick: Tick) -> float | bool:
         raise NotImplementedError
+
+
+class Controller(Protocol):
+    """A line-trace controller (``pid`` / ``advanced_pid``), built from a profile.
+
+    Protocol, used by ``line_trace``:
+
+    * ``reset()`` clears the integral and derivative memory (at action start);
+    * ``step(error, dt_s) -> u``: the PID output for ``error`` = threshold - light in
+      percent of the white-black span (+ = the sensor sees more black than the edge);
+    * ``wheels(tick, edge_sign, threshold, speed) -> (left_pct, right_pct)``: read the
+      light from ``tick``, step the PID and map its output to the two rear wheels.
+      ``edge_sign`` is +1 when tracing the line's left edge, -1 for the right edge;
+      ``threshold`` is normalised (0..1); ``speed`` overrides the profile's base power
+      (``None`` keeps it).
+    """
+
+    def reset(self) -> None: ...
+
+    def step(self, error: float, dt_s: float) -> float: ...
+
+    def wheels(self, tick: Tick, edge_sign: float, threshold: float,
+               speed: float | None) -> tuple[float, float]: ...

@@ -40,3 +40,17 @@ sonar:
   max_cm: 255
   cone_deg: 15               # assumption: half-angle of the beam
 sensors: [light, encoders, steering, sonar, gyro, battery, touch]
+sim:                         # simulator model (etrobo_dsl/sim); every value here is an assumption
+  wheel_width_mm: 20         # tyre width: a wheel stays on a board while its patch overlaps it
+  body_rear_mm: 60           # footprint from 60 mm behind the rear axle ...
+  body_front_mm: 250         # ... to 250 mm ahead of it (just past the light sensor)
+  body_width_mm: 180         # footprint width (tread + tyres)
+  sonar_ahead_mm: 240        # sonar 240 mm ahead of the rear axle, facing forward
+  traction_accel_mm_s2: 5500 # traction limit: mu 0.8 x g x 70 % of the weight on the rear wheels
+  surge_power_pct: 90        # step model: the front wheel gets up a step only when the mean rear power
+  surge_from_pct: 50         #   rose from below 50 % to at least 90 % within the last 0.3 s
+  surge_window_s: 0.3        #   (the seed's "sudden surge" that lifts the front wheel)
+  rear_climb_pct: 60         # a rear wheel climbs when its own power is >= 60 % while it has been
+  rear_push_s: 0.1           #   pushed against the edge for 0.1 s; below that it stalls (encoders stop)
+  gyro_noise_dps: 0.5        # yaw-rate noise (std-dev)
+  still_mm_s: 5              # below this speed the robot counts as stopped (parking)

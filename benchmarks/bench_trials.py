@@ -1,0 +1,103 @@
+"""Benchmark: trials of the seed strategies on 1 and 2 workers, and engine overheads.
+
+    python benchmarks/bench_trials.py [--n 30] [--no-dask] [--strategies R.etr L.etr]
+
+Runs ``n`` randomized trials of each seed strategy (R and L) as a bare loop (no
+engine), on the local pool with 1 and 2 workers, and on a Dask LocalCluster with 2
+workers; prints wall times, the 1 → 2 worker scaling efficiency (target ≥ 85 %), each
+engine's per-trial overhead against the bare loop, and the dispatch cost of a trial
+that does nothing.  Target (issue 6): all 2·n trials in under 20 s with 2 workers.
+
+Overhead is "extra worker-seconds per trial": (workers × wall − bare loop) / trials.
+It includes starting the workers, so it shrinks as n grows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from etrobo_dsl.trials import (DaskExecutor, Executor, LocalExecutor, Trial, make_trials,  # noqa: E402
+                               run_trials, simulate_trial)
+from etrobo_dsl.trials.spec import comparable, execute  # noqa: E402
+
+
+def noop_trial(trial: Trial) -> dict[str, Any]:
+    """A trial that does nothing: what remains is the engine's own cost."""
+    return {"completed": True, "sections": [], "result_time_s": 0.0}
+
+
+def timed(label: str, fn: Callable[[], list[dict[str, Any]]]) -> tuple[float, list[dict[str, Any]]]:
+    start = time.perf_counter()
+    records = fn()
+    wall = time.perf_counter() - start
+    print(f"  {label:<34} {wall:7.2f} s", flush=True)
+    return wall, records
+
+
+def on(engine_factory: Callable[[], Executor], trials: list[Trial],
+       fn: Callable[[Trial], Any] = simulate_trial) -> Callable[[], list[dict[str, Any]]]:
+    def go() -> list[dict[str, Any]]:
+        with engine_factory() as engine:
+            return run_trials(trials, fn=fn, executor=engine).records
+    return go
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=30, help="trials per strategy (default 30)")
+    ap.add_argument("--strategies", nargs="+",
+                    default=[str(ROOT / "strategies" / "r_course.etr"), str(ROOT / "strategies" / "l_course.etr")])
+    ap.add_argument("--no-dask", action="store_true", help="skip the Dask engine")
+    args = ap.parse_args()
+
+    trials = [t for s in args.strategies for t in make_trials(s, args.n, randomize=["all"])]
+    n = len(trials)
+    print(f"{n} randomized trials: {args.n} each of " + ", ".join(Path(s).name for s in args.strategies))
+    # warm up this process (imports, course files) so every configuration starts alike
+    execute(simulate_trial, trials[0])
+
+    bare, ref = timed("bare loop (no engine)", lambda: [execute(simulate_trial, t) for t in trials])
+    w1, rec1 = timed("local, 1 worker (in-process)", on(lambda: LocalExecutor(1), trials))
+    p1, _ = timed("local pool, 1 worker process", on(lambda: LocalExecutor(1, pool=True), trials))
+    w2, rec2 = timed("local pool, 2 workers", on(lambda: LocalExecutor(2), trials))
+    results = {"bare": bare, "local1": w1, "pool1": p1, "local2": w2}
+    same = [comparable(r) for r in rec1] == [comparable(r) for r in rec2]
+    if not args.no_dask:
+        d1, _ = timed("dask LocalCluster, 1 worker", on(lambda: DaskExecutor(workers=1), trials))
+        d2, recd = timed("dask LocalCluster, 2 workers", on(lambda: DaskExecutor(workers=2), trials))
+        results.update(dask1=d1, dask2=d2)
+        same = same and [comparable(r) for r in rec1] == [comparable(r) for r in recd]
+    errors = sum(1 for r in rec1 if r.get("status") == "error")
+
+    print(f"\nper trial (bare loop): {bare / n * 1000:.0f} ms; errored trials: {errors}")
+    eff = w1 / (2 * w2)
+    print(f"scaling 1 -> 2 workers (local): speed-up {w1 / w2:.2f}x, efficiency {100 * eff:.0f} % "
+          f"(target >= 85 %)")
+    print(f"all {n} trials with 2 workers: {w2:.2f} s (target < 20 s for 60)")
+    print("per-trial overhead against the bare loop ((workers x wall - bare) / trials):")
+    for key, label, workers in (("local1", "local in-process", 1), ("pool1", "local pool, 1 proc", 1),
+                                ("local2", "local pool, 2 procs", 2), ("dask1", "dask, 1 worker", 1),
+                                ("dask2", "dask, 2 workers", 2)):
+        if key in results:
+            over = (workers * results[key] - bare) / n
+            print(f"  {label:<22} {over * 1000:8.1f} ms")
+    print("dispatch cost of a trial that does nothing (200 trials):")
+    noop = make_trials(args.strategies[0], 200)
+    for label, factory in (("local pool, 2 procs", lambda: LocalExecutor(2)),
+                           *(() if args.no_dask else (("dask, 2 workers", lambda: DaskExecutor(workers=2)),))):
+        start = time.perf_counter()
+        on(factory, noop, noop_trial)()
+        print(f"  {label:<22} {(time.perf_counter() - start) / 200 * 1000:8.2f} ms per trial (startup included)")
+    print(f"records identical across engines and worker counts: {same}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

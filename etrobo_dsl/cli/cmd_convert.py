@@ -1,0 +1,43 @@
+"""``etrobo-dsl convert FILE --to yaml|etr [-o OUT]``: the same strategy in the other syntax.
+
+The output loads into the same IR as the input (a test checks every shipped
+strategy). Comments are not carried across. A file with errors is refused with its
+findings (exit 1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from etrobo_dsl.errors import UsageError
+
+HELP = "convert a strategy between YAML and .etr"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="a strategy (.etr, .yaml or .yml)")
+    parser.add_argument("--to", required=True, choices=("yaml", "etr"), help="the syntax to write")
+    parser.add_argument("-o", "--output", metavar="OUT", help="write here instead of to stdout")
+
+
+def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.cli.cmd_fmt import print_findings, write_atomic
+    from etrobo_dsl.diagnostics import has_errors
+    from etrobo_dsl.lang import load_file, to_etr, to_yaml
+
+    result = load_file(args.file)
+    if result.strategy is None or has_errors(result.diagnostics):
+        print_findings(result.path, result.source, result.diagnostics)
+        return 1
+    text = to_yaml(result.strategy) if args.to == "yaml" else to_etr(result.strategy)
+    if args.output:
+        if args.output == args.file:
+            raise UsageError("refusing to overwrite the input file", hint="choose another -o path")
+        try:
+            write_atomic(args.output, text)
+        except OSError as exc:
+            raise UsageError(f"{args.output}: cannot write: {exc.strerror or exc}") from None
+    else:
+        sys.stdout.write(text)
+    return 0

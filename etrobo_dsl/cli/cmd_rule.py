@@ -1,0 +1,37 @@
+"""``etrobo-dsl rule CODE``: print a lint rule's documentation (by code or name)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+HELP = "print the documentation of a lint rule"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("rule", nargs="?", metavar="CODE", help="rule code (E205) or name")
+    parser.add_argument("--list", action="store_true", help="list every rule")
+    parser.add_argument("--markdown", action="store_true",
+                        help="print docs/rules.md (all rules as markdown)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.lint.engine import all_rules, get_rule
+    from etrobo_dsl.lint.ruledoc import markdown, rule_list, rule_text
+    from etrobo_dsl.lint.util import suggest
+
+    if args.markdown:
+        sys.stdout.write(markdown())
+        return 0
+    if args.list or not args.rule:
+        sys.stdout.write(rule_list())
+        return 0 if args.list else 2
+    rule = get_rule(args.rule)
+    if rule is None:
+        names = [r.code for r in all_rules()] + [r.name for r in all_rules()]
+        best = suggest(args.rule, names) or suggest(args.rule.upper(), names)
+        hint = f" (did you mean '{best}'?)" if best else " (see `etrobo-dsl rule --list`)"
+        print(f"etrobo-dsl: unknown rule '{args.rule}'{hint}", file=sys.stderr)
+        return 2
+    sys.stdout.write(rule_text(rule))
+    return 0

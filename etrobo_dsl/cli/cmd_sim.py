@@ -1,0 +1,204 @@
+"""``etrobo-dsl sim STRATEGY...``: simulate strategies and print their score.
+
+Each strategy runs on its course (``--course`` overrides it for all of them); with
+several (the L and R strategies) the combined L + R result follows. A strategy with
+lint errors is refused with the lint output (exit 1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from rich.console import Console
+from rich.table import Table
+
+from etrobo_dsl.errors import StrategyError
+
+HELP = "simulate a strategy and print its score"
+
+
+def add_common(parser: argparse.ArgumentParser) -> None:
+    """Options ``sim`` and ``score`` share."""
+    parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a param, e.g. --set back_up=20mm (repeatable)")
+    parser.add_argument("--randomize", action="append", default=[], metavar="WHAT",
+                        help="randomize battery,light,noise,pose,train,layout or all (comma list)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("strategies", nargs="+", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
+    parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
+    add_common(parser)
+    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to FILE")
+    parser.add_argument("--plot", metavar="FILE.png", help="draw the run (course, path, signals) to FILE.png")
+    parser.add_argument("--events", action="store_true", help="list the event log (with --json: in the object)")
+
+
+def per_run_path(path: str | None, index: int, count: int, name: str) -> str | None:
+    """``run.npz`` for one strategy; ``run-r_course.npz`` ... for several."""
+    if path is None or count == 1:
+        return path
+    p = Path(path)
+    return str(p.with_name(f"{p.stem}-{name}{p.suffix}"))
+
+
+def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | None,
+                 trace: str | None = None, plot: str | None = None) -> list[dict[str, Any]]:
+    """Run each strategy; lint errors print like ``lint`` and raise :class:`Refused`."""
+    from etrobo_dsl.simulate import simulate
+
+    runs = []
+    for i, path in enumerate(paths):
+        name = Path(path).stem
+        trace_i = per_run_path(trace, i, len(paths), name)
+        plot_i = per_run_path(plot, i, len(paths), name)
+        if plot_i and not trace_i:
+            trace_i = str(Path(plot_i).with_suffix(".trace.npz"))
+        try:
+            run = simulate(path, course=course, seed=args.seed, overrides=args.overrides,
+                           randomize=args.randomize, trace_path=trace_i,
+                           events=bool(getattr(args, "events", False)))
+        except StrategyError as err:
+            print_refusal(path, err)
+            raise Refused() from None
+        if plot_i:
+            from etrobo_dsl.sim.plot import plot_trace
+
+            plot_trace(trace_i, plot_i)
+            run["plot"] = plot_i
+        runs.append(run)
+    return runs
+
+
+class Refused(Exception):
+    """A strategy had lint errors (already printed)."""
+
+
+def print_refusal(path: str, err: StrategyError) -> None:
+    from etrobo_dsl.lint import LintReport, format_diagnostics
+
+    try:
+        source = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        source = ""
+    report = LintReport(path, source, tuple(err.diagnostics))  # type: ignore[arg-type]
+    print(format_diagnostics([report], "text"))
+    print(f"etrobo-dsl sim: {path}: not simulated (fix the errors above)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.simulate import combine
+
+    try:
+        runs = simulate_all(args, args.strategies, args.course, args.trace, args.plot)
+    except Refused:
+        return 1
+    combined = combine(runs) if len(runs) > 1 else None
+    if args.json:
+        obj: Any = runs[0] if combined is None else {"runs": runs, "combined": combined}
+        print(json.dumps(obj, indent=2, default=str))
+        return 0
+    for r in runs:
+        print_run(r, events=bool(args.events))
+    if combined is not None:
+        print_combined(runs, combined)
+    return 0
+
+
+
+# ---------------------------------------------------------------------- human output
+def _s(value: Any, signed: bool = False) -> str:
+    if value is None:
+        return "–"
+    return f"{float(value):+.2f} s" if signed else f"{float(value):.2f} s"
+
+
+def _console() -> Console:
+    return Console(highlight=False, soft_wrap=True)
+
+
+def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
+    """The human summary of one run: score, plan items against budgets, difficult
+    sections cleared or not and why, the failure."""
+    con = _console()
+    done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
+    con.print(f"[bold]{r['strategy']}[/] ({r['path']}) on course [bold]{r['course']}[/], "
+              f"seed {r['seed']}: {done}")
+    if r.get("overrides"):
+        con.print("  overrides: " + ", ".join(r["overrides"]))
+    con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
+              f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
+    plan = [s for s in r["sections"] if s.get("kind") == "plan"]
+    if plan:
+        t = Table(title="plan", title_justify="left", show_edge=False, pad_edge=False)
+        for col in ("item", "start", "end", "time", "checkpoint", "budget", ""):
+            t.add_column(col, justify="left" if col in ("item", "") else "right")
+        for s in plan:
+            verdict = {True: "[green]met[/]", False: "[red]missed[/]", None: ""}[s.get("budget_met")]
+            if s.get("end_s") is None:
+                verdict = ("[red]not finished[/]" if s.get("start_s") is not None else "[dim]not reached[/]")
+                if s.get("budget_met") is False:
+                    verdict += " [red](budget missed)[/]"
+            t.add_row(s["name"], _s(s.get("start_s")), _s(s.get("end_s")), _s(s.get("time_s")),
+                      _s(s.get("checkpoint_s")), _s(s.get("budget_s")), verdict)
+        con.print(t)
+    difficult = [s for s in r["sections"] if s.get("kind") == "difficult"]
+    if difficult:
+        t = Table(title="difficult sections", title_justify="left", show_edge=False, pad_edge=False)
+        for col in ("section", "", "bonus", "why"):
+            t.add_column(col, justify="right" if col == "bonus" else "left")
+        for s in difficult:
+            ok = "[green]cleared[/]" if s["cleared"] else "[red]not cleared[/]"
+            t.add_row(s["name"], ok, _s(s["bonus_s"]), str(s.get("why") or ""))
+        con.print(t)
+    f = r.get("failure")
+    if f:
+        parts = [f"[red]failure: {f.get('kind')}[/]"]
+        if f.get("t_s") is not None:
+            parts.append(f"at {float(f['t_s']):.2f} s")
+        for key in ("section", "state"):
+            if f.get(key):
+                parts.append(f"{key} {f[key]}")
+        if f.get("source"):
+            parts.append(f"({f['source']})")
+        if f.get("detail"):
+            parts.append(f"— {f['detail']}")
+        con.print("  " + " ".join(parts))
+    speed = r["sim_time_s"] / r["wall_time_s"] if r.get("wall_time_s") else 0.0
+    con.print(f"  [dim]simulated {r['sim_time_s']:.2f} s in {r['wall_time_s']:.2f} s wall "
+              f"({speed:.0f}x real time), {r['events'] if isinstance(r['events'], int) else len(r['events'])} events[/]")
+    if r.get("trace"):
+        con.print(f"  trace: {r['trace']}")
+    if r.get("plot"):
+        con.print(f"  plot: {r['plot']}")
+    if events and isinstance(r["events"], list):
+        for e in r["events"]:
+            where = f"  ({e['where']})" if e["where"] else ""
+            detail = f" {e['detail']}" if e["detail"] else ""
+            con.print(f"    {e['t_s']:8.3f} s  {e['kind']:<13} {e['name']}{detail}{where}", markup=False)
+    con.print()
+
+
+def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:
+    """The team result: each course's run time, bonus and result, and their sum."""
+    con = _console()
+    t = Table(title="combined result (L + R)", title_justify="left", show_edge=False, pad_edge=False)
+    for col in ("course", "strategy", "run time", "bonus", "result", "sections", "budgets"):
+        t.add_column(col, justify="left" if col in ("course", "strategy") else "right")
+    for r in runs:
+        diff = [s for s in r["sections"] if s.get("kind") == "difficult"]
+        cleared = sum(1 for s in diff if s["cleared"])
+        b = r.get("budgets", {})
+        t.add_row(str(r["course"]), str(r["strategy"]), _s(r["run_time_s"]), _s(r["bonus_s"]),
+                  _s(r["result_time_s"], signed=True), f"{cleared}/{len(diff)}",
+                  f"{b.get('met', 0)}/{b.get('met', 0) + b.get('missed', 0)}")
+    t.add_row("[bold]total[/]", "", _s(combined["run_time_s"]), _s(combined["bonus_s"]),
+              f"[bold]{_s(combined['result_time_s'], signed=True)}[/]",
+              f"{combined['sections_cleared']}/{combined['sections_total']}",
+              f"{combined['budgets_met']}/{combined['budgets_met'] + combined['budgets_missed']}")
+    con.print(t)

@@ -1,0 +1,147 @@
+"""``etrobo-dsl trials``: many randomized runs of one strategy, summarised.
+
+Options shared with ``sweep`` live here (``add_common_arguments``, ``prepare``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from etrobo_dsl.errors import StrategyError, UsageError
+
+HELP = "run many randomized trials and summarise success rates"
+
+def add_common_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr or .yaml)")
+    parser.add_argument("-n", "--trials", type=int, default=30, metavar="N",
+                        help="trials per setting (default 30, as the seed measured)")
+    parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
+    parser.add_argument("--seed", type=int, default=0, help="base seed; trial seeds derive from it (default 0)")
+    parser.add_argument("--randomize", default="all", metavar="KEYS",
+                        help="comma-separated: battery,light,noise,motor,pose,train,layout; "
+                             "or all (default) or none")
+    parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a param, e.g. --set back_up=20mm (repeatable)")
+    parser.add_argument("--workers", type=int, metavar="N", help="parallel trials (default: all cores)")
+    parser.add_argument("--engine", choices=("local", "dask"), default="local",
+                        help="local process pool (default) or a Dask distributed cluster")
+    parser.add_argument("--scheduler", metavar="ADDR",
+                        help="Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster)")
+    parser.add_argument("--out", metavar="FILE", help="stream every trial's record to this JSONL file")
+    parser.add_argument("--resume", action="store_true", help="skip the trials already in --out")
+    parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    parser.add_argument("--trial-fn", metavar="MODULE:FUNCTION",
+                        help="advanced: run this function (Trial -> result dict) instead of the simulator")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_common_arguments(parser)
+
+
+def parse_randomize(text: str) -> tuple[str, ...]:
+    """``battery,light`` / ``all`` / ``none`` → the keys, checked against the simulator's."""
+    from etrobo_dsl.trials.spec import resolve_randomize
+
+    return resolve_randomize([w for w in text.split(",") if w.strip()])
+
+
+def parse_sets(sets: Sequence[str]) -> list[tuple[str, str]]:
+    pairs = []
+    for item in sets:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise UsageError(f"--set '{item}': expected NAME=VALUE", hint="e.g. --set back_up=20mm")
+        pairs.append((name.strip(), value.strip()))
+    return pairs
+
+
+def load_trial_fn(spec: str | None) -> Callable[..., Any]:
+    from etrobo_dsl.trials.spec import simulate_trial
+
+    if not spec:
+        return simulate_trial
+    module_name, sep, attr = spec.partition(":")
+    if not sep:
+        raise UsageError(f"--trial-fn '{spec}': expected MODULE:FUNCTION")
+    try:
+        fn = getattr(importlib.import_module(module_name), attr)
+    except (ImportError, AttributeError) as exc:
+        raise UsageError(f"--trial-fn '{spec}': {exc}") from None
+    if not callable(fn):
+        raise UsageError(f"--trial-fn '{spec}' is not a function")
+    return fn  # type: ignore[no-any-return]
+
+
+def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tuple[str, ...]]:
+    """Checks every run does before any trial: the file, the options, ``--set``."""
+    path = Path(args.strategy)
+    if not path.is_file():
+        raise UsageError(f"{path}: no such strategy file")
+    if args.trials < 1:
+        raise UsageError(f"-n must be at least 1, got {args.trials}")
+    if args.resume and not args.out:
+        raise UsageError("--resume needs --out FILE (the results file to continue)")
+    return path, parse_sets(args.sets), parse_randomize(args.randomize)
+
+
+def lint_or_report(path: Path, sets: Sequence[tuple[str, str]]) -> bool:
+    """Lint with the overrides; print the linter's findings and return False on errors."""
+    from etrobo_dsl.trials.runner import check_strategy
+
+    try:
+        check_strategy(path, [f"{k}={v}" for k, v in sets])
+    except StrategyError as exc:
+        print(exc.message, file=sys.stderr)
+        print(f"etrobo-dsl: {path}: not run: fix the errors above first", file=sys.stderr)
+        return False
+    return True
+
+
+def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
+    """Run the trials with the chosen engine, progress bar and results file."""
+    from etrobo_dsl.trials.executor import make_executor
+    from etrobo_dsl.trials.progress import progress_bar
+    from etrobo_dsl.trials.runner import run_trials
+
+    fn = load_trial_fn(args.trial_fn)
+    with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
+        with progress_bar(label) as progress:
+            try:
+                report = run_trials(trials, fn=fn, executor=engine, out=args.out,
+                                    resume=args.resume, progress=progress)
+            except KeyboardInterrupt:
+                if args.out:
+                    print(f"etrobo-dsl: the finished trials are in {args.out}; "
+                          "run again with --resume to finish", file=sys.stderr)
+                raise
+    for bad in report.bad_lines:
+        print(f"etrobo-dsl: warning: {bad}", file=sys.stderr)
+    if report.skipped:
+        print(f"etrobo-dsl: resumed: {report.skipped} trials already in {args.out}, "
+              f"{report.ran} run now", file=sys.stderr)
+    return report
+
+
+def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.trials.spec import make_trials
+    from etrobo_dsl.trials.summary import format_summary, summarize
+
+    path, sets, randomize = prepare(args)
+    if not lint_or_report(path, sets):
+        return 1
+    trials = make_trials(path, args.trials, base_seed=args.seed, course=args.course,
+                         overrides=sets, randomize=randomize)
+    report = execute_all(args, trials, f"trials {path.name}")
+    summary = summarize(report.records)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        setting = " ".join(f"{k}={v}" for k, v in sets)
+        print(format_summary(summary, title=f"{path} (seed {args.seed}, randomize "
+                             f"{','.join(randomize) or 'none'}{', ' + setting if setting else ''})"))
+    return 0

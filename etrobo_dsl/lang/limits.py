@@ -1,0 +1,25 @@
+"""Hard limits on input, so hostile or broken files end in a diagnostic, not a hang.
+
+The numbers are far above anything a real strategy needs: the seed's largest
+strategy (both courses, every section and machine) is a few hundred lines.
+"""
+
+from __future__ import annotations
+
+#: bytes; a file above this is refused before it is parsed (E008)
+MAX_INPUT_BYTES = 5 * 1024 * 1024
+
+#: nesting of YAML mappings/lists. libyaml's scanner slows down quadratically with
+#: flow nesting, so the reader stops at this depth while it streams the events.
+MAX_YAML_DEPTH = 64
+
+#: YAML nodes after expanding aliases (an "alias bomb" defines few nodes and refers to
+#: them exponentially often)
+MAX_YAML_NODES = 1_000_000
+
+#: nesting of one expression (parentheses, operators, calls): the IR is walked
+#: recursively by later layers, so it must stay far below Python's recursion limit
+MAX_EXPR_DEPTH = 100
+
+#: syntax errors reported per file before giving up
+MAX_SYNTAX_ERRORS = 20

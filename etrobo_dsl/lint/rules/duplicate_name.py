@@ -1,0 +1,81 @@
+"""Two definitions share a name: states of one machine, machines, profiles, params,
+parameters of one machine, or plan items (section names and `run ... as` labels).
+
+References by name would be ambiguous, and per-section results (times, budgets,
+success rates) are keyed by these names. The first definition is the one used; the
+later one is reported.
+
+Failing example (etr):
+
+    strategy demo
+    plan {
+      section go { do line_trace(edge=left) until course_distance >= 1000 mm }
+      section go { do line_trace(edge=right) until course_distance >= 2000 mm }
+    }
+
+Passing example (etr):
+
+    strategy demo
+    plan {
+      section go { do line_trace(edge=left) until course_distance >= 1000 mm }
+      section go_on { do line_trace(edge=right) until course_distance >= 2000 mm }
+    }
+
+Failing example (yaml):
+
+    strategy: demo
+    plan:
+      - section: go
+        do: line_trace(edge=left)
+        until: course_distance >= 1000 mm
+      - section: go
+        do: line_trace(edge=right)
+        until: course_distance >= 2000 mm
+
+Passing example (yaml):
+
+    strategy: demo
+    plan:
+      - section: go
+        do: line_trace(edge=left)
+        until: course_distance >= 1000 mm
+      - section: go_on
+        do: line_trace(edge=right)
+        until: course_distance >= 2000 mm
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Iterator
+
+from etrobo_dsl.diagnostics import Diagnostic, Severity
+from etrobo_dsl.ir import Section, Span
+from etrobo_dsl.lint.context import LintContext
+
+CODE = "E107"
+NAME = "duplicate-name"
+SEVERITY = Severity.ERROR
+
+
+def check(ctx: LintContext) -> Iterator[Diagnostic]:
+    st = ctx.strategy
+    yield from _dups("machine", ((m.name, m.span) for m in st.machines))
+    yield from _dups("profile", ((p.name, p.span) for p in st.profiles))
+    yield from _dups("param", ((p.name, p.span) for p in st.params))
+    yield from _dups("plan item", ((i.name if isinstance(i, Section) else i.label, i.span)
+                                   for i in st.plan))
+    for m in st.machines:
+        yield from _dups(f"state of machine '{m.name}'", ((s.name, s.span) for s in m.states))
+        yield from _dups(f"parameter of machine '{m.name}'", ((p.name, p.span) for p in m.params))
+
+
+def _dups(what: str, items: Iterable[tuple[str, Span | None]]) -> Iterator[Diagnostic]:
+    first: dict[str, Span | None] = {}
+    for name, span in items:
+        if name not in first:
+            first[name] = span
+            continue
+        where = first[name]
+        yield Diagnostic(CODE, NAME, SEVERITY, f"duplicate {what} '{name}'", span,
+                         f"first defined at line {where.line}; rename one" if where
+                         else "rename one")

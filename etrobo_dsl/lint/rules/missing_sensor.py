@@ -1,0 +1,56 @@
+"""A primitive needs a sensor the robot profile does not list.
+
+Each catalog primitive names the sensors it reads (`line_trace` the light sensor,
+`train_passed` the sonar); each robot profile lists the sensors the robot carries
+(`sensors:` in the profile YAML). A strategy for a robot without a sonar cannot
+watch for the train.
+
+Example (etr), for a robot profile `no_sonar` whose `sensors:` list lacks `sonar`:
+
+    strategy demo
+    robot no_sonar
+    plan {
+      section wait_train { do stop() until train_passed }
+    }
+
+The same strategy with `robot nxtrike` passes. In YAML: `robot: no_sonar`.
+"""
+
+from __future__ import annotations
+
+from typing import Iterator
+
+from etrobo_dsl.catalog import Kind
+from etrobo_dsl.diagnostics import Diagnostic, Severity
+from etrobo_dsl.ir import Call, Name
+from etrobo_dsl.lint.context import LintContext
+from etrobo_dsl.lint.util import walk_expr
+
+CODE = "E108"
+NAME = "missing-sensor"
+SEVERITY = Severity.ERROR
+
+
+def check(ctx: LintContext) -> Iterator[Diagnostic]:
+    robot = ctx.robot
+    if robot is None:
+        return
+    have = set(robot.sensors)
+    for expr, _machine in ctx.all_exprs():
+        for node in walk_expr(expr):
+            if isinstance(node, Call):
+                prim = ctx.catalog.get(node.func)
+            elif isinstance(node, Name):
+                prim = ctx.catalog.get(node.id)
+                if prim is not None and prim.kind is not Kind.CONDITION:
+                    prim = None
+            else:
+                continue
+            if prim is None:
+                continue
+            missing = [s for s in prim.sensors if s not in have]
+            if missing:
+                yield Diagnostic(CODE, NAME, SEVERITY,
+                                 f"{prim.name} needs the {', '.join(missing)} sensor(s), which "
+                                 f"robot '{robot.name}' does not have", node.span,
+                                 f"robot '{robot.name}' has: {', '.join(sorted(have)) or 'none'}")

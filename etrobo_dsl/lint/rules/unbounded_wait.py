@@ -1,0 +1,133 @@
+"""A state waits on a sensor event that may never come, with no time or distance bound.
+
+Detectors such as `t_junction`, `wheel_stall` or `train_passed` depend on the world:
+if the robot misses the junction, the state waits until the course's time limit.
+A state that leaves only on such events should also have a bound: a `timeout`, a
+transition on `elapsed` or `distance` (or another odometry reading), `done` of an
+action that completes, or a machine-level escape transition.
+
+Failing example (etr):
+
+    strategy demo
+    plan { run m() }
+    machine m {
+      initial a
+      state a { do line_trace(edge=left) on t_junction -> finish }
+      final finish
+    }
+
+Passing example (etr):
+
+    strategy demo
+    plan { run m() }
+    machine m {
+      initial a
+      state a {
+        do line_trace(edge=left)
+        on t_junction -> finish
+        timeout 10 s -> finish
+      }
+      final finish
+    }
+
+Failing example (yaml):
+
+    strategy: demo
+    plan:
+      - run: m
+    machines:
+      m:
+        initial: a
+        states:
+          a:
+            do: line_trace(edge=left)
+            transitions: [{when: t_junction, goto: finish}]
+          finish: final
+
+Passing example (yaml):
+
+    strategy: demo
+    plan:
+      - run: m
+    machines:
+      m:
+        initial: a
+        states:
+          a:
+            do: line_trace(edge=left)
+            transitions: [{when: t_junction, goto: finish}]
+            timeout: {after: 10 s, goto: finish}
+          finish: final
+"""
+
+from __future__ import annotations
+
+from typing import Iterator
+
+from etrobo_dsl.catalog import Kind
+from etrobo_dsl.diagnostics import Diagnostic, Severity
+from etrobo_dsl.ir import Binary, Call, Expr, Name, State, Unary
+from etrobo_dsl.lint.context import LintContext
+from etrobo_dsl.lint.util import walk_expr
+from etrobo_dsl.units import Dim
+
+CODE = "W211"
+NAME = "unbounded-wait"
+SEVERITY = Severity.WARNING
+
+
+def check(ctx: LintContext) -> Iterator[Diagnostic]:
+    for m in ctx.strategy.machines:
+        if m.transitions:
+            continue  # a machine-level escape applies in every state
+        for s in m.states:
+            if s.final or s.timeout is not None or not s.transitions:
+                continue
+            sensor = _sensor_event(ctx, s)
+            if sensor is None:
+                continue
+            if any(_bounded(ctx, t.event, s) and (t.guard is None or _bounded(ctx, t.guard, s))
+                   for t in s.transitions):
+                continue
+            yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' can wait for ever on "
+                             f"{sensor}: nothing bounds it in time or distance", s.span,
+                             "add `timeout 10 s -> NEXT` or an `on distance >= ...` fallback")
+
+
+def _sensor_event(ctx: LintContext, state: State) -> str | None:
+    for t in state.transitions:
+        for node in walk_expr(t.event):
+            name = node.id if isinstance(node, Name) else node.func if isinstance(node, Call) \
+                else None
+            prim = ctx.catalog.get(name) if name else None
+            if prim is not None and prim.kind is Kind.CONDITION and prim.sensor_event:
+                return prim.name
+    return None
+
+
+def _bounded(ctx: LintContext, expr: Expr, state: State) -> bool:
+    """Whether ``expr`` becomes true by time or travel alone, without a sensor event."""
+    if isinstance(expr, Binary):
+        if expr.op == "or":
+            return _bounded(ctx, expr.left, state) or _bounded(ctx, expr.right, state)
+        if expr.op == "and":
+            return _bounded(ctx, expr.left, state) and _bounded(ctx, expr.right, state)
+        return any(_is_clock(ctx, n) for n in walk_expr(expr))
+    if isinstance(expr, Unary):
+        return False
+    name = expr.id if isinstance(expr, Name) else expr.func if isinstance(expr, Call) else None
+    if name == "done":
+        prim = ctx.catalog.get(state.do.call.func) if state.do is not None else None
+        sub = state.do is not None and state.do.call.func in ctx.machines
+        return sub or (prim is not None and prim.completes)
+    return False
+
+
+def _is_clock(ctx: LintContext, node: Expr) -> bool:
+    """A reading that grows by itself: time, or travel measured by the encoders."""
+    name = node.id if isinstance(node, Name) else node.func if isinstance(node, Call) else None
+    prim = ctx.catalog.get(name) if name else None
+    if prim is None or prim.kind is not Kind.CONDITION or prim.sensor_event:
+        return False
+    return prim.value is Dim.TIME or (prim.value in (Dim.LENGTH, Dim.ANGLE)
+                                      and "encoders" in prim.sensors)

@@ -1,0 +1,65 @@
+"""The `robot` header names no shipped robot profile and no profile file.
+
+Robot profiles (`etrobo_dsl/data/robots/NAME.yaml`) give the limits that arguments are checked against (steering ±80 deg
+and power ±100 % for the NXTrike) and the sensors the robot has. `etrobo-dsl
+courses` lists the shipped profiles. A strategy without `robot` uses `nxtrike`.
+
+Failing example (etr):
+
+    strategy demo
+    robot nxtrik
+    plan {
+      section go { do line_trace(edge=left) until course_distance >= 1000 mm }
+    }
+
+Passing example (etr):
+
+    strategy demo
+    robot nxtrike
+    plan {
+      section go { do line_trace(edge=left) until course_distance >= 1000 mm }
+    }
+
+Failing example (yaml):
+
+    strategy: demo
+    robot: nxtrik
+    plan:
+      - section: go
+        do: line_trace(edge=left)
+        until: course_distance >= 1000 mm
+
+Passing example (yaml):
+
+    strategy: demo
+    robot: nxtrike
+    plan:
+      - section: go
+        do: line_trace(edge=left)
+        until: course_distance >= 1000 mm
+"""
+
+from __future__ import annotations
+
+from typing import Iterator
+
+from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
+from etrobo_dsl.lint.context import LintContext
+from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.robot import shipped_robots
+
+CODE = "E105"
+NAME = "unknown-robot"
+SEVERITY = Severity.ERROR
+
+
+def check(ctx: LintContext) -> Iterator[Diagnostic]:
+    if ctx.robot is not None:
+        return
+    strategy = ctx.strategy
+    known = shipped_robots()
+    hint, best = did_you_mean(ctx.robot_name, known)
+    span = ctx.word_span(strategy.span, ctx.robot_name) if strategy.robot else None
+    yield Diagnostic(CODE, NAME, SEVERITY, f"unknown robot profile '{ctx.robot_name}'",
+                     span or strategy.span, hint or "robots: " + ", ".join(known),
+                     (Fix(span, best),) if span and best else ())

@@ -1,0 +1,41 @@
+"""Barcode decoding (REQ01-05, seed element technology).
+
+The barcode is a start bit, ``n`` data bits and a stop bit, ``bit_length`` mm each
+(30 mm, FACTS.md); white = 0, black = 1. Each bit is decided by the median of the
+light samples taken inside it (the seed samples at every encoder degree, about 43
+per bit), which stays right while the position error is under half a bit (15 mm).
+The 8 data bits are 4 pairs: column j's obstacle row = 2 b[2j] + b[2j+1].
+"""
+
+from __future__ import annotations
+
+from statistics import median
+from typing import Sequence
+
+
+def decide_bits(positions_mm: Sequence[float], lights: Sequence[float], n_data: int,
+                bit_length_mm: float, threshold: float) -> tuple[int, ...]:
+    """Data bits from samples at ``positions_mm`` (0 = the start bit's leading edge).
+
+    Bit k (k = 0 start, 1..n data, n + 1 stop) spans [k L, (k + 1) L); the start and
+    stop bits are skipped. A bit with no sample reads 0 (white).
+    """
+    groups: list[list[float]] = [[] for _ in range(n_data)]
+    for pos, light in zip(positions_mm, lights):
+        k = int(pos // bit_length_mm) - 1  # index among the data bits
+        if 0 <= k < n_data:
+            groups[k].append(light)
+    return tuple(1 if g and median(g) < threshold else 0 for g in groups)
+
+
+def layout_from_bits(bits: Sequence[int]) -> tuple[int, ...]:
+    """Obstacle row of each column: row_j = 2 b[2j] + b[2j+1] (FACTS.md)."""
+    return tuple(2 * bits[2 * j] + bits[2 * j + 1] for j in range(len(bits) // 2))
+
+
+def bits_from_layout(layout: Sequence[int]) -> tuple[int, ...]:
+    """The inverse of :func:`layout_from_bits` (for tests and course generation)."""
+    out: list[int] = []
+    for row in layout:
+        out += [row >> 1 & 1, row & 1]
+    return tuple(out)

@@ -1,0 +1,64 @@
+"""Step climbing by lifting the front wheel (seed element technology; REQ01-01, 01-09).
+
+Phases: SURGE - ``surge`` % for ``surge_time`` s (the sudden surge lifts the front wheel
+onto the step); SQUARE - ``low`` % until the rear wheels stop against the edge (rear-
+wheel stop for ``stall`` s: both wheels are then squared on it); CLIMB - ``climb`` %
+for ``climb_time`` s lifts the rear wheels. Done after the climb; straight ahead
+throughout (front angle 0).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from etrobo_dsl.mechanisms.args import num
+from etrobo_dsl.mechanisms.base import Action, Tick
+from etrobo_dsl.mechanisms.detection.wheel_stall import WheelStall
+from etrobo_dsl.mechanisms.running.common import finish
+
+SURGE, SQUARE, CLIMB = 0, 1, 2
+PHASES = ("surge", "square", "climb")
+
+
+class ClimbStep(Action):
+    """``climb_step(surge, surge_time, low, climb, stall, climb_time)``."""
+
+    __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase",
+                 "_stall", "_t0")
+
+    def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
+        self.surge = num(args, "surge", 100.0)
+        self.surge_time = num(args, "surge_time", 0.25)
+        self.low = num(args, "low", 35.0)
+        self.climb = num(args, "climb", 100.0)
+        self.climb_time = num(args, "climb_time", 0.6)
+        self._stall = WheelStall({"for": num(args, "stall", 0.2),
+                                  "min_power": min(10.0, self.low)})
+        self.phase = SURGE
+        self._t0 = 0.0
+
+    def start(self, tick: Tick) -> None:
+        self.done = False
+        self.phase = SURGE
+        self._t0 = tick.t_s
+
+    def _enter(self, phase: int, tick: Tick) -> None:
+        self.phase = phase
+        self._t0 = tick.t_s
+        self._stall.reset(tick)
+
+    def step(self, tick: Tick) -> None:
+        if self.done:
+            return
+        t = tick.t_s - self._t0
+        phase = self.phase
+        if phase == SURGE and t >= self.surge_time:
+            self._enter(SQUARE, tick)
+        elif phase == SQUARE and self._stall.update(tick):
+            self._enter(CLIMB, tick)
+        elif phase == CLIMB and t >= self.climb_time:
+            finish(self, tick)
+            return
+        power = (self.surge, self.low, self.climb)[self.phase]
+        tick.steer_deg_cmd = 0.0
+        tick.left_pct = tick.right_pct = power

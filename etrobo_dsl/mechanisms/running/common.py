@@ -1,0 +1,51 @@
+"""Helpers the running mechanisms share: finishing, robot geometry, heading hold."""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from etrobo_dsl.mechanisms.args import robot_value
+from etrobo_dsl.mechanisms.base import Action, Tick
+from etrobo_dsl.mechanisms.control.steering import wheels_for_steer
+from etrobo_dsl.mechanisms.detection.distance import travel_mm
+
+__all__ = ["Geometry", "finish", "hold_heading", "travel_mm"]
+
+#: heading hold: front angle (deg) per degree of heading error, and its clamp
+HOLD_GAIN = 4.0
+HOLD_MAX_DEG = 30.0
+
+
+class Geometry:
+    """The robot constants a running mechanism needs, read once at construction."""
+
+    __slots__ = ("tread", "wheelbase", "steer_limit", "wheel_diameter")
+
+    def __init__(self, robot: Mapping[str, float]) -> None:
+        self.tread = robot_value(robot, "tread_mm", 150.0)
+        self.wheelbase = robot_value(robot, "wheelbase_mm", 170.0)
+        self.steer_limit = robot_value(robot, "steer_limit_deg", 80.0)
+        self.wheel_diameter = robot_value(robot, "wheel_diameter_mm", 81.6)
+
+
+def finish(action: Action, tick: Tick) -> None:
+    """Mark ``action`` done and stop the rear motors until the engine moves on."""
+    action.done = True
+    tick.left_pct = tick.right_pct = 0.0
+
+
+def hold_heading(tick: Tick, base_pct: float, target_deg: float, geo: Geometry) -> None:
+    """Drive at ``base_pct`` (signed) steering back to ``target_deg``.
+
+    The front angle corrects the heading error; backwards the same angle turns the
+    body the other way, so the sign flips with the direction of travel. The rear
+    wheels get the ratio that agrees with the angle (REQ03-07).
+    """
+    err = tick.odo.heading_deg - target_deg
+    steer = -HOLD_GAIN * err if base_pct >= 0.0 else HOLD_GAIN * err
+    if steer > HOLD_MAX_DEG:
+        steer = HOLD_MAX_DEG
+    elif steer < -HOLD_MAX_DEG:
+        steer = -HOLD_MAX_DEG
+    tick.steer_deg_cmd = steer
+    tick.left_pct, tick.right_pct = wheels_for_steer(base_pct, steer, geo.tread, geo.wheelbase)

@@ -1,0 +1,114 @@
+"""Drive a planned route (REQ01-07): straights in straight cells, steady-circle arcs
+where an obstacle must be avoided.
+
+The legs (:class:`route.Leg`, in mm, planned for ``Route.cell_mm``; scaled to this
+action's ``cell``) are laid out from the pose the robot has when the action starts,
+sampled every ``SAMPLE_MM``, and tracked by pure pursuit on the odometry pose: the
+front angle that puts the rear axle on a circle through the path point
+``LOOKAHEAD_MM`` ahead (curvature 2 y / L^2; on a straight leg that is 0, on an arc
+the arc's own curvature), with the rear wheels' ratio matching it (REQ03-07). Pure
+pursuit absorbs the worm-gear steering's lag, which would otherwise leave every
+arc short. Done when the end of the route is reached.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping, Sequence
+
+from etrobo_dsl.mechanisms.args import MechanismError, num, value_arg
+from etrobo_dsl.mechanisms.base import Action, Tick
+from etrobo_dsl.mechanisms.control.steering import wheels_for_steer
+from etrobo_dsl.mechanisms.running.common import Geometry, finish
+from etrobo_dsl.mechanisms.running.route import CELL_MM, Leg, Route
+
+SAMPLE_MM = 10.0
+LOOKAHEAD_MM = 120.0
+
+
+def path_points(legs: Sequence[Leg], x: float, y: float, heading_deg: float,
+                scale: float = 1.0) -> list[tuple[float, float]]:
+    """The route's rear-axle path sampled every ``SAMPLE_MM`` (y right, heading + right)."""
+    pts = [(x, y)]
+    h = math.radians(heading_deg)
+    for leg in legs:
+        if leg.kind == "straight":
+            length = leg.length_mm * scale
+            n = max(1, int(length / SAMPLE_MM))
+            step = length / n
+            for _ in range(n):
+                x += step * math.cos(h)
+                y += step * math.sin(h)
+                pts.append((x, y))
+        elif leg.kind == "arc":
+            r = leg.radius_mm * scale
+            turn = math.radians(leg.angle_deg)
+            n = max(1, int(abs(turn) * r / SAMPLE_MM))
+            dh = turn / n
+            chord = 2.0 * r * math.sin(abs(dh) / 2.0)
+            for _ in range(n):
+                x += chord * math.cos(h + dh / 2.0)
+                y += chord * math.sin(h + dh / 2.0)
+                h += dh
+                pts.append((x, y))
+        else:
+            raise MechanismError(f"follow_route: unknown leg kind {leg.kind!r}")
+    return pts
+
+
+class FollowRoute(Action):
+    """``follow_route(route, cell, speed)``."""
+
+    __slots__ = ("args", "cell", "speed", "geo", "points", "_i")
+
+    def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
+        self.args = args  # the route is produced by an earlier state: read it at start
+        self.cell = num(args, "cell", CELL_MM)
+        self.speed = abs(num(args, "speed", 50.0))
+        self.geo = Geometry(robot)
+        self.points: list[tuple[float, float]] = []
+        self._i = 0
+
+    def start(self, tick: Tick) -> None:
+        self.done = False
+        route = value_arg(self.args, "route")
+        if isinstance(route, Route):
+            legs: Sequence[Leg] = route.legs
+            scale = self.cell / route.cell_mm
+        elif isinstance(route, (tuple, list)) and all(isinstance(leg, Leg) for leg in route):
+            legs, scale = route, 1.0
+        else:
+            raise MechanismError(f"follow_route: no route to drive (got {route!r})",
+                                 hint="plan it first: plan_route(layout=layout) -> route")
+        odo = tick.odo
+        self.points = path_points(legs, odo.x_mm, odo.y_mm, odo.heading_deg, scale)
+        self._i = 0
+
+    def step(self, tick: Tick) -> None:
+        if self.done:
+            return
+        odo = tick.odo
+        x, y = odo.x_mm, odo.y_mm
+        pts = self.points
+        last = len(pts) - 1
+        i = self._i
+        # advance to the nearest point ahead (the path never doubles back on itself)
+        while i < last and ((pts[i + 1][0] - x) ** 2 + (pts[i + 1][1] - y) ** 2
+                            <= (pts[i][0] - x) ** 2 + (pts[i][1] - y) ** 2):
+            i += 1
+        self._i = i
+        ex, ey = pts[last]
+        if i >= last or (i >= last - 2 and (ex - x) ** 2 + (ey - y) ** 2 < SAMPLE_MM ** 2):
+            finish(self, tick)
+            return
+        j = min(last, i + int(LOOKAHEAD_MM / SAMPLE_MM))
+        tx, ty = pts[j]
+        h = math.radians(odo.heading_deg)
+        dx, dy = tx - x, ty - y
+        lat = -dx * math.sin(h) + dy * math.cos(h)  # + = target on the right
+        d2 = dx * dx + dy * dy
+        g = self.geo
+        steer = math.degrees(math.atan(g.wheelbase * 2.0 * lat / d2)) if d2 > 0.0 else 0.0
+        steer = max(-g.steer_limit, min(g.steer_limit, steer))
+        tick.steer_deg_cmd = steer
+        tick.left_pct, tick.right_pct = wheels_for_steer(self.speed, steer, g.tread, g.wheelbase)

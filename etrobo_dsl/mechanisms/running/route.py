@@ -1,0 +1,294 @@
+"""Route planning through the 4 x 4 obstacle grid (REQ01-06, unspecified area II).
+
+Grid model (as the simulator's course files lay it out): columns follow each other
+along the travel direction (column 0 nearest the entry), rows lie across it (row 0
+leftmost, seen travelling in); one obstacle per column at the centre of cell
+(column j, row layout[j]). Planning is in cell units: x along the travel direction
+(0 = the entry side), y across from the left edge (row r's lane centre is r + 0.5);
+the robot arrives on the line at the middle of the entry side (y = size / 2) and its
+route starts ``APPROACH_CELLS`` before the entry side, so there is room to move
+sideways before column 0. Distances here are the rear axle's; the body reaches
+``overhang`` ahead of it and ``REAR_CELLS`` behind.
+
+The seed's rules [interpreted, DIGEST.md "Area II"]:
+
+* two obstacles in neighbouring columns at grid distance >= sqrt(5) can be passed
+  between (:func:`passable`); closer ones cannot;
+* a lane is chosen per column (never the obstacle's row); the robot "moves sideways
+  just before" the obstacle that blocks its lane: each lane change is an S-bend (two
+  steady-circle arcs joined by a straight) that ends as the robot's front reaches that
+  obstacle, and whose swept lanes must be clear of every obstacle over the body's
+  length while it is made;
+* the exit line is on ``exit_side``: the route ends past the last column in the
+  outermost lane on that side; among the feasible lane choices the one with the fewest
+  and smallest lane changes wins (the entry column is then the one whose obstacle lies
+  on the exit-line side, so the robot passes it on the exit side);
+* the first two columns are trusted (read first, least odometry drift); when no route
+  exists the layout is taken as misread and column 1 is corrected first (the seed), by
+  the fewest bit flips, then columns 3 and 2; ``Route.corrected`` says so.
+
+The route is a tuple of legs in mm (:class:`Leg`): straights and steady-circle arcs
+(angle + = right), driven by ``follow_route``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+from etrobo_dsl.mechanisms.args import MechanismError, robot_value, value_arg
+from etrobo_dsl.mechanisms.base import Action, Tick
+from etrobo_dsl.mechanisms.running.common import finish
+
+#: FACTS.md: area II is a 4 x 4 grid of 260 mm cells
+GRID_SIZE = 4
+CELL_MM = 260.0
+#: assumption: obstacle footprint (the simulator's grid obstacles are squares this wide)
+OBSTACLE_MM = 100.0
+#: clearance kept between the robot's body and an obstacle
+MARGIN_MM = 20.0
+#: half the robot's width (rear wheels outside the tread), assumption
+HALF_WIDTH_MM = 95.0
+#: the route starts this far before the entry side (start follow_route there)
+APPROACH_CELLS = 2.0
+#: the body behind the rear axle (wheels and frame), in cells
+REAR_CELLS = 0.25
+#: S-bend shape: arc radius (cells) and largest arc angle (deg)
+BEND_RADIUS_CELLS = 0.45
+BEND_ANGLE_DEG = 60.0
+#: the route runs this far past the last column before it ends
+EXIT_CELLS = 1.0
+#: the exit line leaves the far side one cell to the side of its middle (L course)
+EXIT_OFFSET_CELLS = 1.0
+
+
+@dataclass(frozen=True, slots=True)
+class Leg:
+    """One piece of a route: ``straight`` (length_mm) or ``arc`` (angle_deg, radius_mm)."""
+
+    kind: str
+    length_mm: float = 0.0
+    angle_deg: float = 0.0
+    radius_mm: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Route:
+    """A planned route: the legs, the lane per column, the layout planned for."""
+
+    legs: tuple[Leg, ...]
+    lanes: tuple[int, ...]
+    layout: tuple[int, ...]
+    corrected: bool = False
+    cell_mm: float = CELL_MM
+
+
+def passable(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Seed: two obstacles at grid distance >= sqrt(5) can be passed between."""
+    return (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 >= 5.0 - 1e-9
+
+
+def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
+               max_angle_deg: float = BEND_ANGLE_DEG) -> tuple[float, float, float]:
+    """(angle_deg, straight, forward) of an S-bend moving ``|h|`` sideways.
+
+    Two opposite arcs of ``radius`` turning ``angle`` each, joined by a straight:
+    lateral = 2 r (1 - cos a) + L sin a, forward = 2 r sin a + L cos a.
+    """
+    h = abs(h)
+    if h == 0.0:
+        return 0.0, 0.0, 0.0
+    a = math.radians(max_angle_deg)
+    if 2.0 * radius * (1.0 - math.cos(a)) >= h:
+        a = math.acos(1.0 - h / (2.0 * radius))
+        straight = 0.0
+    else:
+        straight = (h - 2.0 * radius * (1.0 - math.cos(a))) / math.sin(a)
+    return math.degrees(a), straight, 2.0 * radius * math.sin(a) + straight * math.cos(a)
+
+
+class _Plan:
+    """Places the S-bends of lane sequences and checks the body clears every obstacle.
+
+    Cell units throughout. The body is the rectangle from ``REAR_CELLS`` behind the rear
+    axle to ``overhang`` ahead of it, ``HALF_WIDTH_MM`` each side; an obstacle is the
+    circle round its square plus ``MARGIN_MM``. Each bend is placed as early as the
+    previous one and the obstacles allow: sideways before the obstacle that blocks
+    the lane, as soon as the body is past the one before.
+    """
+
+    def __init__(self, layout: Sequence[int], overhang: float) -> None:
+        self.layout = tuple(layout)
+        self.n = len(self.layout)
+        self.front = overhang
+        self.hw = HALF_WIDTH_MM / CELL_MM
+        self.clear = (OBSTACLE_MM / 2.0 * math.sqrt(2.0) + MARGIN_MM) / CELL_MM
+        self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
+        self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[int, ...],
+                                                         tuple[tuple[float, float, float], ...]] | None] = {}
+
+    def hits(self, x: float, y: float, h: float) -> bool:
+        """Does the body at rear-axle pose (x, y, heading h rad, + right) touch an obstacle?"""
+        c, s = math.cos(h), math.sin(h)
+        for ox, oy in self.centres:
+            dx, dy = ox - x, oy - y
+            ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
+            px = min(max(ax, -REAR_CELLS), self.front)
+            py = min(max(ay, -self.hw), self.hw)
+            if (ax - px) ** 2 + (ay - py) ** 2 < self.clear ** 2:
+                return True
+        return False
+
+    def bend_clear(self, x0: float, y0: float, y1: float, until: float) -> bool:
+        """The S-bend from (x0, y0) to lateral y1 is clear, and so are the straight up
+        to it and the straight after it in y1 up to x = ``until``."""
+        if self.hits(x0, y0, 0.0):
+            return False
+        angle, straight, _ = bend_shape(y1 - y0)
+        sign = 1.0 if y1 > y0 else -1.0
+        r, a = BEND_RADIUS_CELLS, math.radians(angle)
+        x, y, h = x0, y0, 0.0
+        pieces = ((r * a, sign / r), (straight, 0.0), (r * a, -sign / r))
+        step = 0.05
+        for length, k in pieces:
+            m = max(1, int(length / step))
+            ds = length / m
+            for _ in range(m):
+                x += ds * math.cos(h + k * ds / 2.0)
+                y += ds * math.sin(h + k * ds / 2.0)
+                h += k * ds
+                if self.hits(x, y, h):
+                    return False
+        while x < until:
+            x += step
+            if self.hits(x, y1, 0.0):
+                return False
+        return True
+
+    def place(self, earliest: float, y0: float, y1: float, limit: float) -> float | None:
+        """The earliest clear start for a bend y0 -> y1 at or after ``earliest``."""
+        x = earliest
+        while x <= limit:
+            if self.bend_clear(x, y0, y1, limit):
+                return x
+            x += 0.05
+        return None
+
+    def best(self, k: int, y: float, earliest: float, exit_y: float
+             ) -> tuple[tuple[float, float], tuple[int, ...], tuple[tuple[float, float, float], ...]] | None:
+        """Cheapest (cost, lanes, bends) from transition ``k`` on, or None."""
+        key = (k, y, round(earliest, 6))
+        if key in self._memo:
+            return self._memo[key]
+        n = self.n
+        result = None
+        targets = [(r, r + 0.5) for r in range(n) if r != self.layout[k]] if k < n else [(-1, exit_y)]
+        for lane, y1 in targets:
+            if 1 <= k < n and y1 != y:
+                a, b = self.centres[k - 1], self.centres[k]
+                if (y - a[1]) * (y1 - b[1]) < 0 and not passable(a, b):
+                    continue  # would pass between two obstacles closer than sqrt(5)
+            if y1 == y:
+                start, nxt, bend = None, earliest, ()
+            else:
+                start = self.place(earliest, y, y1, k + 0.5 if k < n else n + 1.0)
+                if start is None:
+                    continue
+                nxt = start + bend_shape(y1 - y)[2]
+                bend = ((start, y, y1),)
+            if k < n:
+                tail = self.best(k + 1, y1, nxt, exit_y)
+                if tail is None:
+                    continue
+                cost = (tail[0][0] + len(bend), tail[0][1] + abs(y1 - y))
+                cand = (cost, (lane,) + tail[1], bend + tail[2])
+            else:
+                if self.hits(n + EXIT_CELLS, y1, 0.0):
+                    continue
+                cand = ((float(len(bend)), abs(y1 - y)), (), bend)
+            if result is None or cand[0] < result[0]:
+                result = cand
+        self._memo[key] = result
+        return result
+
+    def legs(self, bends: Sequence[tuple[float, float, float]], cell_mm: float) -> tuple[Leg, ...]:
+        legs: list[Leg] = []
+        x = -APPROACH_CELLS
+        for start, y0, y1 in bends:
+            if start > x + 1e-9:
+                legs.append(Leg("straight", (start - x) * cell_mm))
+            angle, straight, forward = bend_shape(y1 - y0)
+            sign = 1.0 if y1 > y0 else -1.0  # y grows to the right; + angle = right
+            r = BEND_RADIUS_CELLS * cell_mm
+            legs.append(Leg("arc", angle_deg=sign * angle, radius_mm=r))
+            if straight > 0.0:
+                legs.append(Leg("straight", straight * cell_mm))
+            legs.append(Leg("arc", angle_deg=-sign * angle, radius_mm=r))
+            x = start + forward
+        end = self.n + EXIT_CELLS
+        if end > x:
+            legs.append(Leg("straight", (end - x) * cell_mm))
+        return tuple(legs)
+
+
+def _best(layout: Sequence[int], exit_y: float, overhang: float) -> Route | None:
+    plan = _Plan(layout, overhang)
+    found = plan.best(0, plan.n / 2.0, -APPROACH_CELLS, exit_y)
+    if found is None:
+        return None
+    return Route(plan.legs(found[2], CELL_MM), found[1], tuple(layout))
+
+
+def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
+    """Alternative layouts: column 1 first (seed), then 3, then 2; fewest bit flips first."""
+    out: list[tuple[int, ...]] = []
+    for col in (1, 3, 2):
+        if col >= len(layout):
+            continue
+        rows = sorted((r for r in range(GRID_SIZE) if r != layout[col]),
+                      key=lambda r: (bin(r ^ layout[col]).count("1"), r))
+        out += [layout[:col] + (r,) + layout[col + 1:] for r in rows]
+    return out
+
+
+def plan_route(layout: Sequence[int], exit_side: str = "right",
+               overhang_mm: float = 250.0) -> Route:
+    """The route through the grid for ``layout`` (a row per column)."""
+    lay = tuple(int(v) for v in layout)
+    n = len(lay)
+    exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
+    overhang = overhang_mm / CELL_MM
+    route = _best(lay, exit_y, overhang)
+    if route is not None:
+        return route
+    for alt in _corrections(lay):
+        route = _best(alt, exit_y, overhang)
+        if route is not None:
+            return Route(route.legs, route.lanes, alt, corrected=True)
+    # nothing passes: go straight along the middle and let the contact escape act
+    return Route((Leg("straight", (APPROACH_CELLS + n + EXIT_CELLS) * CELL_MM),), (), lay, True)
+
+
+class PlanRoute(Action):
+    """``plan_route(layout, exit_side) -> route``; completes at once."""
+
+    __slots__ = ("args", "exit_side", "overhang_mm")
+
+    def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
+        self.args = args  # the layout is produced by an earlier state: read it at start
+        self.exit_side = str(args.get("exit_side") or "right")
+        # the body's front: light sensor ahead of the front axle, plus a bumper margin
+        self.overhang_mm = (robot_value(robot, "wheelbase_mm", 170.0)
+                            + robot_value(robot, "sensor_offset_mm", 60.0) + 20.0)
+
+    def start(self, tick: Tick) -> None:
+        layout = value_arg(self.args, "layout")
+        if not isinstance(layout, (tuple, list)):
+            raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
+                                 hint="read the barcode first: read_barcode() -> layout")
+        self.result = plan_route(layout, self.exit_side, self.overhang_mm)
+        finish(self, tick)
+
+    def step(self, tick: Tick) -> None:
+        finish(self, tick)

@@ -1,0 +1,171 @@
+"""One control period of the simulated robot (the hot loop; see ``Simulator`` for the model).
+
+Written with plain floats and locals: this runs 250 times per simulated second. The
+expensive parts (boards, pymunk contact queries, gates, parking) run only when the zone
+grid says something is near.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from etrobo_dsl.sim.terrain import Z_BOARD, Z_GATE, Z_OBSTACLE, Z_SPACE, Z_TRACK
+
+if TYPE_CHECKING:  # pragma: no cover
+    from etrobo_dsl.sim.simulator import Simulator
+
+DEG = math.pi / 180.0
+WHEELS = ("front", "rear-left", "rear-right")
+_cos, _sin, _tan = math.cos, math.sin, math.tan
+
+
+def step(s: "Simulator") -> None:
+    dt = s.period_s
+    c = s.conditions
+    n = s.n + 1
+    t = n * dt
+    vb = c.battery_v / s.v_nom
+    wl = s.v0 * s.cmd_l * 0.01 * vb * c.gain_left
+    wr = s.v0 * s.cmd_r * 0.01 * vb * c.gain_right
+    # steering motor: the organisers' P control on the 8-counts-per-degree encoder
+    delta = s.delta
+    err = s.cmd_steer - delta
+    if abs(err) * s.steer_counts >= 1.0:
+        pmin, pmax = s.steer_pwm
+        pwm = s.steer_p * abs(err) * s.steer_counts
+        pwm = pmin if pwm < pmin else (pmax if pwm > pmax else pwm)
+        d = s.steer_rate * pwm / pmax * vb * dt
+        delta = s.cmd_steer if d >= abs(err) else (delta + d if err > 0 else delta - d)
+        s.delta = delta
+    k = _tan(delta * DEG) / s.wheelbase  # path curvature of the rear-axle centre, + = right
+    h = 0.5 * s.tread * k
+    al, ar = 1.0 + h, 1.0 - h
+    vt = (al * wl + ar * wr) / (al * al + ar * ar)
+    v = s.v
+    dv = (vt - v) * dt / s.tau
+    amax = s.accel_max * dt
+    dv = -amax if dv < -amax else (amax if dv > amax else dv)
+    v += dv
+    om = -v * k  # yaw rate, counter-clockwise
+    x, y, th = s.x, s.y, s.th
+    thm = th + 0.5 * om * dt
+    nx = x + v * _cos(thm) * dt
+    ny = y + v * _sin(thm) * dt
+    nth = th + om * dt
+    if (s.cmd_l + s.cmd_r) * 0.5 < s.climb["surge_from_pct"]:
+        s.t_low = t
+    s.n = n
+    s.t = t
+    zone = s.zones.at(nx, ny)
+    blocked = False
+    lv = s.levels
+    if zone & Z_BOARD or lv[0] >= 0 or lv[1] >= 0 or lv[2] >= 0:
+        blocked = _boards(s, t, x, y, th, nx, ny, nth)
+        if s.ended:
+            s.x, s.y, s.th, s.v = nx, ny, nth, 0.0
+            return
+    if zone & (Z_OBSTACLE | Z_TRACK):
+        if zone & Z_TRACK:
+            s.world.place_train(t)
+        names, train = s.world.contacts(nx, ny, nth)
+        if names or train:
+            new = [m for m in names + (["train"] if train else []) if m not in s.contacts]
+            for m in new:
+                s.contacts.append(m)
+                s.mark(t, "contact", m, "sim")
+            s.scorer.contact(t, names, train)
+        if names:
+            blocked = True  # an obstacle stops the robot (and counts as moved)
+    if blocked:
+        s.v = 0.0
+    else:
+        f = v * dt / (s.r_wheel * DEG)
+        s.enc_l += al * f
+        s.enc_r += ar * f
+        s.x, s.y, s.th, s.v = nx, ny, nth, v
+        if zone & Z_GATE:
+            for ev in s.scorer.moved(t, x, y, nx, ny):
+                s.mark(t, "gate", ev, "sim")
+        w, hgt = s.course.mat_mm
+        if not (300.0 < nx < w - 300.0 and 300.0 < ny < hgt - 300.0):
+            for part in WHEELS:
+                px, py = s.pose_of(part)
+                if not (0.0 <= px <= w and 0.0 <= py <= hgt):
+                    s._end("course_out", f"{part} wheel left the mat", px, py)
+                    return
+    if zone & Z_SPACE:
+        s._parking_check()
+    if t >= s._next_sonar:
+        s._next_sonar = t + s.sonar_period - 1e-9
+        s.world.place_train(t)
+        sa = s.sonar_ahead
+        s.sonar = s.world.sonar_cm(s.x + sa * _cos(s.th), s.y + sa * _sin(s.th), s.th,
+                                   s.sonar_cone, s.sonar_max)
+    if t >= s.course.time_limit_s - 1e-9:
+        s._end("time_limit", f"time limit {s.course.time_limit_s:g} s", s.x, s.y)
+
+
+def _wheel(x: float, y: float, th: float, ahead: float, left: float) -> tuple[float, float]:
+    c, sn = _cos(th), _sin(th)
+    return x + c * ahead - sn * left, y + sn * ahead + c * left
+
+
+def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
+            nx: float, ny: float, nth: float) -> bool:
+    """Wheels against boards for the move; True when a step blocks it (may end the run)."""
+    ter = s.terrain
+    half = 0.5 * s.tread
+    offs = ((s.wheelbase, 0.0), (0.0, half), (0.0, -half))
+    levels = list(s.levels)
+    blocked = False
+    cl = s.climb
+    for i, (ahead, left) in enumerate(offs):
+        ax, ay = _wheel(x, y, th, ahead, left)
+        bx, by = _wheel(nx, ny, nth, ahead, left)
+        old = levels[i]
+        new = ter.board_at(bx, by)
+        if new == old:
+            if i:
+                s.push_since[i] = -1.0
+            continue
+        if old < 0:  # meeting a board from the mat
+            board = ter.boards[new]
+            edge = ter.edge(new, ax, ay, bx, by)
+            up = False
+            if edge in board.climb:
+                if i == 0:  # front wheel: only a power surge lifts it (seed's climbing manoeuvre)
+                    up = (s.cmd_l + s.cmd_r) * 0.5 >= cl["surge_power_pct"] and t - s.t_low <= cl["surge_window_s"]
+                else:  # rear wheel: pushed against the edge with enough power for long enough
+                    own = s.cmd_l if i == 1 else s.cmd_r
+                    if own >= cl["rear_climb_pct"]:
+                        if s.push_since[i] < 0:
+                            s.push_since[i] = t
+                        up = t - s.push_since[i] >= cl["rear_push_s"]
+                    else:
+                        s.push_since[i] = -1.0
+            if up:
+                levels[i] = new
+            else:
+                blocked = True
+        elif new < 0:  # leaving a board
+            board = ter.boards[old]
+            edge = ter.edge(old, ax, ay, bx, by)
+            if edge in board.descent:
+                levels[i] = -1
+            else:
+                s._end("fall", f"{WHEELS[i]} wheel fell off {board.name} (edge {edge})", bx, by)
+                return True
+        else:  # straight from one board onto a touching one
+            levels[i] = new
+    if not blocked:
+        for i in range(3):
+            if levels[i] != s.levels[i]:
+                name = ter.names[levels[i]] if levels[i] >= 0 else "mat"
+                s.mark(t, "wheel", f"{WHEELS[i]} wheel onto {name}", "sim")
+                if i:
+                    s.push_since[i] = -1.0
+        s.levels = levels
+        if levels[0] >= 0 or levels[1] >= 0 or levels[2] >= 0:
+            s.scorer.wheels(tuple(ter.names[v] if v >= 0 else "" for v in levels))  # type: ignore[arg-type]
+    return blocked

@@ -1,0 +1,95 @@
+"""The picture of a run: the course with the path coloured by label, events, time series."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from etrobo_dsl.sim.course import Course
+from etrobo_dsl.sim.draw import draw_course
+from etrobo_dsl.tracefile import Trace
+
+EVENT_COLOURS = {"fall": "#c0392b", "course_out": "#c0392b", "time_limit": "#c0392b",
+                 "contact": "#e74c3c", "gate": "#e67e22", "wheel": "#8e44ad"}
+
+
+def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str = "",
+             dpi: int = 110) -> Path:
+    """Draw ``trace`` (on ``course`` when given) into the image file ``out`` (headless)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(12, 10))
+    grid = fig.add_gridspec(4, 1, height_ratios=[3.2, 1, 1, 1], hspace=0.45)
+    ax = fig.add_subplot(grid[0])
+    if course is not None:
+        draw_course(ax, course)
+    else:
+        ax.set_aspect("equal")
+    x, y, t = trace["x_mm"], trace["y_mm"], trace["t_s"]
+    lab = trace["label"].astype(int) if len(trace) else np.zeros(0, dtype=int)
+    cmap = plt.get_cmap("tab10")
+    used = sorted(set(lab.tolist()))
+    for k, li in enumerate(used):
+        sel = lab == li
+        # draw each label's stretch as its own runs so gaps are not bridged
+        idx = np.nonzero(sel)[0]
+        runs = np.split(idx, np.nonzero(np.diff(idx) > 1)[0] + 1) if len(idx) else []
+        name = trace.labels[li] if 0 <= li < len(trace.labels) else str(li)
+        for j, run in enumerate(runs):
+            lo, hi = run[0], min(run[-1] + 2, len(x))
+            ax.plot(x[lo:hi], y[lo:hi], color=cmap(k % 10), lw=1.6, zorder=7,
+                    label=(name or "(no label)") if j == 0 else None)
+    if used:
+        ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
+    for ev in trace.events:
+        if len(t) == 0:
+            break
+        i = min(int(np.searchsorted(t, ev.t_s)), len(t) - 1)
+        colour = EVENT_COLOURS.get(ev.kind, "#34495e")
+        ax.plot([x[i]], [y[i]], marker="x" if ev.kind in ("fall", "course_out", "contact") else ".",
+                color=colour, ms=7, zorder=8)
+        if ev.kind not in ("wheel",):
+            ax.annotate(ev.text[:28], (x[i], y[i]), fontsize=5, color=colour, zorder=8,
+                        xytext=(3, 3), textcoords="offset points")
+    ax.set_title(title or f"run on {course.name if course else trace.meta.get('course', '?')}")
+    panels = ((("light_raw", "light raw"),), (("left_pct", "left %"), ("right_pct", "right %"),
+                                               ("steer_deg", "steer deg")),
+              (("speed_mm_s", "speed mm/s"), ("sonar_cm", "sonar cm")))
+    for row, cols in enumerate(panels, start=1):
+        pax = fig.add_subplot(grid[row])
+        for name, text in cols:
+            pax.plot(t, trace[name], lw=0.8, label=text)
+        for ev in trace.events:
+            if ev.kind in ("fall", "course_out", "contact", "state", "section"):
+                pax.axvline(ev.t_s, color=EVENT_COLOURS.get(ev.kind, "#bbbbbb"), lw=0.5, alpha=0.6)
+        pax.legend(loc="upper right", fontsize=7)
+        pax.grid(alpha=0.3)
+        pax.set_xlim(t[0] if len(t) else 0, t[-1] if len(t) else 1)
+    pax.set_xlabel("t [s]")
+    path = Path(out)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def course_of(trace: Trace) -> Any:
+    """The course a trace was recorded on, when it can still be loaded."""
+    from etrobo_dsl.errors import CourseError
+    from etrobo_dsl.sim.course import load_course
+
+    for key in ("course_source", "course"):
+        name = trace.meta.get(key)
+        if name:
+            try:
+                c = load_course(name if str(name).endswith((".yaml", ".yml")) and Path(name).exists()
+                                else str(trace.meta.get("course")))
+            except CourseError:
+                continue
+            layout = trace.meta.get("layout")
+            return c.with_layout(layout) if layout and c.grids else c
+    return None

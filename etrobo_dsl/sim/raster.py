@@ -1,0 +1,145 @@
+"""The pre-rendered reflectance map the light sensor reads.
+
+One byte per 2 mm pixel, 255 = white mat, 0 = black line, grey markers in between,
+blurred by the sensor's spot so a reading near an edge is the mix a real sensor sees.
+Rendered once per (course, barcode layout) and shared by every simulator instance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from etrobo_dsl.sim.course import Course
+
+PIXEL_MM = 2.0
+WHITE, GREY, BLACK = 255, 128, 0  # assumption: grey markers reflect half way
+
+
+@dataclass(frozen=True)
+class Raster:
+    """Reflectance map: ``data[iy * width + ix]`` is the pixel at (ix, iy), 0..255."""
+
+    data: bytes
+    width: int
+    height: int
+    pixel_mm: float
+
+    def at(self, x_mm: float, y_mm: float) -> int:
+        ix = int(x_mm / self.pixel_mm)
+        iy = int(y_mm / self.pixel_mm)
+        if 0 <= ix < self.width and 0 <= iy < self.height:
+            return self.data[iy * self.width + ix]
+        return WHITE
+
+    def as_array(self) -> np.ndarray:
+        return np.frombuffer(self.data, dtype=np.uint8).reshape(self.height, self.width)
+
+
+_CACHE: dict[tuple[int, tuple[tuple[int, ...], ...], float], tuple[object, Raster]] = {}
+
+
+def raster_for(course: Course, spot_mm: float) -> Raster:
+    """The (cached) blurred reflectance raster of ``course`` for a sensor spot of ``spot_mm``."""
+    bits = tuple(course.barcode_bits(b) for b in course.barcodes)
+    key = (id(course.line), bits, round(spot_mm, 3))
+    hit = _CACHE.get(key)
+    if hit is None:
+        if len(_CACHE) >= 8:
+            _CACHE.pop(next(iter(_CACHE)))
+        hit = (course.line, render(course, spot_mm))  # keep the line alive: its id is the key
+        _CACHE[key] = hit
+    return hit[1]
+
+
+def _disc(radius_px: float) -> tuple[np.ndarray, np.ndarray]:
+    r = int(math.ceil(radius_px))
+    dy, dx = np.mgrid[-r:r + 1, -r:r + 1]
+    keep = dx * dx + dy * dy <= radius_px * radius_px + 0.25
+    return dx[keep].ravel(), dy[keep].ravel()
+
+
+def _stamp(img: np.ndarray, pts: np.ndarray, radius_mm: float, value: int) -> None:
+    """Paint a disc of ``radius_mm`` at every point (points 1 mm apart → a solid stroke)."""
+    if len(pts) == 0:
+        return
+    dx, dy = _disc(radius_mm / PIXEL_MM)
+    cx = np.rint(pts[:, 0] / PIXEL_MM - 0.5).astype(np.int64)
+    cy = np.rint(pts[:, 1] / PIXEL_MM - 0.5).astype(np.int64)
+    ix = (cx[:, None] + dx[None, :]).ravel()
+    iy = (cy[:, None] + dy[None, :]).ravel()
+    ok = (ix >= 0) & (ix < img.shape[1]) & (iy >= 0) & (iy < img.shape[0])
+    img[iy[ok], ix[ok]] = value
+
+
+def _fill_rect(img: np.ndarray, corners: tuple[tuple[float, float], ...], value: int) -> None:
+    """Fill a convex quadrilateral (course frame corners) by testing pixel centres."""
+    xs = [c[0] for c in corners]
+    ys = [c[1] for c in corners]
+    x0 = max(0, int(min(xs) / PIXEL_MM))
+    x1 = min(img.shape[1], int(max(xs) / PIXEL_MM) + 2)
+    y0 = max(0, int(min(ys) / PIXEL_MM))
+    y1 = min(img.shape[0], int(max(ys) / PIXEL_MM) + 2)
+    if x0 >= x1 or y0 >= y1:
+        return
+    gy, gx = np.mgrid[y0:y1, x0:x1]
+    px = (gx + 0.5) * PIXEL_MM
+    py = (gy + 0.5) * PIXEL_MM
+    inside = np.ones(px.shape, dtype=bool)
+    n = len(corners)
+    area = sum(corners[i][0] * corners[(i + 1) % n][1] - corners[(i + 1) % n][0] * corners[i][1]
+               for i in range(n))
+    sign = 1.0 if area > 0 else -1.0
+    for i in range(n):
+        (ax, ay), (bx, by) = corners[i], corners[(i + 1) % n]
+        inside &= sign * ((bx - ax) * (py - ay) - (by - ay) * (px - ax)) >= 0
+    img[y0:y1, x0:x1][inside] = value
+
+
+def _box_blur(img: np.ndarray, k: int) -> np.ndarray:
+    """Two passes of a k-pixel box filter along each axis (close to a Gaussian)."""
+    if k <= 1:
+        return img
+    out = img.astype(np.float32)
+    for axis in (0, 1):
+        for _ in range(2):
+            pad = [(0, 0), (0, 0)]
+            pad[axis] = (k // 2 + 1, k - k // 2 - 1)
+            padded = np.pad(out, pad, mode="edge")
+            c = np.cumsum(padded, axis=axis, dtype=np.float64)
+            if axis == 0:
+                out = ((c[k:, :] - c[:-k, :]) / k).astype(np.float32)
+            else:
+                out = ((c[:, k:] - c[:, :-k]) / k).astype(np.float32)
+    return out
+
+
+def render(course: Course, spot_mm: float) -> Raster:
+    """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot."""
+    w = int(math.ceil(course.mat_mm[0] / PIXEL_MM))
+    h = int(math.ceil(course.mat_mm[1] / PIXEL_MM))
+    img = np.full((h, w), WHITE, dtype=np.uint8)
+    for path in (course.line, *course.marks):
+        pts, _ = path.samples(1.0)
+        _stamp(img, pts, path.width_mm / 2, BLACK)
+    pts, ss = course.line.samples(1.0)
+    for s0, length in course.markers:
+        sel = pts[(ss >= s0) & (ss <= s0 + length)]
+        _stamp(img, sel, course.line.width_mm, GREY)  # assumption: marker twice the line width
+    for bc in course.barcodes:
+        bits = course.barcode_bits(bc)
+        f = bc.frame
+        half = bc.width_mm / 2
+        total = bc.bit_mm * len(bits)
+        _fill_rect(img, (f.point(0, half), f.point(0, -half), f.point(total, -half), f.point(total, half)),
+                   WHITE)
+        for i, bit in enumerate(bits):
+            if bit:
+                a, b = i * bc.bit_mm, (i + 1) * bc.bit_mm
+                _fill_rect(img, (f.point(a, half), f.point(a, -half), f.point(b, -half), f.point(b, half)),
+                           BLACK)
+    blurred = _box_blur(img, max(1, int(round(spot_mm / PIXEL_MM))))
+    data = np.clip(np.rint(blurred), 0, 255).astype(np.uint8)
+    return Raster(data.tobytes(), w, h, PIXEL_MM)

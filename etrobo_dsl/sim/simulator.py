@@ -1,0 +1,268 @@
+"""The simulated NXTrike: implements the device port (``etrobo_dsl.devices.port``) on a course.
+
+Model (numbers from the robot profile; assumptions documented there):
+
+- **Drive.** Each rear motor's target surface speed is ``v0 · PWM/100 · V/9 V · gain``
+  (v0 from 170 rpm and the 81.6 mm wheel ≈ 726 mm/s). The steered front wheel fixes the
+  turning centre on the rear axle line (no side slip), so the body has one degree of
+  freedom: rear-axle speed ``v`` with yaw rate ``v·tan(δ)/wheelbase``. The wheels must
+  turn at ``a_i·v`` (``a = 1 ± (tread/2)·tan δ / wheelbase``); ``v`` follows, first-order
+  with the motor time constant, the least-squares compromise of the two motors
+  (``Σ a_i w_i / Σ a_i²``), its change bounded by the traction limit. Encoders integrate
+  the wheels' rotation in whole degrees; a blocked robot does not move, so its encoders
+  stop changing.
+- **Steering.** The organisers' P control: PWM = clamp(3 × error, 30..75) on the
+  8-counts-per-degree steering encoder, slewing at ``max_rate_deg_s`` × PWM/75 × V/9,
+  limited to ±80 deg.
+- **Steps.** See :mod:`etrobo_dsl.sim.terrain` and the ``sim:`` keys of the profile.
+- **Light.** raw = black − (black − white) · contrast · reflectance − ambient + noise
+  (+ 100 Hz flicker), rounded; the reflectance raster is blurred by the spot size.
+- **Sonar.** Three rays over the beam every ``sonar.period_ms`` (≥ 15 ms); whole cm,
+  255 = nothing. Only obstacles and the train echo.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from pathlib import Path
+from typing import Any, Iterable
+
+from etrobo_dsl.devices.port import Reading, Surface
+from etrobo_dsl.errors import UsageError
+from etrobo_dsl.robot import RobotProfile, load_robot
+from etrobo_dsl.sim.course import Course, load_course
+from etrobo_dsl.sim.geometry import Pose, point_in_polygon
+from etrobo_dsl.sim.physics import step
+from etrobo_dsl.sim.randomize import Conditions, draw, parse_keys
+from etrobo_dsl.sim.raster import raster_for
+from etrobo_dsl.sim.scoring import Scorer
+from etrobo_dsl.sim.terrain import Terrain, Zones
+from etrobo_dsl.sim.truth import Truth
+from etrobo_dsl.tracefile import TraceRecorder
+
+WHEELS = ("front", "rear-left", "rear-right")
+DEG = math.pi / 180.0
+
+
+class Simulator:
+    """One simulated run. Drive it through the port: ``read → write → sync`` each period."""
+
+    def __init__(self, course: "str | Path | Course" = "R", robot: "str | RobotProfile" = "nxtrike",
+                 seed: int = 0, randomize: "str | Iterable[str] | None" = (),
+                 battery_v: float | None = None, layout: "Iterable[int] | None" = None) -> None:
+        from etrobo_dsl.sim.world import TrainState, World  # pymunk stays inside sim/
+
+        self.robot = robot if isinstance(robot, RobotProfile) else load_robot(robot)
+        base = load_course(course)
+        self.seed = int(seed)
+        self.randomize = parse_keys(randomize)
+        rd = self.robot.data
+        geo, mot, st, lt, so, bat = (self.robot.section(k) for k in
+                                     ("geometry", "motor", "steering", "light", "sonar", "battery"))
+        sim = self.robot.section("sim")
+        self.period_s = self.robot.period_s
+        tr = base.train
+        c = draw(self.seed, self.randomize, float(lt.get("noise_raw", 1.5)),
+                 (float(bat.get("new_v", 9.0)), float(bat.get("worn_v", 7.2))),
+                 tr.speed_range_mm_s if tr else None, tr.perimeter_mm if tr else 0.0,
+                 base.grids[0].size if base.grids else 0)
+        if battery_v is not None:
+            c = Conditions(**{**c.__dict__, "battery_v": float(battery_v)})
+        lay = tuple(layout) if layout is not None else c.layout
+        self.course = base.with_layout(lay) if lay is not None else base
+        self.conditions = c
+        # geometry and model constants (plain floats for the hot loop)
+        self.r_wheel = float(geo.get("wheel_diameter_mm", 81.6)) / 2
+        self.tread = float(geo.get("tread_mm", 150))
+        self.wheelbase = float(geo.get("wheelbase_mm", 170))
+        self.sensor_ahead = self.wheelbase + float(geo.get("sensor_offset_mm", 60))
+        self.sonar_ahead = float(sim.get("sonar_ahead_mm", self.sensor_ahead))
+        self.v0 = float(mot.get("no_load_rpm", 170)) / 60.0 * math.pi * 2 * self.r_wheel
+        self.v_nom = float(mot.get("nominal_v", 9.0))
+        self.tau = float(mot.get("time_constant_s", 0.06))
+        self.accel_max = float(sim.get("traction_accel_mm_s2", 5500))
+        self.steer_limit = float(self.robot.limits.get("steer_limit_deg", 80))
+        self.steer_counts = float(st.get("counts_per_deg", 8))
+        self.steer_p = float(st.get("p_gain", 3.0))
+        self.steer_pwm = (float(st.get("pwm_min", 30)), float(st.get("pwm_max", 75)))
+        self.steer_rate = float(st.get("max_rate_deg_s", 240))
+        self.black = float(lt.get("black_raw", 591))
+        self.white = float(lt.get("white_raw", 542))
+        self.sonar_period = max(0.015, float(so.get("period_ms", 40)) / 1000.0)  # FACTS: >= 15 ms
+        self.sonar_cone = float(so.get("cone_deg", 15))
+        self.sonar_max = float(so.get("max_cm", 255))
+        self.climb = {k: float(sim.get(k, d)) for k, d in (
+            ("surge_power_pct", 90), ("surge_from_pct", 50), ("surge_window_s", 0.3),
+            ("rear_climb_pct", 60), ("rear_push_s", 0.1))}
+        self.still_mm_s = float(sim.get("still_mm_s", 5))
+        self.gyro_noise = float(sim.get("gyro_noise_dps", 0.5))
+        foot = (float(sim.get("body_rear_mm", 60)), float(sim.get("body_front_mm", 250)),
+                float(sim.get("body_width_mm", 180)))
+        self.footprint = foot
+        # the world
+        self.raster = raster_for(self.course, float(lt.get("spot_mm", 8)))
+        self._inv_px = 1.0 / self.raster.pixel_mm
+        self.terrain = Terrain(self.course, float(sim.get("wheel_width_mm", 20)))
+        self.zones = Zones(self.course, foot[1] + 60.0)
+        train = None
+        if self.course.train is not None:
+            t = self.course.train
+            train = TrainState(t, c.train_speed_mm_s or t.speed_mm_s,
+                               t.phase_mm if c.train_phase_mm is None else c.train_phase_mm)
+        self.world = World(self.course, foot, train)
+        self.scorer = Scorer(self.course)
+        # noise table: deterministic per seed, cheap to read in the loop
+        rng = random.Random(self.seed * 7919 + 1)
+        self._noise = [rng.gauss(0.0, 1.0) for _ in range(4096)]
+        self._ni = 0
+        # state
+        start = self.course.start.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
+        self.x, self.y, self.th = start.x_mm, start.y_mm, start.heading_deg * DEG
+        self.v = 0.0
+        self.delta = 0.0
+        self.enc_l = self.enc_r = 0.0
+        self.cmd_l = self.cmd_r = self.cmd_steer = 0.0
+        self.n = 0
+        self.t = 0.0
+        self.sonar = 255.0
+        self._next_sonar = 0.0
+        self.levels = [-1, -1, -1]
+        self.push_since = [-1.0, -1.0, -1.0]
+        self.t_low = 0.0
+        self.failure: dict[str, Any] | None = None
+        self.ended = False
+        self.contacts: list[str] = []
+        self.recorder: TraceRecorder | None = None
+        self._every = 1
+        self._light = self.black
+        self._check_start()
+
+    # -- the device port ---------------------------------------------------------
+    def read(self) -> Reading:
+        """The sensors at the start of this period."""
+        self._light = light = self._light_raw()
+        ni = self._ni = (self._ni + 1) & 4095
+        gyro = self.v * math.tan(self.delta * DEG) / self.wheelbase / DEG + self.gyro_noise * self._noise[ni]
+        return Reading(self.t, light, float(math.floor(self.enc_l)), float(math.floor(self.enc_r)),
+                       round(self.delta * self.steer_counts) / self.steer_counts, self.sonar, gyro,
+                       self.conditions.battery_v, False)
+
+    def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
+        """Motor powers in % (+ forward) and the steering target in deg (+ right)."""
+        self.cmd_l = -100.0 if left_pct < -100.0 else (100.0 if left_pct > 100.0 else float(left_pct))
+        self.cmd_r = -100.0 if right_pct < -100.0 else (100.0 if right_pct > 100.0 else float(right_pct))
+        lim = self.steer_limit
+        self.cmd_steer = -lim if steer_deg < -lim else (lim if steer_deg > lim else float(steer_deg))
+
+    def stop_all(self) -> None:
+        self.cmd_l = self.cmd_r = 0.0
+        self.cmd_steer = self.delta
+
+    def calibration_sample(self, surface: Surface) -> float:
+        """Raw light over the line (``black``) or over white at the start."""
+        if surface not in ("black", "white"):
+            raise UsageError(f"calibration surface must be 'black' or 'white', not {surface!r}")
+        c = self.conditions
+        refl = 0.0 if surface == "black" else 1.0
+        self._ni = (self._ni + 1) & 4095
+        return float(round(self.black - (self.black - self.white) * c.contrast * refl - c.ambient_raw
+                           + c.noise_raw * self._noise[self._ni]))
+
+    def close(self) -> None:
+        self.stop_all()
+
+    def sync(self) -> bool:
+        """Advance one control period; False once the run has ended."""
+        if self.ended:
+            return False
+        step(self)
+        if self.recorder is not None and self.n % self._every == 0:
+            self.recorder.row(self.t, self.x, self.y, self.th / DEG, self._light, self.sonar, self.cmd_l,
+                              self.cmd_r, self.delta, self.v)
+        return not self.ended
+
+    # -- ground truth, score, trace -------------------------------------------------
+    @property
+    def truth(self) -> Truth:
+        names = tuple(self.terrain.names[i] if i >= 0 else "" for i in self.levels)
+        return Truth(self.t, self.x, self.y, self.th / DEG, self.v, self.delta, names,
+                     tuple(self.contacts), self.ended, self.failure)
+
+    def pose_of(self, part: str) -> tuple[float, float]:
+        """Course position of ``rear``, ``front``, ``rear-left``, ``rear-right``, ``sensor``, ``sonar``."""
+        p = Pose(self.x, self.y, self.th / DEG)
+        ahead, left = {"rear": (0, 0), "front": (self.wheelbase, 0), "rear-left": (0, self.tread / 2),
+                       "rear-right": (0, -self.tread / 2), "sensor": (self.sensor_ahead, 0),
+                       "sonar": (self.sonar_ahead, 0)}[part]
+        return p.point(ahead, left)
+
+    def score(self) -> dict[str, Any]:
+        self._parking_check(final=True)
+        return self.scorer.result(self.t, self.failure)
+
+    def record(self, every: int = 1, recorder: TraceRecorder | None = None) -> TraceRecorder:
+        """Record every ``every``-th tick into ``recorder`` (a new one by default)."""
+        self._every = max(1, int(every))
+        self.recorder = recorder or TraceRecorder()
+        self.recorder.meta.update({"course": self.course.name, "course_source": self.course.source,
+                                   "robot": self.robot.name, "seed": self.seed,
+                                   "randomize": sorted(self.randomize), "period_s": self.period_s,
+                                   "layout": list(self.course.layout) if self.course.layout else None,
+                                   "battery_v": self.conditions.battery_v})
+        return self.recorder
+
+    @property
+    def trace(self) -> TraceRecorder | None:
+        return self.recorder
+
+    def mark(self, t_s: float, kind: str, text: str, source: str = "") -> None:
+        if self.recorder is not None:
+            self.recorder.mark(t_s, kind, text, source)
+
+    def set_label(self, text: str) -> None:
+        if self.recorder is not None:
+            self.recorder.set_label(text)
+
+    # -- helpers used by physics ------------------------------------------------------
+    def _light_raw(self) -> float:
+        c = self.conditions
+        sx = self.x + self.sensor_ahead * math.cos(self.th)
+        sy = self.y + self.sensor_ahead * math.sin(self.th)
+        r = self.raster
+        ix, iy = int(sx * self._inv_px), int(sy * self._inv_px)
+        refl = r.data[iy * r.width + ix] if 0 <= ix < r.width and 0 <= iy < r.height else 255
+        ni = self._ni = (self._ni + 1) & 4095
+        raw = self.black - (self.black - self.white) * c.contrast * refl * (1 / 255.0) - c.ambient_raw \
+            + c.noise_raw * self._noise[ni]
+        if c.flicker_raw:
+            raw += c.flicker_raw * math.sin(2 * math.pi * 100.0 * self.t)
+        return float(round(raw))
+
+    def _end(self, kind: str, where: str, x: float, y: float) -> None:
+        self.ended = True
+        self.failure = {"kind": kind, "t_s": round(self.t, 6), "x_mm": round(x, 1), "y_mm": round(y, 1),
+                        "where": where}
+        self.mark(self.t, kind, where, "sim")
+
+    def _parking_check(self, final: bool = False) -> None:
+        if not self.course.parking:
+            return
+        still = abs(self.v) < self.still_mm_s
+        p = Pose(self.x, self.y, self.th / DEG)
+        rear, front, width = self.footprint
+        pts = [p.point(a, b) for a, b in ((0, self.tread / 2), (0, -self.tread / 2), (self.wheelbase, 0),
+                                          (-rear, width / 2), (-rear, -width / 2), (front, width / 2),
+                                          (front, -width / 2))]
+        for name, poly in self.course.parking.items():
+            inside = all(point_in_polygon(px, py, poly) for px, py in pts)
+            self.scorer.parking(self.t, name, inside, still)
+
+    def _check_start(self) -> None:
+        w, h = self.course.mat_mm
+        if not (0 < self.x < w and 0 < self.y < h):
+            raise UsageError(f"course {self.course.name!r}: the start ({self.x:.0f}, {self.y:.0f}) mm "
+                             "is outside the mat")
+        for i, part in enumerate(WHEELS):
+            self.levels[i] = self.terrain.board_at(*self.pose_of(part))
+

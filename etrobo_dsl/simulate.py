@@ -1,0 +1,178 @@
+"""The composition root for simulation: strategy file → lint → bind → run on the
+simulator → the ``etrobo-dsl sim --json`` object.
+
+Used by ``etrobo-dsl sim``/``score`` and by the trials engine::
+
+    simulate("strategies/r_course.etr", seed=3, overrides=["back_up=20mm"])
+
+The object (issue 4 item 5) holds at least ``completed``, ``run_time_s``,
+``bonus_s``, ``result_time_s``, ``sections`` (plan items, ``kind: "plan"``, and the
+course's difficult sections, ``kind: "difficult"``), ``failure``, ``sim_time_s``,
+``wall_time_s``, ``strategy``, ``course``, ``seed``, ``overrides`` and ``events``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from typing import Any, Mapping, Sequence
+
+from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.robot import load_robot
+
+
+def _randomize(randomize: Sequence[str] | str) -> tuple[str, ...]:
+    if isinstance(randomize, str):
+        randomize = [randomize]
+    out: list[str] = []
+    for item in randomize:
+        out += [w.strip() for w in str(item).split(",") if w.strip()]
+    return tuple(out)
+
+
+def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()) -> Any:
+    """Lint ``strategy`` with ``overrides``; the lint report, or :class:`StrategyError`
+    carrying every error-level finding (``sim`` prints them as ``lint`` does)."""
+    from etrobo_dsl.lint import lint_file
+
+    path = os.fspath(strategy)
+    if not os.path.isfile(path):
+        raise UsageError(f"cannot read strategy {path}: no such file")
+    report = lint_file(path, overrides=list(overrides))
+    errors = tuple(d for d in report.diagnostics if d.is_error)
+    if errors or report.strategy is None:
+        raise StrategyError(f"{path}: {len(errors)} lint error(s); not simulated",
+                            diagnostics=errors or report.diagnostics)
+    return report
+
+
+def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, seed: int = 0,
+             overrides: Sequence[str] = (), randomize: Sequence[str] | str = (),
+             trace_path: str | None = None, robot: str | None = None,
+             events: bool = False) -> dict[str, Any]:
+    """Simulate one run of ``strategy``; the ``sim --json`` object.
+
+    ``course`` defaults to the strategy's ``course``; ``robot`` to its ``robot``.
+    ``events=True`` puts the event log itself (not its length) in the object.
+    Raises :class:`StrategyError` for lint errors, :class:`UsageError`/``CourseError``
+    for an unknown course or robot.
+    """
+    wall0 = time.perf_counter()
+    path = os.fspath(strategy)
+    report = load_checked(path, overrides)
+    from etrobo_dsl.runtime import EventLog, bind
+    from etrobo_dsl.sim import Simulator
+
+    ir_strategy = report.strategy
+    course_name = course or ir_strategy.course
+    if not course_name:
+        raise UsageError(f"{path}: no course to run on",
+                         hint="give --course R|L, or `course R` in the strategy")
+    profile = load_robot(robot or ir_strategy.robot or "nxtrike")
+    rand = _randomize(randomize)
+    sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand)
+    recorder = None
+    log = EventLog()
+    if trace_path:
+        from etrobo_dsl.tracefile import TraceRecorder
+
+        recorder = TraceRecorder(trace_path, sim=sim, label=lambda: log.label)
+        log.listener = recorder.event
+        sim.recorder = recorder
+    from etrobo_dsl.lang import parse_overrides
+
+    parsed, _diags = parse_overrides(list(overrides))  # already linted: no errors here
+    program = bind(ir_strategy, overrides=parsed, robot=profile, check=False, log=log)
+    try:
+        result = program.run(sim, time_limit_s=float(getattr(sim, "time_limit_s", 120.0)))
+    finally:
+        sim.close()
+    score = sim.score()
+    if recorder is not None:
+        recorder.close(meta={"strategy": ir_strategy.name, "course": course_name, "seed": seed})
+    out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
+                   overrides=overrides, randomize=rand, events=events)
+    out["wall_time_s"] = time.perf_counter() - wall0
+    if trace_path:
+        out["trace"] = trace_path
+    return out
+
+
+def assemble(result: Any, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,
+             overrides: Sequence[str], randomize: Sequence[str], events: bool) -> dict[str, Any]:
+    """Merge the runtime's view (plan items, events, stuck state) with the simulator's
+    score (run time, bonus, difficult sections, fall/course-out)."""
+    plan = [{**item.to_json(), "kind": "plan", "cleared": item.end_s is not None, "bonus_s": 0.0}
+            for item in result.items]
+    difficult = []
+    for sec in score.get("sections", ()):
+        entry = {k: v for k, v in sec.items() if k != "kind"}
+        entry.update({"name": sec.get("name"), "kind": "difficult", "type": sec.get("kind"),
+                      "cleared": bool(sec.get("cleared")),
+                      "bonus_s": float(sec.get("bonus_s") or 0.0),
+                      "time_s": sec.get("time_s"), "budget_s": None, "budget_met": None,
+                      "why": sec.get("why", "")})
+        difficult.append(entry)
+    failure = _failure(result, score)
+    run_time = float(score.get("run_time_s", 120.0))
+    bonus = float(score.get("bonus_s", sum(d["bonus_s"] for d in difficult)))
+    return {
+        "strategy": result.strategy,
+        "path": strategy_path,
+        "course": course,
+        "seed": seed,
+        "overrides": list(overrides),
+        "randomize": list(randomize),
+        "completed": bool(score.get("completed", False)),
+        "run_time_s": run_time,
+        "bonus_s": bonus,
+        "result_time_s": float(score.get("result_time_s", run_time - bonus)),
+        "sections": plan + difficult,
+        "budgets": {"met": sum(1 for p in plan if p["budget_met"] is True),
+                    "missed": sum(1 for p in plan if p["budget_met"] is False)},
+        "failure": failure,
+        "end_reason": result.end_reason,
+        "sim_time_s": result.t_end_s,
+        "ticks": result.ticks,
+        "events": [e.to_json() for e in result.events] if events else len(result.events),
+    }
+
+
+def _failure(result: Any, score: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The simulator's failure (fall, course-out, train contact), or the watchdog's."""
+    sim_failure = score.get("failure")
+    if sim_failure:
+        failure = dict(sim_failure)
+        failure.setdefault("state", result.events.label)
+        failure.setdefault("section", result.stuck["section"] if result.stuck else _active(result))
+        failure.setdefault("source", str(result.events.where) if result.events.where else "")
+        return failure
+    if result.stuck is not None:
+        return {"kind": "stuck", **result.stuck, "source": result.stuck["where"]}
+    return None
+
+
+def _active(result: Any) -> str:
+    """The plan item that was running when the run ended ("" once the plan completed)."""
+    for item in result.items:
+        if item.start_s is not None and item.end_s is None:
+            return str(item.name)
+    return ""
+
+
+def combine(runs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """The team result of several runs (the L and R courses): sums of run time, bonus
+    and result time (FACTS.md: the team result is L + R)."""
+    return {
+        "courses": [r.get("course") for r in runs],
+        "strategies": [r.get("strategy") for r in runs],
+        "completed": all(bool(r.get("completed")) for r in runs),
+        "run_time_s": sum(float(r["run_time_s"]) for r in runs),
+        "bonus_s": sum(float(r["bonus_s"]) for r in runs),
+        "result_time_s": sum(float(r["result_time_s"]) for r in runs),
+        "sections_cleared": sum(1 for r in runs for s in r["sections"]
+                                if s.get("kind") == "difficult" and s.get("cleared")),
+        "sections_total": sum(1 for r in runs for s in r["sections"] if s.get("kind") == "difficult"),
+        "budgets_met": sum(int(r.get("budgets", {}).get("met", 0)) for r in runs),
+        "budgets_missed": sum(int(r.get("budgets", {}).get("missed", 0)) for r in runs),
+    }

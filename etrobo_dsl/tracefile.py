@@ -1,0 +1,144 @@
+"""Run traces: one row per recorded tick, plus events, labels and metadata.
+
+The simulator and device runs fill the same :class:`TraceRecorder` (on a robot x/y come
+from odometry; the recorder does not care). Rows are appended into a flat
+``array.array`` (no per-tick allocation besides the tuple); :meth:`TraceRecorder.save`
+writes a ``.npz`` holding one array per column and a JSON string (``meta_json``) with
+events, labels and metadata, so ``numpy.load`` (or pandas via ``load_trace(...).frame()``)
+reads it in milliseconds.
+
+Coordinates: the course frame (x right, y up, mm; heading counter-clockwise from +x in
+degrees); steering + = right; powers in % (+ = forward).
+"""
+
+from __future__ import annotations
+
+import json
+from array import array
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from etrobo_dsl.errors import UsageError
+
+#: the columns every trace has, in row order
+COLUMNS: tuple[str, ...] = ("t_s", "x_mm", "y_mm", "heading_deg", "light_raw", "sonar_cm",
+                            "left_pct", "right_pct", "steer_deg", "speed_mm_s", "label")
+FORMAT_VERSION = 1
+
+
+@dataclass(frozen=True)
+class Event:
+    t_s: float
+    kind: str
+    text: str
+    source: str = ""  # e.g. the DSL location "r_course.etr:12:5" or "sim"
+
+
+class TraceRecorder:
+    """Columnar trace being recorded. ``label`` is an index into ``labels``."""
+
+    def __init__(self, meta: dict[str, Any] | None = None) -> None:
+        self._rows = array("d")
+        self.events: list[Event] = []
+        self.labels: list[str] = [""]
+        self._label_index: dict[str, int] = {"": 0}
+        self.label = 0
+        self.meta: dict[str, Any] = dict(meta or {})
+
+    # -- recording ---------------------------------------------------------
+    def row(self, t_s: float, x_mm: float, y_mm: float, heading_deg: float, light_raw: float,
+            sonar_cm: float, left_pct: float, right_pct: float, steer_deg: float,
+            speed_mm_s: float) -> None:
+        """Append one tick (the current label is added)."""
+        self._rows.extend((t_s, x_mm, y_mm, heading_deg, light_raw, sonar_cm, left_pct, right_pct,
+                           steer_deg, speed_mm_s, self.label))
+
+    def set_label(self, text: str) -> None:
+        """Label the following rows (e.g. ``"section first_straight"``; used for colouring)."""
+        idx = self._label_index.get(text)
+        if idx is None:
+            idx = self._label_index[text] = len(self.labels)
+            self.labels.append(text)
+        self.label = idx
+
+    def mark(self, t_s: float, kind: str, text: str, source: str = "") -> None:
+        """Record an event (state change, detection, fall, gate…)."""
+        self.events.append(Event(float(t_s), str(kind), str(text), str(source)))
+
+    def __len__(self) -> int:
+        return len(self._rows) // len(COLUMNS)
+
+    # -- output ------------------------------------------------------------
+    def columns(self) -> dict[str, np.ndarray]:
+        data = np.frombuffer(self._rows, dtype=np.float64).reshape(-1, len(COLUMNS)) if len(self._rows) \
+            else np.zeros((0, len(COLUMNS)))
+        return {name: data[:, i].copy() for i, name in enumerate(COLUMNS)}
+
+    def to_trace(self) -> "Trace":
+        return Trace(self.columns(), list(self.events), list(self.labels), dict(self.meta))
+
+    def save(self, path: str | Path) -> Path:
+        """Write the trace to ``path`` (``.npz`` is appended when missing)."""
+        return self.to_trace().save(path)
+
+
+@dataclass
+class Trace:
+    """A loaded trace: ``columns[name]`` are numpy arrays of equal length."""
+
+    columns: dict[str, np.ndarray]
+    events: list[Event] = field(default_factory=list)
+    labels: list[str] = field(default_factory=list)
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return len(self.columns["t_s"]) if "t_s" in self.columns else 0
+
+    def label_names(self) -> list[str]:
+        """The label of every row as text."""
+        return [self.labels[int(i)] if 0 <= int(i) < len(self.labels) else "" for i in self.columns["label"]]
+
+    def frame(self) -> Any:
+        """The columns as a pandas DataFrame (pandas imported only here)."""
+        import pandas as pd  # optional dependency
+
+        return pd.DataFrame(self.columns)
+
+    def save(self, path: str | Path) -> Path:
+        p = Path(path)
+        if p.suffix != ".npz":
+            p = p.with_name(p.name + ".npz")
+        meta = {"format": "etrobo-dsl-trace", "version": FORMAT_VERSION, "meta": self.meta,
+                "labels": self.labels,
+                "events": [[e.t_s, e.kind, e.text, e.source] for e in self.events]}
+        with p.open("wb") as fh:
+            np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)),
+                                **{k: np.asarray(v, dtype=np.float64) for k, v in self.columns.items()})
+        return p
+
+
+def load_trace(path: str | Path) -> Trace:
+    """Read a trace written by :meth:`TraceRecorder.save`."""
+    p = Path(path)
+    if not p.is_file():
+        raise UsageError(f"trace file {str(p)!r} not found")
+    try:
+        with np.load(p, allow_pickle=False) as npz:
+            meta = json.loads(str(npz["meta_json"]))
+            cols = {k: npz[k] for k in npz.files if k != "meta_json"}
+    except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
+        raise UsageError(f"{p}: not an etrobo-dsl trace file ({exc})",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'") from None
+    if meta.get("format") != "etrobo-dsl-trace":
+        raise UsageError(f"{p}: not an etrobo-dsl trace file")
+    missing = [c for c in COLUMNS if c not in cols]
+    if missing:
+        raise UsageError(f"{p}: trace lacks columns {', '.join(missing)}")
+    events = [Event(float(e[0]), str(e[1]), str(e[2]), str(e[3])) for e in meta.get("events", [])]
+    return Trace(cols, events, list(meta.get("labels", [""])), dict(meta.get("meta", {})))

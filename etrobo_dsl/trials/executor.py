@@ -1,0 +1,226 @@
+"""Engines that run trials: submit many, get the records back as they finish.
+
+``LocalExecutor`` is a process pool on this machine (the default); ``DaskExecutor``
+sends the trials to a Dask distributed cluster.  Both run :func:`spec.execute`, so a
+trial that raises comes back as an error record rather than an exception, and both
+give the same records for the same trials.
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+import os
+import signal
+import threading
+from abc import ABC, abstractmethod
+from typing import Any, Iterable, Iterator
+
+from etrobo_dsl.errors import EtroboError, UsageError
+from etrobo_dsl.trials.spec import Trial, TrialFn, execute
+
+#: seconds to wait for a Dask scheduler before saying it is unreachable
+DASK_CONNECT_TIMEOUT_S = 3.0
+
+
+def default_workers() -> int:
+    """All cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+class Executor(ABC):
+    """Runs trial functions. Use as a context manager; ``close`` is idempotent."""
+
+    #: how many trials run at the same time
+    workers: int = 1
+
+    @abstractmethod
+    def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
+        """Submit every trial, yield each record as soon as its trial finishes."""
+
+    def close(self) -> None:
+        """Release workers; pending trials are cancelled."""
+
+    def __enter__(self) -> "Executor":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _watch_parent(parent_pid: int) -> None:
+    """Exit this worker when the parent is gone (killed), instead of idling forever."""
+    import time
+
+    while True:
+        time.sleep(1.0)
+        if os.getppid() != parent_pid:
+            os._exit(1)
+
+
+def _worker_init(parent_pid: int) -> None:
+    # Ctrl-C is the parent's to handle: it stops submitting and keeps what finished.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
+
+
+class LocalExecutor(Executor):
+    """A process pool on this machine.
+
+    ``workers=1`` runs the trials in this process (no pool) unless ``pool=True``
+    (the benchmark uses that to measure what the pool itself costs).
+    """
+
+    def __init__(self, workers: int | None = None, *, pool: bool | None = None) -> None:
+        self.workers = default_workers() if workers is None else int(workers)
+        if self.workers < 1:
+            raise UsageError(f"--workers must be at least 1, got {self.workers}")
+        self._use_pool = self.workers > 1 if pool is None else pool
+        self._pool: Any = None
+
+    def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
+        todo = list(trials)
+        if not self._use_pool or not todo:
+            for trial in todo:
+                yield execute(fn, trial)
+            return
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        # fork: workers inherit the warmed-up simulator instead of each building it again
+        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+        prepare = getattr(fn, "prepare", None)
+        if method == "fork" and callable(prepare):
+            try:
+                prepare(todo)
+            except Exception:  # noqa: BLE001 - only an optimisation: the trials report errors
+                pass
+        self._pool = ProcessPoolExecutor(
+            max_workers=min(self.workers, len(todo)),
+            mp_context=multiprocessing.get_context(method),
+            initializer=_worker_init,
+            initargs=(os.getpid(),),
+        )
+        call = functools.partial(execute, fn)
+        futures = {self._pool.submit(call, t): t for t in todo}
+        try:
+            for future in as_completed(futures):
+                try:
+                    yield future.result()
+                except Exception as exc:  # noqa: BLE001 - a worker died (BrokenProcessPool)
+                    from etrobo_dsl.trials.spec import error_record
+
+                    yield error_record(futures[future], exc)
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+
+
+def _import_distributed() -> Any:
+    try:
+        import distributed
+    except ImportError:
+        raise UsageError(
+            "the dask engine needs dask distributed",
+            hint="install etrobo-dsl[cluster]  (pip install 'etrobo-dsl[cluster]')",
+        ) from None
+    return distributed
+
+
+class DaskExecutor(Executor):
+    """Trials on a Dask distributed cluster.
+
+    With ``scheduler`` (``tcp://HOST:8786``) it connects to that cluster; without, it
+    starts a ``LocalCluster`` on loopback with ``workers`` single-threaded processes
+    (``processes=False`` keeps the workers as threads in this process, for tests).
+    """
+
+    def __init__(
+        self,
+        scheduler: str | None = None,
+        workers: int | None = None,
+        *,
+        processes: bool = True,
+        connect_timeout_s: float = DASK_CONNECT_TIMEOUT_S,
+    ) -> None:
+        distributed = _import_distributed()
+        self._cluster: Any = None
+        if scheduler:
+            try:
+                self._client = distributed.Client(scheduler, timeout=connect_timeout_s,
+                                                  set_as_default=False)
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise UsageError(
+                    f"cannot reach the Dask scheduler at {scheduler} "
+                    f"(no answer within {connect_timeout_s:g} s: {type(exc).__name__})",
+                    hint="start it with `dask scheduler` and workers with "
+                         "`dask worker tcp://HOST:8786`, or drop --scheduler for a local cluster",
+                ) from None
+            info = self._client.scheduler_info()
+            self.workers = max(1, sum(int(w.get("nthreads", 1)) for w in
+                                      info.get("workers", {}).values()))
+        else:
+            n = default_workers() if workers is None else int(workers)
+            if n < 1:
+                raise UsageError(f"--workers must be at least 1, got {n}")
+            try:
+                self._cluster = distributed.LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=processes,
+                    host="127.0.0.1", protocol="tcp", dashboard_address=None,
+                    silence_logs=logging.ERROR,
+                )
+                self._client = distributed.Client(self._cluster, set_as_default=False)
+            except Exception as exc:  # noqa: BLE001 - dask raises many kinds here
+                raise EtroboError(
+                    f"could not start a local Dask cluster: {type(exc).__name__}: {exc}",
+                    hint="try --engine local, or start `dask scheduler` and pass --scheduler",
+                ) from None
+            self.workers = n
+
+    def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
+        from distributed import as_completed
+
+        todo = list(trials)
+        if not todo:
+            return
+        call = functools.partial(execute, fn)
+        # pure=False: equal trials are still separate runs, never deduplicated by dask
+        futures = self._client.map(call, todo, pure=False, key=[f"trial-{t.key}" for t in todo])
+        owner = {f.key: t for f, t in zip(futures, todo)}
+        try:
+            for future in as_completed(futures, loop=self._client.loop):
+                try:
+                    yield future.result()
+                except Exception as exc:  # noqa: BLE001 - a worker was lost
+                    from etrobo_dsl.trials.spec import error_record
+
+                    yield error_record(owner[future.key], exc)
+        finally:
+            self._client.cancel(futures)
+
+    def close(self) -> None:
+        client, self._client = getattr(self, "_client", None), None
+        if client is not None:
+            client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+
+def make_executor(engine: str = "local", *, workers: int | None = None,
+                  scheduler: str | None = None) -> Executor:
+    """The executor the CLI options name (``--engine``, ``--workers``, ``--scheduler``)."""
+    if scheduler and engine == "local":
+        engine = "dask"  # an address only makes sense for the cluster engine
+    if engine == "local":
+        return LocalExecutor(workers)
+    if engine == "dask":
+        return DaskExecutor(scheduler, workers)
+    raise UsageError(f"unknown engine '{engine}'", hint="use --engine local or --engine dask")

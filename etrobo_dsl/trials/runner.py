@@ -1,0 +1,94 @@
+"""Running a set of trials: skip what a results file already holds, stream the rest.
+
+``run_trials`` is what ``etrobo-dsl trials`` and ``sweep`` call; it is also the API for
+scripts (``examples/experiments/``).  It validates the strategy and the overrides with
+the linter before any trial runs, so a typo in ``--set`` costs nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Sequence
+
+from etrobo_dsl.errors import StrategyError
+from etrobo_dsl.trials.executor import Executor, LocalExecutor
+from etrobo_dsl.trials.spec import Trial, TrialFn, simulate_trial
+from etrobo_dsl.trials.store import BadLine, ResultStore, load_results
+
+#: called after each finished trial with (finished so far, total to run)
+ProgressFn = Callable[[int, int], None]
+
+
+@dataclass
+class RunReport:
+    """What a call of :func:`run_trials` did."""
+
+    #: the planned trials' records in trial order (from the file and from this run)
+    records: list[dict[str, Any]] = field(default_factory=list)
+    ran: int = 0
+    skipped: int = 0
+    bad_lines: list[BadLine] = field(default_factory=list)
+
+
+def check_strategy(path: str | Path, overrides: Sequence[str] = ()) -> None:
+    """Lint the strategy with the overrides; raise :class:`StrategyError` carrying the
+    linter's text output when it has errors (an unknown param, a wrong unit, …)."""
+    from etrobo_dsl.diagnostics import has_errors
+    from etrobo_dsl.lint import format_diagnostics, lint_file
+
+    report = lint_file(str(path), overrides=list(overrides))
+    if has_errors(list(report.diagnostics)):
+        text = format_diagnostics([report], "text")
+        raise StrategyError(str(text).rstrip(), diagnostics=tuple(report.diagnostics))
+
+
+def run_trials(
+    trials: Iterable[Trial],
+    *,
+    fn: TrialFn = simulate_trial,
+    executor: Executor | None = None,
+    out: str | Path | None = None,
+    resume: bool = False,
+    progress: ProgressFn | None = None,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> RunReport:
+    """Run the trials not yet in ``out`` and return every planned trial's record.
+
+    Each record is appended to ``out`` (flushed) the moment it arrives. On Ctrl-C the
+    exception propagates after the file is closed; every finished record is in it.
+    """
+    planned = list(trials)
+    report = RunReport()
+    have: dict[str, dict[str, Any]] = {}
+    if out is not None and resume:
+        loaded = load_results(out)
+        report.bad_lines = loaded.bad_lines
+        done = loaded.done()
+        have = {k: r for k, r in loaded.records.items() if k in done}
+    todo = [t for t in planned if t.key not in have]
+    report.skipped = len(planned) - len(todo)
+    fresh: dict[str, dict[str, Any]] = {}
+    own = executor is None
+    engine = executor if executor is not None else LocalExecutor()
+    store = ResultStore(out, resume=resume) if out is not None else None
+    try:
+        if progress is not None:
+            progress(0, len(todo))
+        for record in engine.run(fn, todo):
+            if store is not None:
+                store.append(record)
+            fresh[record["key"]] = record
+            report.ran += 1
+            if on_record is not None:
+                on_record(record)
+            if progress is not None:
+                progress(report.ran, len(todo))
+    finally:
+        if store is not None:
+            store.close()
+        if own:
+            engine.close()
+    have.update(fresh)
+    report.records = [have[t.key] for t in planned if t.key in have]
+    return report

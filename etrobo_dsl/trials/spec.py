@@ -1,0 +1,238 @@
+"""What one trial is, how its seed is chosen, and the record it produces.
+
+A trial is (strategy, parameter overrides, seed, course, randomization) → one result
+record: the ``sim --json`` object plus ``trial`` (index), ``seed``, ``overrides`` and
+``key``.  Seeds are derived from the base seed and the trial index by a hash, so the
+records do not depend on which engine or how many workers ran them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from etrobo_dsl.errors import UsageError
+
+#: a trial function: takes a Trial, returns the ``sim --json`` dict of that run
+TrialFn = Callable[["Trial"], Mapping[str, Any]]
+
+#: record fields that measure the machine, not the run: they differ between repeats
+#: of the same trial and are left out when records are compared
+WALL_CLOCK_FIELDS = ("wall_time_s", "worker")
+
+
+#: what ``--randomize`` accepts if the simulator does not publish its own list
+FALLBACK_RANDOMIZE_KEYS = ("battery", "light", "noise", "motor", "pose", "train", "layout")
+
+
+def randomize_keys() -> tuple[str, ...]:
+    """The disturbances the simulator can randomize (``etrobo_dsl.sim.RANDOMIZE_KEYS``)."""
+    try:
+        from etrobo_dsl.sim import RANDOMIZE_KEYS  # type: ignore[attr-defined]
+    except ImportError:
+        return FALLBACK_RANDOMIZE_KEYS
+    return tuple(RANDOMIZE_KEYS)
+
+
+def resolve_randomize(words: Iterable[str]) -> tuple[str, ...]:
+    """Randomization keys from user words: ``all`` is every key, ``none`` (or nothing)
+    is none; an unknown word is a usage error with a "did you mean"."""
+    known = randomize_keys()
+    items = [w.strip() for w in words if w.strip()]
+    if items in (["none"], []):
+        return ()
+    if "all" in items:
+        return tuple(sorted(known))
+    unknown = [w for w in items if w not in known]
+    if unknown:
+        import difflib
+
+        close = difflib.get_close_matches(unknown[0], known, n=1)
+        raise UsageError(f"--randomize: unknown key '{unknown[0]}'"
+                         + (f" (did you mean '{close[0]}'?)" if close else ""),
+                         hint="keys: " + ", ".join(known) + ", all, none")
+    return tuple(sorted(set(items)))
+
+
+def trial_seed(base_seed: int, index: int) -> int:
+    """The simulator seed of trial ``index`` of a run with ``base_seed``.
+
+    A hash rather than ``base_seed + index`` so that neighbouring base seeds do not
+    share trials (seed 0 trial 1 would otherwise equal seed 1 trial 0).
+    """
+    digest = hashlib.blake2b(f"etrobo-dsl-trial:{base_seed}:{index}".encode(), digest_size=4)
+    return int.from_bytes(digest.digest(), "big") & 0x7FFF_FFFF
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One simulated run to do. Picklable (it crosses process and network borders)."""
+
+    strategy: str
+    index: int
+    base_seed: int
+    seed: int
+    course: str | None = None
+    overrides: tuple[tuple[str, str], ...] = ()
+    randomize: tuple[str, ...] = ()
+    strategy_sha: str = ""
+    #: extra keyword arguments for the trial function (kept out of the key)
+    options: tuple[tuple[str, Any], ...] = field(default=(), compare=False)
+    #: the strategy text, for workers on other machines where the path does not exist
+    source: str = field(default="", compare=False, repr=False)
+
+    @property
+    def key(self) -> str:
+        """Identity of the trial in a results file (what ``--resume`` matches on)."""
+        ident = [self.strategy_sha or Path(self.strategy).name, self.course, self.base_seed,
+                 self.index, [list(o) for o in self.overrides], sorted(self.randomize)]
+        text = json.dumps(ident, separators=(",", ":"), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def override_strings(self) -> list[str]:
+        """The overrides as ``--set`` strings: ``["back_up=15 mm"]``."""
+        return [f"{name}={value}" for name, value in self.overrides]
+
+
+def make_trials(
+    strategy: str | Path,
+    n: int,
+    *,
+    base_seed: int = 0,
+    course: str | None = None,
+    overrides: Sequence[tuple[str, str]] = (),
+    randomize: Iterable[str] = (),
+    first_index: int = 0,
+) -> list[Trial]:
+    """The ``n`` trials of one setting. Every setting of a sweep uses the same seeds
+    (common random numbers), so settings are compared on the same disturbances."""
+    path = str(strategy)
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise UsageError(f"cannot read strategy {path}: {exc.strerror}") from None
+    sha = hashlib.sha256(data).hexdigest()[:12]
+    source = data.decode("utf-8", errors="replace")
+    rand = resolve_randomize(randomize)
+    ovr = tuple((str(k), str(v)) for k, v in overrides)
+    return [
+        Trial(strategy=path, index=i, base_seed=base_seed, seed=trial_seed(base_seed, i),
+              course=course, overrides=ovr, randomize=rand, strategy_sha=sha, source=source)
+        for i in range(first_index, first_index + n)
+    ]
+
+
+def _header(trial: Trial) -> dict[str, Any]:
+    """The trial's identity in its record. ``path`` is the path the run was asked for
+    (a cluster worker may run a copy elsewhere); ``course`` is only set here when the
+    trial chose one, so the simulator's resolved course name stays."""
+    header: dict[str, Any] = {
+        "key": trial.key,
+        "trial": trial.index,
+        "seed": trial.seed,
+        "base_seed": trial.base_seed,
+        "overrides": dict(trial.overrides),
+        "randomize": list(trial.randomize),
+        "path": trial.strategy,
+    }
+    if trial.course is not None:
+        header["course"] = trial.course
+    return header
+
+
+def ok_record(trial: Trial, result: Mapping[str, Any]) -> dict[str, Any]:
+    """The record of a trial that ran: the simulate dict plus the trial's identity."""
+    record = dict(result)
+    record.update(_header(trial))
+    record["status"] = "ok"
+    return record
+
+
+def error_record(trial: Trial, exc: BaseException) -> dict[str, Any]:
+    """The record of a trial whose function raised: the cause, and where it came from."""
+    record = _header(trial)
+    record["status"] = "error"
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else None
+    record["error"] = {"type": type(exc).__name__, "message": str(exc), "where": where}
+    return record
+
+
+def execute(fn: TrialFn, trial: Trial) -> dict[str, Any]:
+    """Run ``fn(trial)`` and always return a record: an exception becomes an error
+    record, so one bad trial never stops the run (it is the executor's unit of work)."""
+    start = time.perf_counter()
+    try:
+        result = fn(trial)
+        record = ok_record(trial, result)
+    except Exception as exc:  # noqa: BLE001 - recorded with its cause, the run goes on
+        record = error_record(trial, exc)
+    record.setdefault("wall_time_s", time.perf_counter() - start)
+    return record
+
+
+def comparable(record: Mapping[str, Any]) -> dict[str, Any]:
+    """The record without wall-clock fields: equal for equal trials on any engine."""
+    return {k: v for k, v in record.items() if k not in WALL_CLOCK_FIELDS}
+
+
+def local_strategy_path(trial: Trial) -> str:
+    """The strategy file to run here: the trial's path, or, on a worker that does not
+    have that file (a cluster node), a copy of the trial's text in a cache directory."""
+    path = Path(trial.strategy)
+    if path.is_file() or not trial.source:
+        return str(path)
+    import tempfile
+
+    cache = Path(tempfile.gettempdir()) / "etrobo-dsl-trials"
+    cache.mkdir(parents=True, exist_ok=True)
+    copy = cache / f"{trial.strategy_sha}-{path.name}"
+    if not copy.is_file():
+        tmp = copy.with_suffix(copy.suffix + f".{os.getpid()}.tmp")
+        tmp.write_text(trial.source, encoding="utf-8")
+        os.replace(tmp, copy)  # atomic: workers sharing the cache never see half a file
+    return str(copy)
+
+
+def simulate_trial(trial: Trial) -> dict[str, Any]:
+    """The default trial function: one run of the simulator (``etrobo-dsl sim --json``)."""
+    from etrobo_dsl.simulate import simulate  # lazy: workers import the simulator once
+
+    return dict(
+        simulate(
+            local_strategy_path(trial),
+            course=trial.course,
+            seed=trial.seed,
+            overrides=tuple(trial.override_strings()),
+            randomize=trial.randomize,
+            **dict(trial.options),
+        )
+    )
+
+
+def prepare_simulation(trials: Sequence[Trial]) -> None:
+    """Warm this process before it forks workers, so no worker pays the one-time costs
+    again: the imports, the parser tables (built by linting each strategy) and each
+    course's reflectance raster (built by a simulator for the course)."""
+    from etrobo_dsl.sim import Simulator
+    from etrobo_dsl.simulate import load_checked
+
+    seen: set[tuple[str, str | None]] = set()
+    for trial in trials:
+        if (trial.strategy, trial.course) in seen:
+            continue
+        seen.add((trial.strategy, trial.course))
+        report = load_checked(local_strategy_path(trial), trial.override_strings())
+        course = trial.course or report.strategy.course
+        if course:
+            Simulator(course=course, robot=report.strategy.robot or "nxtrike", seed=0).close()
+
+
+#: the executor calls ``fn.prepare(trials)`` (if present) before forking workers
+simulate_trial.prepare = prepare_simulation  # type: ignore[attr-defined]

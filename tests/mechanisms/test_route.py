@@ -1,0 +1,105 @@
+"""Route planning through the 4 x 4 grid (the seed's rules) and the path follow_route drives."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from etrobo_dsl.mechanisms.running.follow_route import path_points
+from etrobo_dsl.mechanisms.running.route import (
+    APPROACH_CELLS, CELL_MM, EXIT_CELLS, HALF_WIDTH_MM, OBSTACLE_MM, REAR_CELLS, Leg, bend_shape,
+    passable, plan_route)
+
+LAYOUTS = list(itertools.product(range(4), repeat=4))
+OVERHANG_MM = 250.0
+
+
+@pytest.mark.parametrize("a,b,ok", [
+    ((0, 0), (1, 2), True), ((0, 0), (1, 1), False), ((0, 3), (1, 1), True), ((0, 0), (1, 0), False),
+    ((0, 0), (1, 3), True), ((2, 1), (3, 2), False)])
+def test_sqrt5_rule(a: tuple[int, int], b: tuple[int, int], ok: bool) -> None:
+    assert passable(a, b) is ok
+
+
+@pytest.mark.parametrize("h", [0.1, 0.5, 1.0, 1.5, 2.0])
+def test_bend_shape_moves_sideways_by_h(h: float) -> None:
+    angle, straight, forward = bend_shape(h)
+    r, a = 0.45, math.radians(angle)
+    assert 2 * r * (1 - math.cos(a)) + straight * math.sin(a) == pytest.approx(h)
+    assert forward == pytest.approx(2 * r * math.sin(a) + straight * math.cos(a))
+    assert 0 < angle <= 60.0
+
+
+def _body_hits(x: float, y: float, h: float, layout: tuple[int, ...]) -> bool:
+    """Independent check in mm: the body rectangle against the true obstacle squares."""
+    c, s = math.cos(h), math.sin(h)
+    half = OBSTACLE_MM / 2
+    for j, row in enumerate(layout):
+        ox, oy = (j + 0.5) * CELL_MM, (row + 0.5) * CELL_MM
+        # sample the square's outline; any point inside the body rectangle is a hit
+        for k in range(16):
+            t = k / 4.0
+            side = int(t)
+            f = t - side
+            px, py = [(-half + 2 * half * f, -half), (half, -half + 2 * half * f),
+                      (half - 2 * half * f, half), (-half, half - 2 * half * f)][side]
+            dx, dy = ox + px - x, oy + py - y
+            ax, ay = dx * c + dy * s, -dx * s + dy * c
+            if -REAR_CELLS * CELL_MM <= ax <= OVERHANG_MM and abs(ay) <= HALF_WIDTH_MM:
+                return True
+    return False
+
+
+def _route_path(layout: tuple[int, ...]) -> list[tuple[float, float, float]]:
+    route = plan_route(layout, "right", OVERHANG_MM)
+    pts = path_points(route.legs, -APPROACH_CELLS * CELL_MM, 2.0 * CELL_MM, 0.0)
+    out = []
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        out.append((x1, y1, math.atan2(y1 - y0, x1 - x0)))
+    return out
+
+
+@pytest.mark.parametrize("layout", LAYOUTS[::5] + [(1, 3, 0, 2)])
+def test_planned_routes_keep_the_body_clear(layout: tuple[int, ...]) -> None:
+    route = plan_route(layout, "right", OVERHANG_MM)
+    path = _route_path(layout)
+    assert not any(_body_hits(x, y, h, route.layout) for x, y, h in path)
+    x_end, y_end, _ = path[-1]
+    assert x_end >= (4 + EXIT_CELLS) * CELL_MM - 2.0  # at least EXIT_CELLS past the grid
+    assert y_end == pytest.approx(3.0 * CELL_MM, abs=2.0)  # the exit line, 1 cell right of the middle
+    assert all(lane != row for lane, row in zip(route.lanes, route.layout))
+
+
+def test_exit_side_left() -> None:
+    route = plan_route((1, 3, 0, 2), "left", OVERHANG_MM)
+    pts = path_points(route.legs, 0.0, 2.0 * CELL_MM, 0.0)
+    assert pts[-1][1] == pytest.approx(1.0 * CELL_MM, abs=2.0)
+
+
+def test_default_layout_needs_no_correction() -> None:
+    route = plan_route((1, 3, 0, 2), "right", OVERHANG_MM)
+    assert not route.corrected and route.layout == (1, 3, 0, 2)
+    assert route.lanes == (2, 2, 2, 3)  # straight through the middle, sideways before column 3
+    assert all(isinstance(leg, Leg) for leg in route.legs)
+
+
+@pytest.mark.parametrize("layout", [(0, 1, 2, 3), (3, 2, 1, 0)])
+def test_impossible_layout_is_corrected_in_column_1_first(layout: tuple[int, ...]) -> None:
+    route = plan_route(layout, "right", OVERHANG_MM)
+    assert route.corrected
+    changed = [j for j in range(4) if route.layout[j] != layout[j]]
+    assert changed == [1]
+    assert bin(route.layout[1] ^ layout[1]).count("1") == 1  # one bit misread
+
+
+def test_most_layouts_are_passable_without_correction() -> None:
+    corrected = [lay for lay in LAYOUTS if plan_route(lay, "right", OVERHANG_MM).corrected]
+    # only the diagonal walls need passing between sqrt(2) neighbours
+    assert corrected == [(0, 1, 2, 3), (3, 2, 1, 0)]
+
+
+def test_path_points_follow_the_legs() -> None:
+    pts = path_points([Leg("straight", 100.0), Leg("arc", angle_deg=90.0, radius_mm=200.0)], 0, 0, 0)
+    assert pts[-1][0] == pytest.approx(300.0, abs=0.5) and pts[-1][1] == pytest.approx(200.0, abs=0.5)

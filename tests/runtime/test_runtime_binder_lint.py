@@ -1,0 +1,65 @@
+"""One source of truth: the binder refuses exactly what the linter refuses."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from etrobo_dsl.errors import StrategyError
+from etrobo_dsl.lang import load_file, load_text
+from etrobo_dsl.lint import check_strategy
+from etrobo_dsl.runtime import bind
+
+ROOT = Path(__file__).resolve().parents[2]
+SHIPPED = sorted([*ROOT.glob("strategies/*.etr"), *ROOT.glob("strategies/*.yaml"),
+                  *ROOT.glob("examples/*.etr"), *ROOT.glob("examples/*.yaml")])
+SHIPPED = [p for p in SHIPPED if p.name != "requirements.yaml"]
+
+HEAD = "strategy t\nrobot nxtrike\ncourse oval\n"
+BROKEN = {
+    "enum and units": "plan { section s { do line_trace(edge=middle, speed=50) until distance >= 10 } }",
+    "unknown machine": "plan { run nothere() }",
+    "unknown primitive": "plan { section s { do fly() until distance >= 10 mm } }",
+    "unknown state": "plan { run m() }\nmachine m { initial a state a { do stop() on done -> b } final f }",
+    "no initial": "plan { run m() }\nmachine m { state a { do stop() on done -> f } final f }",
+    "unknown argument": "plan { section s { do drive(left=30 %, right=30 %, far=3 mm) until done } }",
+    "value never produced": ("plan { run m() }\nmachine m { initial a\n"
+                             "  state a { do plan_route(layout=layout) on done -> f } final f }"),
+    "param out of range": ("param b = 90 mm range 0 mm .. 40 mm\n"
+                           "plan { section s { do drive(left=30 %, right=30 %, distance=b) until done } }"),
+}
+
+
+def _errors(strategy) -> list:  # type: ignore[no-untyped-def]
+    return [d for d in check_strategy(strategy) if d.is_error]
+
+
+@pytest.mark.parametrize("name", list(BROKEN))
+def test_binder_refuses_with_the_linters_errors(name: str) -> None:
+    loaded = load_text(HEAD + BROKEN[name], "t.etr")
+    assert loaded.strategy is not None, loaded.diagnostics
+    errors = _errors(loaded.strategy)
+    assert errors, f"the linter accepts {name!r}; pick a case it refuses"
+    with pytest.raises(StrategyError) as err:
+        bind(loaded.strategy)
+    assert list(err.value.diagnostics) == errors
+
+
+@pytest.mark.parametrize("name", list(BROKEN))
+def test_what_the_binder_finds_alone_the_linter_finds_too(name: str) -> None:
+    loaded = load_text(HEAD + BROKEN[name], "t.etr")
+    try:
+        bind(loaded.strategy, check=False)
+    except StrategyError:
+        assert _errors(loaded.strategy)
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_lint_clean_shipped_strategies_bind(path: Path) -> None:
+    loaded = load_file(path)
+    assert loaded.strategy is not None
+    if _errors(loaded.strategy):
+        pytest.skip(f"{path.name} has lint errors (its owner's work in progress)")
+    bind(loaded.strategy)
+    bind(loaded.strategy, check=False)
