@@ -71,31 +71,46 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     profile = load_robot(robot or ir_strategy.robot or "nxtrike")
     rand = _randomize(randomize)
     sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand)
-    recorder = None
     log = EventLog()
-    if trace_path:
-        from etrobo_dsl.tracefile import TraceRecorder
-
-        recorder = TraceRecorder(trace_path, sim=sim, label=lambda: log.label)
-        log.listener = recorder.event
-        sim.recorder = recorder
+    recorder = sim.record() if trace_path else None
+    if recorder is not None:
+        log.listener = _trace_listener(recorder)
     from etrobo_dsl.lang import parse_overrides
 
     parsed, _diags = parse_overrides(list(overrides))  # already linted: no errors here
     program = bind(ir_strategy, overrides=parsed, robot=profile, check=False, log=log)
     try:
-        result = program.run(sim, time_limit_s=float(getattr(sim, "time_limit_s", 120.0)))
+        result = program.run(sim, time_limit_s=float(sim.course.time_limit_s))
     finally:
         sim.close()
     score = sim.score()
+    saved = None
     if recorder is not None:
-        recorder.close(meta={"strategy": ir_strategy.name, "course": course_name, "seed": seed})
+        recorder.meta.update({"strategy": ir_strategy.name, "strategy_path": path,
+                              "overrides": list(overrides)})
+        saved = str(recorder.save(trace_path))  # type: ignore[arg-type]
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
                    overrides=overrides, randomize=rand, events=events)
     out["wall_time_s"] = time.perf_counter() - wall0
-    if trace_path:
-        out["trace"] = trace_path
+    if saved:
+        out["trace"] = saved
     return out
+
+
+#: runtime event kinds under the names the trace format uses for them
+TRACE_KINDS = {"state_enter": "state", "item_start": "section"}
+
+
+def _trace_listener(recorder: Any) -> Any:
+    """Copy runtime events into the trace, and label its rows with the active state."""
+
+    def listen(event: Any) -> None:
+        kind = TRACE_KINDS.get(event.kind, event.kind)
+        recorder.mark(event.t_s, kind, f"{event.name} {event.detail}".strip(), event.where)
+        if event.kind in ("state_enter", "item_start"):
+            recorder.set_label(event.name)
+
+    return listen
 
 
 def assemble(result: Any, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,

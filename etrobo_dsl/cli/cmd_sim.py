@@ -67,12 +67,18 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             print_refusal(path, err)
             raise Refused() from None
         if plot_i:
-            from etrobo_dsl.sim.plot import plot_trace
-
-            plot_trace(trace_i, plot_i)
-            run["plot"] = plot_i
+            run["plot"] = str(draw(run["trace"], plot_i, f"{run['strategy']} on {run['course']}"))
         runs.append(run)
     return runs
+
+
+def draw(trace_path: str, out: str, title: str) -> Path:
+    """The simulator's picture of a run (course, path by state, signals)."""
+    from etrobo_dsl.sim.plot import course_of, plot_run
+    from etrobo_dsl.tracefile import load_trace
+
+    trace = load_trace(trace_path)
+    return plot_run(trace, course_of(trace), out, title=title)
 
 
 class Refused(Exception):
@@ -80,7 +86,12 @@ class Refused(Exception):
 
 
 def print_refusal(path: str, err: StrategyError) -> None:
+    """Lint findings as ``lint`` prints them; an error found while running, located."""
     from etrobo_dsl.lint import LintReport, format_diagnostics
+
+    if not err.diagnostics:
+        print(f"etrobo-dsl sim: error: {err}")
+        return
 
     try:
         source = Path(path).read_text(encoding="utf-8")
@@ -119,7 +130,10 @@ def _s(value: Any, signed: bool = False) -> str:
 
 
 def _console() -> Console:
-    return Console(highlight=False, soft_wrap=True)
+    con = Console(highlight=False)
+    if not con.is_terminal:  # piped or captured: wide enough for the tables, no wrapping
+        con = Console(highlight=False, width=120)
+    return con
 
 
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:

@@ -220,7 +220,7 @@ class EV3DevDevice:
 
     def calibration_sample(self, surface: Surface) -> float:
         touch = self._s.get("touch")
-        return sample_light(
+        value = sample_light(
             surface,
             read_light=lambda: float(self._value(self._s["light"], "COL-REFLECT")) if "light" in self._s else 0.0,
             touch=(lambda: bool(self._value(touch, "TOUCH"))) if touch is not None else None,
@@ -228,6 +228,8 @@ class EV3DevDevice:
             sleep=self.timer.sleep,
             period_s=self.period_s,
         )
+        self.timer.start()  # the run's clock and schedule begin after the user is done
+        return value
 
     def timing(self) -> dict[str, float | int]:
         return self.timer.timing()

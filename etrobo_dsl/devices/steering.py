@@ -2,9 +2,10 @@
 
 The front wheel is turned by a motor through a worm gear. The organisers' NXTrike
 library drives it with a saturated P rule (FACTS.md): steering motor PWM =
-clamp(3 x error, 30..75), error in steering degrees, 8 encoder counts per steering
-degree, limit +-80 deg. Below a small dead band the motor is stopped, because the
-30 % floor would otherwise make it hunt around the target.
+clamp(3 x error, 30..75) with the error in steering-motor encoder counts (8 counts per
+steering degree, as the simulator models it), limit +-80 deg. Below a small dead band
+the motor is stopped: at the 30 % floor the motor moves most of a degree per 10 ms
+period, so a tighter band would make it hunt around the target.
 """
 
 from __future__ import annotations
@@ -44,5 +45,5 @@ class SteeringRule:
         error = target - measured_deg
         if abs(error) < self.deadband_deg:
             return 0.0
-        magnitude = max(self.pwm_min, min(self.pwm_max, self.p_gain * abs(error)))
+        magnitude = max(self.pwm_min, min(self.pwm_max, self.p_gain * abs(error) * self.counts_per_deg))
         return magnitude if error > 0 else -magnitude

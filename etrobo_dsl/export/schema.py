@@ -50,8 +50,10 @@ def json_schema(catalog: Catalog | None = None) -> dict[str, Any]:
     quantity = {"type": ["string", "number"],
                 "description": "a number with a unit: `15 mm`, `200 ms`, `50 %`, `0.8`; "
                                "or an expression of params"}
-    reqs = {"type": "array", "items": {"type": "string", "pattern": REQ_ID},
-            "description": "requirement ids this element realises (traceability)"}
+    one = REQ_ID.strip("^$")
+    reqs = {"description": "requirement ids this element realises (traceability)",
+            "oneOf": [{"type": "array", "items": {"type": "string", "pattern": REQ_ID}},
+                      {"type": "string", "pattern": rf"^\s*{one}(\s*,\s*{one})*\s*$"}]}
     defs: dict[str, Any] = {
         "quantity": quantity,
         "reqs": reqs,

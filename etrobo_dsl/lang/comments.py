@@ -26,6 +26,7 @@ class Comment(NamedTuple):
     line: int
     text: str  # from '#' on, trailing blanks removed
     own_line: bool  # nothing but blanks before it
+    column: int = 1
 
 
 def split_code(line: str) -> tuple[str, str | None]:
@@ -55,33 +56,44 @@ def scan(text: str) -> tuple[list[Comment], list[str]]:
         code, comment = split_code(raw)
         code_lines.append(code)
         if comment is not None:
-            comments.append(Comment(number, comment, not code.strip()))
+            comments.append(Comment(number, comment, not code.strip(), len(code) + 1))
     return comments, code_lines
 
 
-def _resolve(line: Line, code_lines: list[str]) -> int | None:
-    """The source line of an output line, searching for statements without a node."""
+def _resolve(line: Line, code_lines: list[str]) -> tuple[int | None, int]:
+    """Source line and column of an output line, searching for statements without a node."""
     if line.source_line is not None or line.search is None:
-        return line.source_line
+        return line.source_line, line.source_column
     word, first, last = line.search
     pattern = re.compile(r"\s*" + re.escape(word) + r"(\s|$)")
     for number in range(max(first, 1), min(last, len(code_lines)) + 1):
-        if pattern.match(code_lines[number - 1]):
-            return number
-    return None
+        code = code_lines[number - 1]
+        if pattern.match(code):
+            return number, len(code) - len(code.lstrip()) + 1
+    return None, 0
 
 
 def format_with_comments(strategy: ir.Strategy, source: str) -> str:
     """The canonical text of ``strategy`` with the comments of ``source`` in place."""
     comments, code_lines = scan(source)
-    out_lines = [(ln.text, _resolve(ln, code_lines)) for ln in lines(strategy)]
-    produced = {src for _, src in out_lines if src is not None}
-    trailing = {c.line: c.text for c in comments if not c.own_line and c.line in produced}
-    # a trailing comment whose line produced no output line travels like an own-line one
-    pending = [c for c in comments if c.own_line or c.line not in produced]
+    out_lines = [(ln.text, *_resolve(ln, code_lines)) for ln in lines(strategy)]
+    by_source: dict[int, list[int]] = {}
+    for index, (_text, src, _col) in enumerate(out_lines):
+        if src is not None:
+            by_source.setdefault(src, []).append(index)
+    # a comment after code goes with the last statement that starts before it
+    trailing: dict[int, list[str]] = {}
+    pending: list[Comment] = []
+    for c in comments:
+        candidates = by_source.get(c.line, []) if not c.own_line else []
+        if not candidates:
+            pending.append(c)  # travels like a comment on its own line
+            continue
+        before = [i for i in candidates if out_lines[i][2] < c.column] or candidates[:1]
+        trailing.setdefault(max(before, key=lambda i: out_lines[i][2]), []).append(c.text)
     out: list[str] = []
     p = 0
-    for text, src in out_lines:
+    for index, (text, src, _col) in enumerate(out_lines):
         if src is not None:
             indent = len(text) - len(text.lstrip(" "))
             if text.strip().startswith("}"):
@@ -89,8 +101,8 @@ def format_with_comments(strategy: ir.Strategy, source: str) -> str:
             while p < len(pending) and pending[p].line < src:
                 out.append(" " * indent + pending[p].text)
                 p += 1
-            if src in trailing:
-                text = f"{text}  {trailing.pop(src)}"
+        if index in trailing:
+            text = "  ".join([text, *trailing[index]])
         out.append(text)
     out.extend(c.text for c in pending[p:])
     return "\n".join(out) + "\n"

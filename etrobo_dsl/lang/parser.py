@@ -13,6 +13,8 @@ error of each statement is reported; the ones after it are usually its echoes.
 
 from __future__ import annotations
 
+import os
+import re
 import threading
 from dataclasses import dataclass
 from importlib import resources
@@ -21,6 +23,7 @@ from typing import Any
 from lark import Lark
 from lark.parse_tree_builder import ExpandSingleChild
 
+from etrobo_dsl import ir
 from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lang.codes import diag
@@ -28,6 +31,7 @@ from etrobo_dsl.lang.lexer import Lexer, LexError, terminal_tables
 from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH, MAX_SYNTAX_ERRORS
 from etrobo_dsl.lang.syntax_errors import Problem, to_diagnostic
 from etrobo_dsl.lang.transformer import ExprTooDeep, IRBuilder
+from etrobo_dsl.units import UNITS
 
 START_SYMBOLS = ("start", "expr_start", "action_start")
 
@@ -59,6 +63,28 @@ _lock = threading.Lock()
 _tables: _Tables | None = None
 
 
+def _cache_file() -> str | None:
+    """Where lark keeps its analysed tables between runs (0.4 s -> 0.02 s at start-up).
+
+    In the user's own cache directory, not the shared temp directory, since lark
+    stores the tables as a pickle; lark checks the grammar's hash before using it.
+    ``None`` (no cache) when that directory cannot be made.
+    """
+    if os.environ.get("ETROBO_DSL_NO_CACHE"):
+        return None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = os.path.join(base, "etrobo-dsl")
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+    except OSError:
+        return None
+    if not os.access(folder, os.W_OK):
+        return None
+    import lark
+
+    return os.path.join(folder, f"etr-grammar-lark{lark.__version__}.cache")
+
+
 def lark_parser() -> Lark:
     """lark's own parser for the grammar (same tables and callbacks); tests compare with it."""
     return _get_tables().lark
@@ -72,7 +98,8 @@ def _get_tables() -> _Tables:
         # own extent; that is our propagate_positions, which lark does not offer to an
         # internal transformer.
         lk = Lark(grammar_text(), parser="lalr", lexer="contextual", start=list(START_SYMBOLS),
-                  keep_all_tokens=True, maybe_placeholders=True, transformer=builder)
+                  keep_all_tokens=True, maybe_placeholders=True, transformer=builder,
+                  cache=_cache_file() or False)
         inner = lk.parser.parser.parser  # lark's LALR _Parser: parse_table + callbacks
         table, callbacks = inner.parse_table, inner.callbacks
         rule_index: dict[Any, int] = {}
@@ -101,6 +128,35 @@ def _get_tables() -> _Tables:
     return _tables
 
 
+_NAME = r"[A-Za-z_][A-Za-z0-9_]*"
+_SIMPLE_NAME = re.compile(_NAME + r"\Z")
+_SIMPLE_CALL = re.compile(f"({_NAME})\\(\\)\\Z")
+_SIMPLE_NUMBER = re.compile(r"(-?)([0-9]+(?:\.[0-9]+)?)(?: ?(" +
+                            "|".join(re.escape(u) for u in sorted(UNITS, key=len, reverse=True)) + r"))?\Z")
+
+
+def _simple(text: str, start: str, path: str, line: int, column: int) -> Any:
+    """The IR of the most common tiny texts (``done``, ``stop()``, ``8 s``) without
+    running the parser; exactly what the parser would build (a test compares them).
+    ``None`` when the text is not one of them."""
+    if start == "start" or "\n" in text:
+        return None
+    end = Span(path, line, column, line, column + len(text))
+    if start == "expr_start":
+        if _SIMPLE_NAME.match(text):
+            return None if text == "not" else ir.Name(text, end)
+        m = _SIMPLE_NUMBER.match(text)
+        if m is None:
+            return None
+        value = float(m.group(2))
+        return ir.Number(-value if m.group(1) else value, m.group(3), end)
+    m = _SIMPLE_NAME.match(text) or _SIMPLE_CALL.match(text)
+    if m is None:
+        return None
+    name = m.group(1) if m.re is _SIMPLE_CALL else text
+    return ir.ActionRef(ir.Call(name, (), end), None, end)
+
+
 def parse(text: str, start: str, path: str, line: int = 1, column: int = 1,
           context: str = "") -> tuple[Any, list[Diagnostic]]:
     """Parse ``text`` from ``start``; ``line``/``column`` place its first character.
@@ -108,6 +164,60 @@ def parse(text: str, start: str, path: str, line: int = 1, column: int = 1,
     Returns ``(node, diagnostics)``; ``node`` is ``None`` when there were syntax errors.
     ``context`` prefixes each message (the YAML loader names the key being read).
     """
+    node = _simple(text, start, path, line, column)
+    if node is not None:
+        return node, []
+    if start == "start" or "\n" in text:
+        return parse_full(text, start, path, line, column, context)
+    # One-line expressions repeat a lot in YAML (`line_trace(edge=left, profile=board)`):
+    # parse each text once, then copy the IR with its spans moved to the new place.
+    key = (start, text)
+    template = _memo.get(key)
+    if template is None:
+        template, diags = parse_full(text, start, "", 1, 1, context)
+        if template is None or diags:
+            return parse_full(text, start, path, line, column, context)
+        if len(_memo) >= _MEMO_SIZE:
+            _memo.clear()
+        _memo[key] = template
+    return shift(template, path, line - 1, column - 1), []
+
+
+_MEMO_SIZE = 4096
+_memo: dict[tuple[str, str], Any] = {}
+
+
+def shift(node: Any, path: str, lines: int, columns: int) -> Any:
+    """A copy of a one-line IR node parsed at (1, 1), placed ``lines``/``columns`` later."""
+    sp = node.span
+    span = Span(path, sp.line + lines, sp.column + columns, sp.end_line + lines, sp.end_column + columns)
+    cls = node.__class__
+    if cls is ir.Name:
+        return ir.Name(node.id, span)
+    if cls is ir.Number:
+        return ir.Number(node.value, node.unit, span)
+    if cls is ir.String:
+        return ir.String(node.value, span)
+    if cls is ir.Call:
+        return ir.Call(node.func, tuple(ir.Arg(a.name, shift(a.value, path, lines, columns),
+                                               _moved(a.span, path, lines, columns)) for a in node.args), span)
+    if cls is ir.Binary:
+        return ir.Binary(node.op, shift(node.left, path, lines, columns),
+                         shift(node.right, path, lines, columns), span)
+    if cls is ir.Unary:
+        return ir.Unary(node.op, shift(node.operand, path, lines, columns), span)
+    if cls is ir.ActionRef:
+        return ir.ActionRef(shift(node.call, path, lines, columns), node.bind, span)
+    raise TypeError(f"cannot move {cls.__name__}")
+
+
+def _moved(sp: Span, path: str, lines: int, columns: int) -> Span:
+    return Span(path, sp.line + lines, sp.column + columns, sp.end_line + lines, sp.end_column + columns)
+
+
+def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,
+               context: str = "") -> tuple[Any, list[Diagnostic]]:
+    """:func:`parse` without the shortcut for tiny texts."""
     with _lock:
         t = _get_tables()
         builder = t.builder

@@ -130,7 +130,12 @@ class IRBuilder:
 
     # ------------------------------------------------------------------ expressions
     def _nest(self, node: Any, span: ir.Span, *parts: Any) -> Any:
-        depth = 1 + max((self._depth.pop(id(p), 1) for p in parts), default=0)
+        pop = self._depth.pop
+        depth = 1
+        for p in parts:
+            d = pop(id(p), 1)
+            if d >= depth:
+                depth = d + 1
         if depth > MAX_EXPR_DEPTH:
             raise ExprTooDeep(span)
         self._depth[id(node)] = depth

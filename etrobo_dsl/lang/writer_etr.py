@@ -25,6 +25,19 @@ class Line(NamedTuple):
     source_line: int | None  # line of the node in the source, when known
     #: else where to look for it: (first word of the statement, first line, last line)
     search: tuple[str, int, int] | None = None
+    source_column: int = 0  # column of the node on source_line (0: unknown)
+
+
+def _at(text: str, node: object) -> Line:
+    """A line made from ``node``, placed at the node's start."""
+    span = getattr(node, "span", None)
+    return Line(text, span.line, None, span.column) if span is not None else Line(text, None)
+
+
+def _close(text: str, node: object) -> Line:
+    """The closing brace of ``node``'s block."""
+    span = getattr(node, "span", None)
+    return Line(text, span.end_line, None, span.end_column - 1) if span is not None else Line(text, None)
 
 
 _EOF = 1 << 30
@@ -131,33 +144,33 @@ def param(p: ir.Param) -> str:
 
 def lines(s: ir.Strategy) -> Iterator[Line]:
     """Every line of the canonical text, with the source line it came from."""
-    yield Line(f"strategy {s.name}", _line(s))
+    yield _at(f"strategy {s.name}", s)
     if s.robot:
         yield Line(f"robot {s.robot}", None, _search("robot", s))
     if s.course:
         yield Line(f"course {s.course}", None, _search("course", s))
     if s.target is not None:
-        yield Line(f"target {expr(s.target)}", _line(s.target))
+        yield _at(f"target {expr(s.target)}", s.target)
     if s.reqs:
         yield Line(reqs(s.reqs), None, _search("req", s, _first_block_line(s)))
     if s.params:
         yield Line("", None)
         for p in s.params:
-            yield Line(param(p), _line(p))
+            yield _at(param(p), p)
     if s.calibration is not None:
         c = s.calibration
         yield Line("", None)
-        yield Line("calibration {", _line(c))
+        yield _at("calibration {", c)
         for key in ("black", "white", "threshold"):
             value = getattr(c, key)
-            yield Line(f"  {key} = {expr(value)}", _line(value))
+            yield _at(f"  {key} = {expr(value)}", value)
         if c.reqs:
             yield Line("  " + reqs(c.reqs), None, _search("req", c))
-        yield Line("}", _end(c))
+        yield _close("}", c)
     if s.profiles:
         yield Line("", None)
         for pr in s.profiles:
-            yield Line(_with_reqs(f"profile {pr.name} = {call(pr.controller)}", pr.reqs), _line(pr))
+            yield _at(_with_reqs(f"profile {pr.name} = {call(pr.controller)}", pr.reqs), pr)
     if s.plan:
         yield Line("", None)
         yield from _plan(s.plan, s)
@@ -177,22 +190,22 @@ def _plan(plan: tuple[ir.PlanItem, ...], s: ir.Strategy) -> Iterator[Line]:
     yield Line("plan {", None, _search("plan", s, _line(plan[0])))
     for item in plan:
         if isinstance(item, ir.Section):
-            yield Line(f"  section {item.name} {{", _line(item))
-            yield Line(f"    do {action(item.do)}", _line(item.do))
+            yield _at(f"  section {item.name} {{", item)
+            yield _at(f"    do {action(item.do)}", item.do)
             if item.until is not None:
-                yield Line(f"    until {expr(item.until)}", _line(item.until))
+                yield _at(f"    until {expr(item.until)}", item.until)
             if item.budget is not None:
-                yield Line(f"    budget {expr(item.budget)}", _line(item.budget))
+                yield _at(f"    budget {expr(item.budget)}", item.budget)
             if item.reqs:
                 yield Line("    " + reqs(item.reqs), None, _search("req", item))
-            yield Line("  }", _end(item))
+            yield _close("  }", item)
         else:
             text = f"  run {call(item.machine)}"
             if item.name:
                 text += f" as {item.name}"
             if item.budget is not None:
                 text += f" budget {expr(item.budget)}"
-            yield Line(_with_reqs(text, item.reqs), _line(item))
+            yield _at(_with_reqs(text, item.reqs), item)
     last = _end(plan[-1])
     yield Line("}", None, ("}", last + 1, _EOF) if last else None)
 
@@ -201,24 +214,25 @@ def _machine(m: ir.Machine) -> Iterator[Line]:
     params = ""
     if m.params:
         params = "(" + ", ".join(f"{p.name} = {expr(p.default)}" for p in m.params) + ")"
-    yield Line(f"machine {m.name}{params} {{", _line(m))
+    yield _at(f"machine {m.name}{params} {{", m)
     if m.reqs:
         first_state = _line(m.states[0]) if m.states else None
         yield Line("  " + reqs(m.reqs), None, _search("req", m, first_state))
     if m.initial:
-        yield Line(f"  initial {m.initial}", m.initial_span.line if m.initial_span else None)
+        span = m.initial_span
+        yield Line(f"  initial {m.initial}", span.line if span else None, None, span.column if span else 0)
     for t in m.transitions:
-        yield Line("  " + transition(t), _line(t))
+        yield _at("  " + transition(t), t)
     previous_final = False
     for i, st in enumerate(m.states):
         if not (st.final and previous_final) and (i or m.reqs or m.initial or m.transitions):
             yield Line("", None)
         previous_final = st.final
         if st.final:
-            yield Line("  " + _with_reqs(f"final {st.name}", st.reqs), _line(st))
+            yield _at("  " + _with_reqs(f"final {st.name}", st.reqs), st)
             continue
         yield from _state(st)
-    yield Line("}", _end(m))
+    yield _close("}", m)
 
 
 def _state(st: ir.State) -> Iterator[Line]:
@@ -226,22 +240,22 @@ def _state(st: ir.State) -> Iterator[Line]:
     if st.reqs:
         body.append(Line("    " + reqs(st.reqs), None, _search("req", st)))
     if st.entry:
-        body.append(Line("    entry " + ", ".join(action(a) for a in st.entry), _line(st.entry[0])))
+        body.append(_at("    entry " + ", ".join(action(a) for a in st.entry), st.entry[0]))
     if st.do is not None:
-        body.append(Line(f"    do {action(st.do)}", _line(st.do)))
+        body.append(_at(f"    do {action(st.do)}", st.do))
     if st.exit:
-        body.append(Line("    exit " + ", ".join(action(a) for a in st.exit), _line(st.exit[0])))
+        body.append(_at("    exit " + ", ".join(action(a) for a in st.exit), st.exit[0]))
     for t in st.transitions:
-        body.append(Line("    " + transition(t), _line(t)))
+        body.append(_at("    " + transition(t), t))
     if st.timeout is not None:
         to = st.timeout
-        body.append(Line(f"    timeout {expr(to.after)} -> {to.target}", _line(to)))
+        body.append(_at(f"    timeout {expr(to.after)} -> {to.target}", to))
     if not body:
-        yield Line(f"  state {st.name} {{}}", _line(st))
+        yield _at(f"  state {st.name} {{}}", st)
         return
-    yield Line(f"  state {st.name} {{", _line(st))
+    yield _at(f"  state {st.name} {{", st)
     yield from body
-    yield Line("  }", _end(st))
+    yield _close("  }", st)
 
 
 def write_etr(s: ir.Strategy) -> str:

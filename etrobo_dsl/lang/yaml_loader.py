@@ -116,9 +116,9 @@ class StrategyBuilder(YamlBuilder):
         name = self.name(e["section"][1], "the section name")
         what = f"section '{name}'"
         do_node = self.require(e, "do", what, node, "e.g. 'do: line_trace(edge=left, profile=straight)'")
-        do = self.action(do_node, f"{what} 'do'") if do_node else None
-        until = self._opt(e, "until", f"{what} 'until'")
-        budget = self._opt(e, "budget", f"{what} 'budget'")
+        do = self.action(do_node, f"'do' of {what}") if do_node else None
+        until = self._opt(e, "until", f"'until' of {what}")
+        budget = self._opt(e, "budget", f"'budget' of {what}")
         if name is None or do is None:
             return None
         return ir.Section(name, do, until, budget, self.reqs(e), node.span(self.path))
@@ -129,7 +129,7 @@ class StrategyBuilder(YamlBuilder):
             return None
         machine = self.call(e["run"][1], "'run'", bare_name=True)
         label = self.name(e["as"][1], "'as'") if "as" in e else None
-        budget = self._opt(e, "budget", "the run's 'budget'")
+        budget = self._opt(e, "budget", "'budget' of the run")
         if machine is None:
             return None
         return ir.RunMachine(machine, label, budget, self.reqs(e), node.span(self.path))
@@ -179,9 +179,9 @@ class StrategyBuilder(YamlBuilder):
                               "a final state only ends the machine; move the behaviour to another state")
                 yield ir.State(name, final=True, reqs=self.reqs(e), span=span)
                 continue
-            do = self.action(e["do"][1], f"{what} 'do'") if "do" in e else None
-            entry = self.actions(e["entry"][1], f"{what} 'entry'") if "entry" in e else ()
-            exit_ = self.actions(e["exit"][1], f"{what} 'exit'") if "exit" in e else ()
+            do = self.action(e["do"][1], f"'do' of {what}") if "do" in e else None
+            entry = self.actions(e["entry"][1], f"'entry' of {what}") if "entry" in e else ()
+            exit_ = self.actions(e["exit"][1], f"'exit' of {what}") if "exit" in e else ()
             transitions = tuple(self.transitions(e["transitions"][1], what)) if "transitions" in e else ()
             timeout = self.timeout(e["timeout"][1], what) if "timeout" in e else None
             yield ir.State(name, do, entry, exit_, transitions, timeout, False, self.reqs(e), span)
@@ -195,17 +195,17 @@ class StrategyBuilder(YamlBuilder):
     def transitions(self, node: YNode, owner: str) -> Iterator[ir.Transition]:
         if not self._shape(node, "seq", f"the transitions of {owner}"):
             return
-        for item in node.value:
-            what = f"a transition of {owner}"
+        for number, item in enumerate(node.value, start=1):
+            what = f"transition {number} of {owner}"
             e = self.mapping(item, what, TRANSITION_KEYS)
             if e is None:
                 continue
             when = self.require(e, "when", what, item, "e.g. 'when: wheel_stall(for=200 ms)'")
             goto = self.require(e, "goto", what, item, "e.g. 'goto: climb'")
-            event = self.expr(when, f"{what} 'when'") if when else None
-            target = self.name(goto, f"{what} 'goto'") if goto else None
-            guard = self._opt(e, "if", f"{what} 'if'")
-            effects = self.actions(e["effect"][1], f"{what} 'effect'") if "effect" in e else ()
+            event = self.expr(when, f"'when' of {what}") if when else None
+            target = self.name(goto, f"'goto' of {what}") if goto else None
+            guard = self._opt(e, "if", f"'if' of {what}")
+            effects = self.actions(e["effect"][1], f"'effect' of {what}") if "effect" in e else ()
             if event is not None and target is not None:
                 yield ir.Transition(event, target, guard, effects, self.reqs(e), item.span(self.path))
 
@@ -216,8 +216,8 @@ class StrategyBuilder(YamlBuilder):
             return None
         after = self.require(e, "after", what, node, "e.g. 'timeout: {after: 8 s, goto: escape}'")
         goto = self.require(e, "goto", what, node)
-        value = self.expr(after, f"{what} 'after'") if after else None
-        target = self.name(goto, f"{what} 'goto'") if goto else None
+        value = self.expr(after, f"'after' of {what}") if after else None
+        target = self.name(goto, f"'goto' of {what}") if goto else None
         if value is None or target is None:
             return None
         return ir.Timeout(value, target, node.span(self.path))

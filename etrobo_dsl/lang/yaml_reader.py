@@ -75,13 +75,21 @@ def read_yaml(text: str, path: str) -> tuple[YNode | None, list[Diagnostic]]:
     unreadable) and the diagnostics met on the way."""
     diags: list[Diagnostic] = []
     loader = _Loader(text)
+    # YAML also breaks lines at \r, NEL and LS; and its end-of-input mark may sit one
+    # line past the text. Positions are clamped to the lines the file has.
+    last_line = max(text.count("\n") + 1, len(text.splitlines()))
     try:
-        return _compose(loader, path, diags), diags
+        root = _compose(loader, path, diags)
+        if root is not None and last_line < _max_line(root):
+            _clamp(root, last_line, set())
+        return root, [_clamp_diag(d, last_line) for d in diags]
     except _Stop:
-        return None, diags
+        return None, [_clamp_diag(d, last_line) for d in diags]
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark or err.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+        if line > last_line:
+            line, col = last_line, len(text.splitlines()[-1]) + 1 if text.splitlines() else 1
         problem = err.problem or "malformed YAML"
         context = f" ({err.context})" if err.context else ""
         hint = next((h for k, h in _YAML_HINTS.items() if k in problem), None)
@@ -185,6 +193,31 @@ def _compose(loader: Any, path: str, diags: list[Diagnostic]) -> YNode | None:
                                   "remove the '---' line and everything after it, or split the file"))
                 raise _Stop
     return root
+
+
+def _max_line(node: YNode) -> int:
+    return max(node.line, node.end_line)
+
+
+def _clamp(node: YNode, last: int, seen: set[int]) -> None:
+    """Pull positions past the last line back onto it (rare: odd line breaks)."""
+    if id(node) in seen:
+        return
+    seen.add(id(node))
+    node.line, node.end_line = min(node.line, last), min(node.end_line, last)
+    children = node.value if node.kind == "seq" else [x for pair in node.value for x in pair] \
+        if node.kind == "map" else []
+    for child in children:
+        _clamp(child, last, seen)
+
+
+def _clamp_diag(d: Diagnostic, last: int) -> Diagnostic:
+    s = d.span
+    if s is None or (s.line <= last and s.end_line <= last):
+        return d
+    from dataclasses import replace
+
+    return replace(d, span=Span(s.file, min(s.line, last), s.column, min(s.end_line, last), s.end_column))
 
 
 def _check_tag(tag: str | None, mark: Any, path: str, diags: list[Diagnostic]) -> str | None:

@@ -16,6 +16,7 @@ prints a rule's documentation.
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
@@ -31,9 +32,6 @@ from etrobo_dsl.requirements import Requirements, is_requirements_file, load_req
 __all__ = ["FORMATS", "LintConfig", "LintReport", "all_rules", "check_strategy",
            "discover", "format_diagnostics", "get_rule", "lint_file", "lint_paths",
            "lint_text", "load_config"]
-
-STRATEGY_SUFFIXES = (".etr", ".yaml", ".yml")
-
 
 @dataclass(frozen=True)
 class LintReport:
@@ -135,9 +133,24 @@ def _read(path: str) -> str:
         return ""
 
 
+_STRATEGY_KEY = re.compile(r"^strategy\s*:", re.M)
+
+
+def _is_strategy_yaml(path: str) -> bool:
+    """A YAML file under a linted directory is a strategy if it has a top-level
+    `strategy:` key: requirements, course and robot files sit next to strategies."""
+    if is_requirements_file(path):
+        return False
+    try:
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            return _STRATEGY_KEY.search(fh.read(1 << 20)) is not None
+    except OSError:
+        return True  # let the linter report the unreadable file
+
+
 def discover(paths: Iterable[str]) -> list[str]:
-    """Files to lint: given files as they are; under a directory every .etr/.yaml/.yml
-    except requirements files, sorted."""
+    """Files to lint: given files as they are; under a directory every .etr file and
+    every .yaml/.yml file with a top-level `strategy:` key, sorted."""
     out: list[str] = []
     for p in paths:
         if os.path.isdir(p):
@@ -146,8 +159,8 @@ def discover(paths: Iterable[str]) -> list[str]:
                 dirs[:] = sorted(d for d in dirs if not d.startswith("."))
                 for f in files:
                     full = os.path.join(root, f)
-                    if f.endswith(STRATEGY_SUFFIXES) and not (
-                            f.endswith((".yaml", ".yml")) and is_requirements_file(full)):
+                    if f.endswith(".etr") or (f.endswith((".yaml", ".yml"))
+                                              and _is_strategy_yaml(full)):
                         found.append(full)
             out.extend(sorted(found))
         else:

@@ -176,6 +176,16 @@ class LintContext:
 
     def signature(self, func: str) -> Signature | None:
         """The primitive or machine ``func`` names (a catalog primitive wins)."""
+        cache = self._signatures
+        if func not in cache:
+            cache[func] = self._signature(func)
+        return cache[func]
+
+    @cached_property
+    def _signatures(self) -> dict[str, Signature | None]:
+        return {}
+
+    def _signature(self, func: str) -> Signature | None:
         prim = self.catalog.get(func)
         if prim is not None:
             return Signature(prim.name, prim.kind.value, prim.params, primitive=prim)
@@ -249,10 +259,15 @@ class LintContext:
         """A parameter bound in canonical units; robot limits come from the profile."""
         if bound is None or not isinstance(bound, RobotLimit):
             return None if bound is None else float(bound)
-        if self.robot is None or bound.key not in self.robot.limits:
+        limits = self._limits
+        if bound.key not in limits:
             return None
-        value = self.robot.limits[bound.key]
+        value = limits[bound.key]
         return -value if bound.negate else value
+
+    @cached_property
+    def _limits(self) -> dict[str, float]:
+        return self.robot.limits if self.robot is not None else {}
 
     @cached_property
     def course_names(self) -> list[str]:

@@ -34,7 +34,8 @@ def get_rule(code_or_name: str) -> Rule | None:
 
 def _rule(code: str) -> Rule:
     found = get_rule(code)
-    assert found is not None, code  # internal: the meta rules are always registered
+    if found is None:  # the meta rules are in RULE_MODULES; this is a packaging bug
+        raise RuntimeError(f"lint rule {code} is not registered")
     return found
 
 

@@ -69,17 +69,34 @@ def _markdown_body(doc: str) -> str:
     return "\n".join(out).strip()
 
 
+def rule_markdown(rule: Rule) -> str:
+    """One rule's documentation as markdown (its summary, then the body)."""
+    body = _markdown_body(rule.doc)
+    return f"{rule.summary}\n\n{body}".strip() + "\n"
+
+
 def markdown() -> str:
     """The whole of ``docs/rules.md``."""
     rules = all_rules()
     parts = ["# Lint rules", "",
              "Generated from the rule modules' docstrings "
              "(`etrobo-dsl rule --markdown > docs/rules.md`); do not edit by hand.", "",
+             "```text",
+             "etrobo-dsl lint strategies/                 # every .etr and strategy .yaml below",
+             "etrobo-dsl lint r_course.etr --set back_up=20mm --format json",
+             "etrobo-dsl lint strategies/ --requirements strategies/requirements.yaml",
+             "etrobo-dsl rule E205                        # one rule's documentation",
+             "```", "",
+             "Exit status: 0 when no finding is at error level, 1 when one is, 2 for usage "
+             "errors and unreadable files. Formats: `text` (with the source line, a caret and "
+             "a hint), `json`, `github` (workflow commands) and `sarif` (2.1.0).", "",
              "A code's letter is its default severity (E error, W warning); its first digit "
              "its family. Select or ignore by prefix (`--select E2`), full code or rule name; "
-             "change a severity in `[tool.etrobo-dsl]` (`severity = { W211 = \"error\" }`). "
+             "change a severity in `[tool.etrobo-dsl]` of pyproject.toml "
+             "(`severity = { W211 = \"error\" }`, see E902). "
              "Suppress on one line with `# etrobo: ignore[CODE]`, in a file with "
-             "`# etrobo: ignore-file[CODE]`.", "",
+             "`# etrobo: ignore-file[CODE]`; a suppression that suppresses nothing is W901.",
+             "",
              "| code | name | severity | summary |", "|---|---|---|---|"]
     parts += [f"| [{r.code}](#{r.code.lower()}-{r.name}) | {r.name} | {r.severity.value} | "
               f"{r.summary.replace('|', '/')} |" for r in rules]

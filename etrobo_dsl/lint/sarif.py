@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 from etrobo_dsl import __version__
 from etrobo_dsl.lint.engine import all_rules
+from etrobo_dsl.lint.ruledoc import rule_markdown
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint import LintReport
@@ -64,7 +65,7 @@ def _rule(rule: Any) -> dict[str, Any]:
         "name": rule.name,
         "shortDescription": {"text": rule.summary},
         "fullDescription": {"text": rule.doc.split("\n\n")[0].replace("\n", " ")},
-        "help": {"text": rule.doc, "markdown": rule.doc},
+        "help": {"text": rule.doc, "markdown": rule_markdown(rule)},
         "defaultConfiguration": {"level": LEVEL[rule.severity.value]},
     }
 

@@ -254,7 +254,8 @@ class Typer:
                         f"write it with a unit, e.g. {_text(bare_side)} {CANONICAL[other.dim]}")  # type: ignore[index]
             return Ty("quantity", other.dim)
         self.report("wrong-dimension", f"'{_text(expr)}' {verb} {left.describe()} and "
-                    f"{right.describe()}", expr.span)
+                    f"{right.describe()}", expr.span,
+                    f"give both sides the same dimension: {expected_text(left.dim)}")
         return UNKNOWN
 
     # ------------------------------------------------------------------ constants

@@ -171,7 +171,7 @@ class Analysis(Typer):
             self.check_value(arg.value, spec, machine, f"{sig.name}({spec.name}=...)")
         for spec in sig.params:
             if spec.required and spec.name not in seen:
-                unit = "" if spec.dim in (None, Dim.NUMBER) else f" ({expected_text(spec.dim)})"
+                unit = "" if spec.dim in (None, Dim.NUMBER) else f", {expected_text(spec.dim)}"
                 self.report("missing-argument", f"{sig.name}() needs '{spec.name}'{unit}",
                             name_span(call.span, call.func), f"add {spec.name}=... ({spec.doc})"
                             if spec.doc else f"add {spec.name}=...")
@@ -239,7 +239,7 @@ class Analysis(Typer):
         robot = any(hasattr(b, "key") for b in (spec.min, spec.max))
         source = f" (robot {self.ctx.robot_name})" if robot else ""
         self.report("out-of-range", f"{where}: {shown} is out of range {limit}{source}",
-                    expr.span, spec.doc or None)
+                    expr.span, f"{spec.name}: {spec.doc}" if spec.doc else None)
 
     def _enum(self, expr: Expr, spec: ParamSpec, where: str) -> None:
         word = expr.id if isinstance(expr, Name) else None
@@ -257,7 +257,7 @@ class Analysis(Typer):
         hint, best = did_you_mean(word, spec.choices)
         fixes = (Fix(expr.span, best),) if best and expr.span else ()
         self.report("wrong-type", f"{where} expects one of {choices}; '{word}' is not one",
-                    expr.span, hint, fixes)
+                    expr.span, hint or f"{spec.name}: {spec.doc or 'one of ' + choices}", fixes)
 
     def _profile(self, expr: Expr, where: str) -> None:
         if isinstance(expr, Name):
@@ -280,7 +280,8 @@ class Analysis(Typer):
         if isinstance(expr, Name):
             if expr.id in self.ctx.produced:
                 return
-            if self.declared(expr.id, machine) is not None and machine is not None:
+            found = self.declared(expr.id, machine)
+            if found is not None and found[1] is not None:
                 return  # a machine parameter passes a value through
             if self.resolve(expr.id, machine) is None:
                 hint, best = did_you_mean(expr.id, self.ctx.produced)

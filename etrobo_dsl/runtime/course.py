@@ -106,6 +106,17 @@ class PlanRunner:
         self.item: PlanEntry | None = None
         self.action: Any = None
         self.checkpoint_from_s = 0.0
+        self._slots: tuple[Slot, ...] = ()
+        self._until: Callable[[], Any] = self._finished
+        self._action_step: Callable[[Tick], None] = self._nothing
+
+    @staticmethod
+    def _finished() -> bool:
+        return True
+
+    @staticmethod
+    def _nothing(tick: Tick) -> None:
+        return None
 
     def action_done(self) -> bool:
         action = self.action
@@ -117,16 +128,13 @@ class PlanRunner:
 
     def step(self, tick: Tick) -> bool:
         """One tick of the plan; False once the last item has ended."""
-        item = self.item
-        if item is None:
-            return False
-        for s in item.slots:
+        for s in self._slots:
             s.v = s.update(tick)
-        if (item.until or self.action_done)():
+        if self._until():
             self._end(tick)
             if not self._next(tick):
                 return False
-        self.action.step(tick)
+        self._action_step(tick)
         return True
 
     def abort(self, tick: Tick, why: str) -> None:
@@ -136,11 +144,14 @@ class PlanRunner:
             action.stop(tick)
             self.ctx.log.add(tick.t_s, "item_end", self.item.name, why, self.item.span)
         self.item = None
+        self.index = len(self.entries)
+        self._slots, self._until, self._action_step = (), self._finished, self._nothing
 
     def _next(self, tick: Tick) -> bool:
         self.index += 1
         if self.index >= len(self.entries):
             self.item = None
+            self._slots, self._until, self._action_step = (), self._finished, self._nothing
             return False
         item = self.entries[self.index]
         self.item = item
@@ -153,11 +164,16 @@ class PlanRunner:
             s.detector.reset(tick)
         self.action = item.do.make()
         self.action.start(tick)
+        # cached for the per-tick path
+        self._slots = item.slots
+        self._until = item.until or self.action_done
+        self._action_step = self.action.step
         return True
 
     def _end(self, tick: Tick) -> None:
         item = self.item
-        assert item is not None  # internal invariant: only called with an active item
+        if item is None:  # stepped after the plan ended (or was aborted)
+            return
         action, self.action = self.action, None
         action.stop(tick)
         store_result(item.do, action, self.ctx)
@@ -239,18 +255,21 @@ class Program:
                     write(left, right, steer)
                     ticks += 1
                     if not sync():
-                        reason = "device_end"
+                        # a device that stops at the time limit itself (the simulator
+                        # does) is the watchdog firing too: report where it was stuck
+                        late = tick.t_s + tick.dt_s >= time_limit_s - 1e-9
+                        reason = "watchdog" if late else "device_end"
                         break
                     update(read(), tick)
                     if tick.t_s >= time_limit_s:
                         reason = "watchdog"
-                        stuck = {"t_s": tick.t_s, "state": log.label,
-                                 "where": str(log.where) if log.where else "",
-                                 "section": plan.item.name if plan.item else ""}
-                        log.add(tick.t_s, "watchdog", log.label,
-                                f"course time limit {time_limit_s:g} s", log.where)
                         break
-            if reason == "device_end":
+            if reason == "watchdog":
+                t_s = max(tick.t_s, time_limit_s)
+                stuck = {"t_s": t_s, "state": log.label, "where": str(log.where) if log.where else "",
+                         "section": plan.item.name if plan.item else ""}
+                log.add(t_s, "watchdog", log.label, f"course time limit {time_limit_s:g} s", log.where)
+            elif reason == "device_end":
                 log.add(tick.t_s, "device_end", log.label, "the device ended the run", log.where)
             plan.abort(tick, reason)
         finally:

@@ -26,6 +26,10 @@ from etrobo_dsl.runtime.evaluate import Slot, ValueStore
 from etrobo_dsl.runtime.events import EventLog
 
 
+def _nothing(tick: Tick) -> None:
+    return None
+
+
 class RunContext:
     """What every part of one run shares: the tick, the event log, produced values."""
 
@@ -120,7 +124,8 @@ class MachineRunner:
         self.action: Any = None
         self.entered_s = 0.0
         self.done = False
-        self.result: Any = None
+        self.result: Any = None  # the action shape; a machine produces no value
+        self._idle()
 
     # ------------------------------------------------------------------ action shape
     def start(self, tick: Tick) -> None:
@@ -132,18 +137,14 @@ class MachineRunner:
         self._enter(self.initial, tick)
 
     def step(self, tick: Tick) -> None:
-        state = self.current
-        if state is None or state.final:
-            return
-        for s in state.slots:
+        # the active state's slots, checks and action step are cached at entry
+        for s in self._slots:
             s.v = s.update(tick)
-        for tr in state.checks:
+        for tr in self._checks:
             if tr.cond() and (tr.guard is None or tr.guard()):
                 self._fire(tr, tick)
                 break
-        action = self.action
-        if action is not None:
-            action.step(tick)
+        self._action_step(tick)
 
     def stop(self, tick: Tick) -> None:
         """Cut the machine short (its parent left the state running it)."""
@@ -151,15 +152,18 @@ class MachineRunner:
         if state is not None and not state.final:
             self._exit(state, tick, "interrupted")
         self.current = None
+        self._idle()
+
+    def _idle(self) -> None:
+        self._slots: tuple[Slot, ...] = ()
+        self._checks: tuple[TransitionNode, ...] = ()
+        self._action_step: Callable[[Tick], None] = _nothing
 
     # ------------------------------------------------------------------ internals
     def action_done(self) -> bool:
         """The ``done`` condition: the active action completed (no action: at once)."""
         action = self.action
         return action is None or bool(action.done)
-
-    def elapsed_s(self) -> float:
-        return self.ctx.tick.t_s - self.entered_s
 
     def _fire(self, tr: TransitionNode, tick: Tick) -> None:
         source = self.current
@@ -186,6 +190,7 @@ class MachineRunner:
     def _enter(self, state: StateNode, tick: Tick) -> None:
         ctx = self.ctx
         self.current = state
+        self._idle()
         self.entered_s = tick.t_s
         ctx.log.label = state.label
         ctx.log.where = state.span
@@ -202,3 +207,6 @@ class MachineRunner:
             action = state.do.make()
             self.action = action
             action.start(tick)
+            self._action_step = action.step
+        self._slots = state.slots
+        self._checks = state.checks

@@ -217,8 +217,8 @@ class _Compiler:
 
 def _logic(op: str, left: Compiled, right: Compiled) -> Compiled:
     if left.const and right.const:
-        return Compiled.constant((left.value and right.value) if op == "and"
-                                 else (left.value or right.value))
+        return Compiled.constant(bool(left.value and right.value) if op == "and"
+                                 else bool(left.value or right.value))
     lf, rf = left.fn, right.fn
     if op == "and":
         return Compiled(lambda: bool(lf() and rf()))

@@ -20,40 +20,62 @@ WHEELS = ("front", "rear-left", "rear-right")
 _cos, _sin, _tan = math.cos, math.sin, math.tan
 
 
-def step(s: "Simulator") -> None:
-    dt = s.period_s
+def constants(s: "Simulator") -> tuple[float, ...]:
+    """The per-run constants of :func:`step`, folded once (battery and gains are fixed)."""
     c = s.conditions
+    vb = c.battery_v / s.v_nom
+    pmin, pmax = s.steer_pwm
+    return (s.period_s, s.v0 * 0.01 * vb * c.gain_left, s.v0 * 0.01 * vb * c.gain_right,
+            s.steer_counts, s.steer_p * s.steer_counts, pmin, pmax, s.steer_rate / pmax * vb * s.period_s,
+            2.0 * s.tau, 0.5 * s.tread, 0.5 * s.accel_max, s.yaw_radius * s.yaw_radius, s.wheelbase,
+            s.front_grip * s.period_s, s.climb["surge_from_pct"])
+
+
+def step(s: "Simulator") -> None:
+    (dt, kl, kr, counts, pgain, pmin, pmax, rate_dt, tau2, half, amax, rho2, wheelbase, jmax,
+     surge_from) = s._k
     n = s.n + 1
     t = n * dt
-    vb = c.battery_v / s.v_nom
-    wl = s.v0 * s.cmd_l * 0.01 * vb * c.gain_left
-    wr = s.v0 * s.cmd_r * 0.01 * vb * c.gain_right
+    cmd_l, cmd_r = s.cmd_l, s.cmd_r
+    wl = kl * cmd_l
+    wr = kr * cmd_r
     # steering motor: the organisers' P control on the 8-counts-per-degree encoder
     delta = s.delta
     err = s.cmd_steer - delta
-    if abs(err) * s.steer_counts >= 1.0:
-        pmin, pmax = s.steer_pwm
-        pwm = s.steer_p * abs(err) * s.steer_counts
+    aerr = err if err > 0 else -err
+    if aerr * counts >= 1.0:
+        pwm = pgain * aerr
         pwm = pmin if pwm < pmin else (pmax if pwm > pmax else pwm)
-        d = s.steer_rate * pwm / pmax * vb * dt
-        delta = s.cmd_steer if d >= abs(err) else (delta + d if err > 0 else delta - d)
+        d = rate_dt * pwm
+        delta = s.cmd_steer if d >= aerr else (delta + d if err > 0 else delta - d)
         s.delta = delta
-    k = _tan(delta * DEG) / s.wheelbase  # path curvature of the rear-axle centre, + = right
-    h = 0.5 * s.tread * k
-    al, ar = 1.0 + h, 1.0 - h
-    vt = (al * wl + ar * wr) / (al * al + ar * ar)
-    v = s.v
-    dv = (vt - v) * dt / s.tau
-    amax = s.accel_max * dt
-    dv = -amax if dv < -amax else (amax if dv > amax else dv)
-    v += dv
-    om = -v * k  # yaw rate, counter-clockwise
+    # rear wheels: each motor pushes towards its target surface speed (first order, time
+    # constant tau for the body), bounded by traction; the body has speed v and yaw om
+    v, om = s.v, s.om
+    fl = (wl - v + om * half) / tau2
+    fr = (wr - v - om * half) / tau2
+    slip_l = fl > amax or fl < -amax
+    slip_r = fr > amax or fr < -amax
+    if slip_l:
+        fl = amax if fl > 0 else -amax
+    if slip_r:
+        fr = amax if fr > 0 else -amax
+    v += (fl + fr) * dt
+    om += (fr - fl) * half / rho2 * dt
+    # front wheel: rolls freely along its direction, side grip up to front_grip (implicit)
+    rad = delta * DEG
+    sd, cd = _sin(rad), _cos(rad)
+    lcd = wheelbase * cd
+    j = -(v * sd + om * lcd) / (sd * sd + lcd * lcd / rho2)
+    j = -jmax if j < -jmax else (jmax if j > jmax else j)
+    v += j * sd
+    om += j * lcd / rho2
     x, y, th = s.x, s.y, s.th
     thm = th + 0.5 * om * dt
     nx = x + v * _cos(thm) * dt
     ny = y + v * _sin(thm) * dt
     nth = th + om * dt
-    if (s.cmd_l + s.cmd_r) * 0.5 < s.climb["surge_from_pct"]:
+    if (cmd_l + cmd_r) * 0.5 < surge_from:
         s.t_low = t
     s.n = n
     s.t = t
@@ -63,9 +85,9 @@ def step(s: "Simulator") -> None:
     if zone & Z_BOARD or lv[0] >= 0 or lv[1] >= 0 or lv[2] >= 0:
         blocked = _boards(s, t, x, y, th, nx, ny, nth)
         if s.ended:
-            s.x, s.y, s.th, s.v = nx, ny, nth, 0.0
+            s.x, s.y, s.th, s.v, s.om = nx, ny, nth, 0.0, 0.0
             return
-    if zone & (Z_OBSTACLE | Z_TRACK):
+    if zone & Z_OBSTACLE or (zone & Z_TRACK and s.world.train_near(t, nx, ny)):
         if zone & Z_TRACK:
             s.world.place_train(t)
         names, train = s.world.contacts(nx, ny, nth)
@@ -78,21 +100,26 @@ def step(s: "Simulator") -> None:
         if names:
             blocked = True  # an obstacle stops the robot (and counts as moved)
     if blocked:
-        s.v = 0.0
+        s.v = s.om = 0.0  # wheels stall against the step or block: encoders stop
     else:
-        f = v * dt / (s.r_wheel * DEG)
-        s.enc_l += al * f
-        s.enc_r += ar * f
-        s.x, s.y, s.th, s.v = nx, ny, nth, v
+        # encoders: the wheel's ground speed, or the spinning speed when traction is exceeded
+        el = (wl - fl * tau2) if slip_l else (v - om * half)
+        er = (wr - fr * tau2) if slip_r else (v + om * half)
+        f = dt / (s.r_wheel * DEG)
+        s.enc_l += el * f
+        s.enc_r += er * f
+        s.x, s.y, s.th, s.v, s.om = nx, ny, nth, v, om
         if zone & Z_GATE:
             for ev in s.scorer.moved(t, x, y, nx, ny):
                 s.mark(t, "gate", ev, "sim")
         w, hgt = s.course.mat_mm
-        if not (300.0 < nx < w - 300.0 and 300.0 < ny < hgt - 300.0):
-            for part in WHEELS:
-                px, py = s.pose_of(part)
+        reach = s.wheelbase + 1.0  # every wheel is within a wheelbase of the rear axle
+        if not (reach < nx < w - reach and reach < ny < hgt - reach):
+            half = 0.5 * s.tread
+            for i, (ahead, left) in enumerate(((s.wheelbase, 0.0), (0.0, half), (0.0, -half))):
+                px, py = _wheel(nx, ny, nth, ahead, left)
                 if not (0.0 <= px <= w and 0.0 <= py <= hgt):
-                    s._end("course_out", f"{part} wheel left the mat", px, py)
+                    s._end("course_out", f"{WHEELS[i]} wheel left the mat", px, py)
                     return
     if zone & Z_SPACE:
         s._parking_check()

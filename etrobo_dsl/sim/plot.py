@@ -23,7 +23,7 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig = plt.figure(figsize=(12, 10))
+    fig = plt.figure(figsize=(13, 10))
     grid = fig.add_gridspec(4, 1, height_ratios=[3.2, 1, 1, 1], hspace=0.45)
     ax = fig.add_subplot(grid[0])
     if course is not None:
@@ -32,8 +32,8 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
         ax.set_aspect("equal")
     x, y, t = trace["x_mm"], trace["y_mm"], trace["t_s"]
     lab = trace["label"].astype(int) if len(trace) else np.zeros(0, dtype=int)
-    cmap = plt.get_cmap("tab10")
     used = sorted(set(lab.tolist()))
+    cmap = plt.get_cmap("tab10" if len(used) <= 10 else "tab20")
     for k, li in enumerate(used):
         sel = lab == li
         # draw each label's stretch as its own runs so gaps are not bridged
@@ -42,19 +42,23 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
         name = trace.labels[li] if 0 <= li < len(trace.labels) else str(li)
         for j, run in enumerate(runs):
             lo, hi = run[0], min(run[-1] + 2, len(x))
-            ax.plot(x[lo:hi], y[lo:hi], color=cmap(k % 10), lw=1.6, zorder=7,
+            ax.plot(x[lo:hi], y[lo:hi], color=cmap(k % cmap.N), lw=1.6, zorder=7,
                     label=(name or "(no label)") if j == 0 else None)
     if used:
-        ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
+        # beside the map, in columns when there are many labels (states of every machine)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=6, framealpha=0.8,
+                  ncol=1 + len(used) // 22, borderaxespad=0.0)
+    loud = {"fall", "course_out", "contact", "time_limit", "gate", "watchdog"}
+    few = len(trace.events) <= 25
     for ev in trace.events:
         if len(t) == 0:
             break
         i = min(int(np.searchsorted(t, ev.t_s)), len(t) - 1)
         colour = EVENT_COLOURS.get(ev.kind, "#34495e")
-        ax.plot([x[i]], [y[i]], marker="x" if ev.kind in ("fall", "course_out", "contact") else ".",
-                color=colour, ms=7, zorder=8)
-        if ev.kind not in ("wheel",):
-            ax.annotate(ev.text[:28], (x[i], y[i]), fontsize=5, color=colour, zorder=8,
+        big = ev.kind in ("fall", "course_out", "contact")
+        ax.plot([x[i]], [y[i]], marker="x" if big else ".", color=colour, ms=8 if big else 3, zorder=8)
+        if ev.kind in loud or (few and ev.kind != "wheel"):
+            ax.annotate(ev.text[:32], (x[i], y[i]), fontsize=5, color=colour, zorder=8,
                         xytext=(3, 3), textcoords="offset points")
     ax.set_title(title or f"run on {course.name if course else trace.meta.get('course', '?')}")
     panels = ((("light_raw", "light raw"),), (("left_pct", "left %"), ("right_pct", "right %"),
@@ -72,7 +76,7 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
         pax.set_xlim(t[0] if len(t) else 0, t[-1] if len(t) else 1)
     pax.set_xlabel("t [s]")
     path = Path(out)
-    fig.savefig(path, dpi=dpi)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     return path
 

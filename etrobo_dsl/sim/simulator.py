@@ -33,7 +33,7 @@ from etrobo_dsl.errors import UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
 from etrobo_dsl.sim.course import Course, load_course
 from etrobo_dsl.sim.geometry import Pose, point_in_polygon
-from etrobo_dsl.sim.physics import step
+from etrobo_dsl.sim.physics import constants, step
 from etrobo_dsl.sim.randomize import Conditions, draw, parse_keys
 from etrobo_dsl.sim.raster import raster_for
 from etrobo_dsl.sim.scoring import Scorer
@@ -82,6 +82,8 @@ class Simulator:
         self.v_nom = float(mot.get("nominal_v", 9.0))
         self.tau = float(mot.get("time_constant_s", 0.06))
         self.accel_max = float(sim.get("traction_accel_mm_s2", 5500))
+        self.front_grip = float(sim.get("front_grip_mm_s2", 2350))
+        self.yaw_radius = float(sim.get("yaw_radius_mm", 100))
         self.steer_limit = float(self.robot.limits.get("steer_limit_deg", 80))
         self.steer_counts = float(st.get("counts_per_deg", 8))
         self.steer_p = float(st.get("p_gain", 3.0))
@@ -120,6 +122,7 @@ class Simulator:
         start = self.course.start.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
         self.x, self.y, self.th = start.x_mm, start.y_mm, start.heading_deg * DEG
         self.v = 0.0
+        self.om = 0.0  # yaw rate, rad/s counter-clockwise
         self.delta = 0.0
         self.enc_l = self.enc_r = 0.0
         self.cmd_l = self.cmd_r = self.cmd_steer = 0.0
@@ -136,6 +139,7 @@ class Simulator:
         self.recorder: TraceRecorder | None = None
         self._every = 1
         self._light = self.black
+        self._k = constants(self)
         self._check_start()
 
     # -- the device port ---------------------------------------------------------
@@ -143,7 +147,7 @@ class Simulator:
         """The sensors at the start of this period."""
         self._light = light = self._light_raw()
         ni = self._ni = (self._ni + 1) & 4095
-        gyro = self.v * math.tan(self.delta * DEG) / self.wheelbase / DEG + self.gyro_noise * self._noise[ni]
+        gyro = -self.om / DEG + self.gyro_noise * self._noise[ni]  # + = turning right
         return Reading(self.t, light, float(math.floor(self.enc_l)), float(math.floor(self.enc_r)),
                        round(self.delta * self.steer_counts) / self.steer_counts, self.sonar, gyro,
                        self.conditions.battery_v, False)

@@ -91,6 +91,14 @@ class World:
         for body in self.cars:
             self.space.reindex_shapes_for_body(body)
 
+    def train_near(self, t_s: float, x: float, y: float) -> bool:
+        """Could the train touch a robot whose rear axle is at (x, y)? (cheap pre-check)"""
+        if self.train is None:
+            return False
+        hx, hy, _ = self.train.pose_at(self.train.head_mm(t_s) - 0.5 * self.train.train.length_mm)
+        reach = 0.5 * self.train.train.length_mm + 320.0  # half the train + the robot's reach
+        return (hx - x) * (hx - x) + (hy - y) * (hy - y) < reach * reach
+
     def contacts(self, x: float, y: float, heading_rad: float) -> tuple[list[str], bool]:
         """Obstacles touched and whether the train is touched by the footprint at this pose."""
         self.robot.position = (x, y)

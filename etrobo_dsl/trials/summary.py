@@ -58,19 +58,22 @@ def distribution(values: Iterable[float]) -> dict[str, float | None]:
 
 
 def failure_place(failure: Mapping[str, Any]) -> str:
-    """Where a run failed, as one short string (section/state and position if known)."""
+    """Where a run failed, as one short string: the state (or section) it was in, then
+    the simulator's description of the spot, e.g.
+    ``figure_l/find_t: front wheel fell off figure_l (edge 5)``."""
     where = failure.get("where")
-    parts: list[str] = []
-    if isinstance(where, str):
-        parts.append(where)
-    elif isinstance(where, Mapping):
-        for key in ("section", "machine", "state"):
-            if where.get(key):
-                parts.append(str(where[key]))
-    for key in ("section", "state"):
-        if failure.get(key) and str(failure[key]) not in parts:
-            parts.append(str(failure[key]))
-    return "/".join(parts) if parts else "?"
+    place = ""
+    for key in ("state", "section"):
+        if failure.get(key):
+            place = str(failure[key])
+            break
+    if isinstance(where, Mapping):  # {section, machine, state}
+        place = place or "/".join(str(where[k]) for k in ("section", "machine", "state") if where.get(k))
+        where = None
+    detail = str(where) if where else ""
+    if place and detail:
+        return f"{place}: {detail}"
+    return place or detail or "?"
 
 
 def _sections_in_order(records: Sequence[Mapping[str, Any]], kind: str) -> list[str]:

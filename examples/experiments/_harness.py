@@ -15,14 +15,15 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT))
 
 from etrobo_dsl.errors import EtroboError  # noqa: E402
-from etrobo_dsl.trials import check_strategy, make_executor, make_trials, run_trials  # noqa: E402
+from etrobo_dsl.trials import (Trial, check_strategy, make_executor, make_trials, run_trials,  # noqa: E402
+                               simulate_trial)
 from etrobo_dsl.trials.progress import progress_bar  # noqa: E402
 from etrobo_dsl.trials.summary import format_rate  # noqa: E402
 from etrobo_dsl.trials.sweep import grid_points, parse_grid, point_label, row_rate, sweep_json, sweep_rows  # noqa: E402
@@ -46,6 +47,8 @@ class Experiment:
     seed_result: dict[str, str] = field(default_factory=dict)
     #: what the seed reported, in one sentence (FACTS.md)
     seed_summary: str = ""
+    #: the trial function (default: the simulator; see _checks.py for judged ones)
+    trial_fn: Callable[[Trial], Mapping[str, Any]] = simulate_trial
 
 
 def _options(exp: Experiment, argv: Sequence[str] | None) -> argparse.Namespace:
@@ -88,7 +91,8 @@ def _run(exp: Experiment, args: argparse.Namespace) -> int:
     start = time.perf_counter()
     with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
         with progress_bar(exp.name) as progress:
-            report = run_trials(trials, executor=engine, out=out, resume=True, progress=progress)
+            report = run_trials(trials, fn=exp.trial_fn, executor=engine, out=out, resume=True,
+                                progress=progress)
     wall = time.perf_counter() - start
     for bad in report.bad_lines:
         print(f"warning: {bad}", file=sys.stderr)
@@ -123,8 +127,9 @@ def format_table(exp: Experiment, grids: Sequence[Any], rows: Sequence[dict[str,
         med = row["summary"]["result_time_s"]["median"]
         errors = row["summary"]["errors"]
         ours = format_rate(row_rate(row, exp.section)) + (f" ({errors} errored)" if errors else "")
+        seed = exp.seed_result.get(value, exp.seed_result.get("*", ""))
         lines.append(f"| {label} | {ours} | {format_rate(row_rate(row, 'completed'))} | "
-                     f"{'-' if med is None else f'{med:.1f} s'} | {exp.seed_result.get(value, '')} |")
+                     f"{'-' if med is None else f'{med:.1f} s'} | {seed} |")
     if exp.seed_summary:
         lines += ["", f"Seed: {exp.seed_summary}"]
     failures: dict[str, int] = {}

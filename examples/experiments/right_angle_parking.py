@@ -11,8 +11,9 @@ EXPERIMENT = Experiment(
     name="right_angle_parking",
     title="Right-angle parking (REQ01-21)",
     strategy=HERE / "parking.etr",
+    course=str(HERE / "courses" / "parking.yaml"),
     section="right_angle_parking",
-    seed_result={"": "27/30"},
+    seed_result={"*": "27/30"},
     seed_summary="the right-angle parking manoeuvre succeeded 27/30.",
 )
 

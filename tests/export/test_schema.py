@@ -19,11 +19,11 @@ VALIDATOR = jsonschema.Draft202012Validator
 
 
 def _shipped() -> list[Path]:
-    """YAML strategies under strategies/ and examples/ (requirements files excluded)."""
-    from etrobo_dsl.requirements import is_requirements_file
+    """YAML strategies under strategies/ and examples/, found the way `lint` finds them."""
+    from etrobo_dsl.lint import discover
 
-    return [p for d in ("strategies", "examples") if (ROOT / d).is_dir()
-            for p in sorted((ROOT / d).rglob("*.y*ml")) if not is_requirements_file(p)]
+    dirs = [str(ROOT / d) for d in ("strategies", "examples") if (ROOT / d).is_dir()]
+    return [Path(p) for p in discover(dirs) if p.endswith((".yaml", ".yml"))]
 
 
 def test_schema_is_valid_draft_2020_12() -> None:

@@ -62,6 +62,7 @@ def test_directory_discovery_skips_requirements_files(tmp_path: Path,
     _files(tmp_path)
     (tmp_path / "requirements.yaml").write_text("requirements:\n  - id: R1\n    text: t\n")
     (tmp_path / "notes.txt").write_text("not a strategy")
+    (tmp_path / "course.yaml").write_text("name: R\ntime_limit_s: 120\n")
     (tmp_path / "y.yaml").write_text(section("yaml", "line_trace(edge=left)"))
     assert main(["lint", str(tmp_path), "--format", "json"]) == 1
     paths = {Path(d["path"]).name for d in json.loads(capsys.readouterr().out)}

@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from etrobo_dsl.mechanisms.base import Tick
-from etrobo_dsl.mechanisms.detection.barcode import bits_from_layout, decide_bits, layout_from_bits
+from etrobo_dsl.mechanisms.detection.barcode import (
+    bits_from_layout, decide_bits, decode, layout_from_bits, phase_offset)
 from etrobo_dsl.mechanisms.detection.distance import (
     CourseDistance, Distance, Elapsed, Heading, LeftEncoder, RightEncoder, RunTime, Touched)
 from etrobo_dsl.mechanisms.detection.grey_marker import GreyMarker
@@ -78,9 +79,9 @@ def _stall_step(det: WheelStall, tick: Tick, dl: float, dr: float) -> bool:
 def test_t_junction_needs_deep_black_over_the_length() -> None:
     det = TJunction({"length": 30.0})
     # an edge trace hovering on the threshold, dipping into the line briefly
-    wiggle = [(1.0, 0.2 if i % 20 < 8 else 0.6) for i in range(400)]
+    wiggle = [(1.0, 0.2 if i % 20 < 8 else 0.6) for i in range(400)]  # dips of 8 mm
     assert first_true(det, Tick(threshold=0.5), wiggle) is None
-    crossbar = [(1.0, 0.6)] * 10 + [(1.0, 0.1)] * 40
+    crossbar = [(1.0, 0.6)] * 10 + [(1.0, 0.3)] * 40
     assert first_true(det, Tick(threshold=0.5), crossbar) == 10 + 29
 
 
@@ -179,6 +180,33 @@ def test_decide_bits_by_median_tolerates_half_a_bit(offset: float, layout: tuple
         lights.append((0.1 if black else 0.9) + (noise if black else -noise))
         pos += 0.712
     assert layout_from_bits(decide_bits(positions, lights, 8, 30.0, 0.5)) == layout
+
+
+def _samples(code: tuple[int, ...], offset: float) -> tuple[list[float], list[float]]:
+    positions, lights = [], []
+    pos = -40.0
+    while pos < 340.0:
+        k = int((pos + offset) // 30.0)
+        black = k < 0 or k >= 10 or code[k] == 1  # the line runs into the start and stop bits
+        positions.append(pos)
+        lights.append(0.1 if black else 0.9)
+        pos += 0.712
+    return positions, lights
+
+
+@pytest.mark.parametrize("offset", [-14.5, -9.0, 0.0, 9.0, 14.5])
+def test_phase_offset_recovers_the_start_error(offset: float) -> None:
+    code = (1, *bits_from_layout((1, 3, 0, 2)), 1)
+    positions, lights = _samples(code, offset)
+    assert phase_offset(positions, lights, 8, 30.0, 0.5) == pytest.approx(-offset, abs=0.5)
+    assert layout_from_bits(decode(positions, lights, 8, 30.0, 0.5)) == (1, 3, 0, 2)
+
+
+def test_phase_offset_is_zero_without_crossings() -> None:
+    code = (1,) * 10
+    positions, lights = _samples(code, 5.0)
+    assert phase_offset(positions, lights, 8, 30.0, 0.5) == 0.0
+    assert decode(positions, lights, 8, 30.0, 0.5) == (1,) * 8
 
 
 def test_decide_bits_skips_start_and_stop() -> None:

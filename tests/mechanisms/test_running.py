@@ -9,7 +9,8 @@ import pytest
 from etrobo_dsl.mechanisms.base import Tick
 from etrobo_dsl.mechanisms.control.advanced_pid import AdvancedPID
 from etrobo_dsl.mechanisms.running.circle_turn import CircleTurn
-from etrobo_dsl.mechanisms.running.climb_step import CLIMB, SQUARE, SURGE, ClimbStep
+from etrobo_dsl.mechanisms.running.climb_step import (
+    CLIMB, ON_TOP_MM, SETTLE, SETTLE_S, SQUARE, SURGE, ClimbStep)
 from etrobo_dsl.mechanisms.running.drive import Drive
 from etrobo_dsl.mechanisms.running.escape import Escape
 from etrobo_dsl.mechanisms.running.line_trace import LineTrace
@@ -112,13 +113,31 @@ def test_climb_step_phases() -> None:
         else:
             p.advance()
     kinds = [ph for _, ph, _ in phases]
-    assert kinds[0] == SURGE and SQUARE in kinds and kinds[-1] == CLIMB
+    assert kinds[0] == SETTLE and SURGE in kinds and SQUARE in kinds and kinds[-1] == CLIMB
+    assert {pw for _, ph, pw in phases if ph == SETTLE} == {0.0}
+    assert {pw for _, ph, pw in phases if ph == SURGE} == {100.0}
     t_square = next(t for t, ph, _ in phases if ph == SQUARE)
     t_climb = next(t for t, ph, _ in phases if ph == CLIMB)
-    assert t_square == pytest.approx(0.25, abs=0.005)
+    assert t_square == pytest.approx(SETTLE_S + 0.25, abs=0.005)
     assert t_climb == pytest.approx(0.4 + 0.2, abs=0.01)  # stall window after the block
     assert {pw for _, ph, pw in phases if ph == SQUARE} == {35.0}
-    assert act.done and p.tick.t_s == pytest.approx(t_climb + 0.6, abs=0.01)
+    # still blocked until 1.0 s, then done once the rear wheels rolled ON_TOP_MM (7.3 mm/s per %)
+    assert act.done and p.tick.t_s == pytest.approx(blocked_until + ON_TOP_MM / 730.0, abs=0.01)
+
+
+def test_climb_step_gives_up_climbing_after_climb_time() -> None:
+    p = Plant()
+    act = ClimbStep({"surge": 100.0, "surge_time": 0.1, "low": 35.0, "climb": 100.0,
+                     "stall": 0.1, "climb_time": 0.5}, ROBOT)
+    act.start(p.tick)
+    while not act.done and p.tick.t_s < 5.0:
+        act.step(p.tick)
+        if p.tick.t_s < 0.2 or act.done:
+            p.advance()
+        else:
+            p.tick.t_s += 0.004  # blocked for good: the rear wheels never get up
+    # wheels last moved at 0.2 s; stall window 0.1 s; then climb_time 0.5 s without getting up
+    assert act.done and p.tick.t_s == pytest.approx(0.2 + 0.1 + 0.5, abs=0.01)
 
 
 def test_search_line_swings_out_and_back_then_finds() -> None:

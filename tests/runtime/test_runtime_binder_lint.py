@@ -31,6 +31,37 @@ BROKEN = {
 }
 
 
+#: what the binder refuses by itself; the linter must refuse each too
+BINDER_REFUSES = {
+    "machine cycle": "plan { run m() }\nmachine m { initial a state a { do m() on done -> f } final f }",
+    "condition argument from a value": (
+        "plan { run m() }\nmachine m { initial a state a { do read_barcode() -> lay on done -> b }\n"
+        "  state b { do stop() on t_junction(length=lay) -> f } final f }"),
+    "profile that is a length": ("param p = 3 mm\n"
+                                 "plan { section s { do line_trace(profile=p) until distance >= 1 mm } }"),
+    "condition in a budget": "plan { section s { do stop() until done budget distance } }",
+    "machine as a condition": "plan { section s { do stop() until m() } }\nmachine m { initial x final x }",
+}
+#: refused by the binder, not yet by the linter (reported to the linter's owner)
+LINT_GAPS = {
+    "machine as an effect": ("plan { run m() }\nmachine m { initial a state a { do stop() on done -> f / n() }"
+                             " final f }\nmachine n { initial x final x }"),
+    "machine as an entry action": ("plan { run m() }\nmachine m { initial a state a { entry n() do stop()"
+                                   " on done -> f } final f }\nmachine n { initial x final x }"),
+    "done as a param default": "param p = done\nplan { section s { do stop() until done } }",
+}
+
+
+@pytest.mark.parametrize("name", list(BINDER_REFUSES) + [
+    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason="no lint rule yet")) for n in LINT_GAPS])
+def test_the_binder_refuses_only_what_the_linter_refuses(name: str) -> None:
+    loaded = load_text(HEAD + {**BINDER_REFUSES, **LINT_GAPS}[name], "t.etr")
+    assert loaded.strategy is not None, loaded.diagnostics
+    with pytest.raises(StrategyError):
+        bind(loaded.strategy, check=False)
+    assert _errors(loaded.strategy)
+
+
 def _errors(strategy) -> list:  # type: ignore[no-untyped-def]
     return [d for d in check_strategy(strategy) if d.is_error]
 

@@ -155,3 +155,66 @@ def test_run_machine_plan_item_and_machine_arguments_from_params() -> None:
     assert [j for j in journal if j[0] == "start"] == [("start", "drive", "12.0"), ("start", "drive", "5.0")]
     assert [i.name for i in result.items] == ["first", "m"]
     assert result.items[0].budget_met is True
+
+
+def test_reanchor_as_an_entry_action_moves_the_course_distance() -> None:
+    from etrobo_dsl.mechanisms.running.reanchor import Reanchor
+
+    journal: list[tuple[str, ...]] = []
+    impls = fake_implementations(journal)
+    impls.actions["reanchor"] = Reanchor
+    # at 100 mm a landmark says "you are at 1000 mm"; the next section ends at 1100 mm
+    m = ir.Machine("m", "a", (
+        ir.State("a", do=TRACE, transitions=(on(course_at_least(100), "b"),)),
+        ir.State("b", do=TRACE, entry=(A("reanchor", course_distance=N(1, "m")),),
+                 transitions=(on(course_at_least(1100), "end"),)),
+        ir.State("end", final=True)))
+    result, _, device = run(strategy(plan=(ir.RunMachine(C("m")),), machines=(m,)), implementations=impls)
+    assert result.end_reason == "plan_complete"
+    assert device.x_mm == pytest.approx(200, abs=3)
+    (action,) = result.events.of_kind("action")
+    assert action.name == "reanchor"
+
+
+def test_watchdog_when_the_device_stops_at_the_time_limit() -> None:
+    s = strategy(plan=(section("forever", course_at_least(1e9)),))
+    result, _, _ = run(s, PointRobot(end_at_s=0.5), limit=0.5)
+    assert result.end_reason == "watchdog"
+    assert result.stuck == {"t_s": 0.5, "state": "forever", "where": "test.etr:1:1", "section": "forever"}
+    result, _, _ = run(s, PointRobot(end_at_s=0.3), limit=0.5)
+    assert result.end_reason == "device_end" and result.stuck is None
+
+
+def test_a_user_primitive_binds_to_its_registered_implementation(monkeypatch: pytest.MonkeyPatch) -> None:
+    from etrobo_dsl.catalog import USER_IMPLEMENTATIONS, Catalog, Kind, ParamSpec, Primitive, default_catalog
+    from etrobo_dsl.mechanisms.base import Action
+    from etrobo_dsl.runtime import default_implementations
+    from etrobo_dsl.units import Dim
+
+    class Creep(Action):
+        def __init__(self, args: Mapping[str, Any], robot: Mapping[str, float]) -> None:
+            self.mm = args["distance"]
+
+        def step(self, tick: Tick) -> None:
+            tick.left_pct = tick.right_pct = 20.0
+            self.done = tick.odo.distance_mm >= self.mm
+
+    creep = Primitive("creep", Kind.ACTION, (ParamSpec("distance", Dim.LENGTH, 50.0),), completes=True)
+    catalog = Catalog(list(default_catalog(plugins=False)) + [creep])
+    monkeypatch.setitem(USER_IMPLEMENTATIONS, "creep", Creep)
+    impls = default_implementations(catalog)
+    assert impls.actions["creep"] is Creep
+    s = strategy(plan=(section("c", None, do=A("creep", distance=N(3, "cm"))),))
+    result, _, device = run(s, implementations=impls, catalog=catalog)
+    assert result.end_reason == "plan_complete" and 30 <= device.x_mm < 32
+
+
+def test_a_section_may_run_a_machine_and_params_may_use_earlier_params() -> None:
+    m = ir.Machine("m", "go", (ir.State("go", do=A("drive", left=N(30, "%"), right=N(30, "%"), distance=Nm("d")),
+                                        transitions=(on(Nm("done"), "end"),)), ir.State("end", final=True)),
+                   params=(ir.Param("d", N(5, "mm")),))
+    params = (ir.Param("base", N(1, "cm")), ir.Param("twice", B("*", Nm("base"), N(2))))
+    s = strategy(params=params, machines=(m,), plan=(
+        section("s", None, do=ir.ActionRef(C("m", d=Nm("twice")))),))
+    result, journal, _ = run(s)
+    assert ("start", "drive", "20.0") in journal and result.end_reason == "plan_complete"

@@ -5,9 +5,17 @@ from __future__ import annotations
 from etrobo_dsl.sim import Simulator
 
 
+_CAL: dict[int, tuple[float, float]] = {}
+
+
 def normalised(sim: Simulator, raw: float) -> float:
-    """0 = black .. 1 = white from the robot profile's raw scale."""
-    return (raw - sim.black) / (sim.white - sim.black)
+    """0 = black .. 1 = white, from the sim's calibration samples (seed REQ03-03)."""
+    cal = _CAL.get(id(sim))
+    if cal is None:
+        b = sum(sim.calibration_sample("black") for _ in range(5)) / 5
+        w = sum(sim.calibration_sample("white") for _ in range(5)) / 5
+        cal = _CAL[id(sim)] = (b, w)
+    return (raw - cal[0]) / (cal[1] - cal[0])
 
 
 def trace_step(sim: Simulator, power: float, edge: str = "left", gain: float = 120.0,

@@ -60,7 +60,7 @@ def figure_l(sim: Simulator, back_up_mm: float) -> bool:
         return False
     if not drive_distance(sim, 80, 0, 55, 50):
         return False
-    for _ in range(int(3.0 / sim.period_s)):
+    for _ in range(int(5.0 / sim.period_s)):
         trace_step(sim, 35, "left", gain=60.0)
         if not sim.sync():
             return False

@@ -87,3 +87,19 @@ def test_a_plan_item_and_a_difficult_section_of_one_name_are_told_apart() -> Non
     s = summarize([record])
     assert s["sections"][0]["successes"] == 0
     assert [p["name"] for p in s["plan_sections"]] == ["figure_l", "lap"]
+
+
+@pytest.mark.parametrize(
+    ("failure", "place"),
+    [
+        ({"kind": "fall", "where": "front wheel fell off figure_l (edge 5)", "state": "figure_l/find_t",
+          "section": "figure_l"}, "figure_l/find_t: front wheel fell off figure_l (edge 5)"),
+        ({"kind": "stuck", "section": "lap"}, "lap"),
+        ({"kind": "fall", "where": {"section": "figure_l", "state": "turn"}}, "figure_l/turn"),
+        ({"kind": "course_out"}, "?"),
+    ],
+)
+def test_failure_place(failure: dict, place: str) -> None:
+    from etrobo_dsl.trials.summary import failure_place
+
+    assert failure_place(failure) == place

@@ -48,7 +48,7 @@ boards:
   - name: figure_l
     height_mm: 20                           # assumption: one step of 20 mm (FACTS: 10-20)
     frame: {at_s_mm: 12900}
-    polygon: [[0, 150], [0, -120], [330, -120], [330, -500], [578, -500], [578, 150]]
+    polygon: [[0, 150], [0, -132], [318, -132], [318, -500], [588, -500], [588, 150]]
     climb: [0]
     descent: [3]
 parking:

@@ -47,6 +47,8 @@ sim:                         # simulator model (etrobo_dsl/sim); every value her
   body_width_mm: 180         # footprint width (tread + tyres)
   sonar_ahead_mm: 240        # sonar 240 mm ahead of the rear axle, facing forward
   traction_accel_mm_s2: 5500 # traction limit: mu 0.8 x g x 70 % of the weight on the rear wheels
+  front_grip_mm_s2: 2350     # front wheel side grip: mu 0.8 x g x 30 % of the weight (FACTS: rearward CoG)
+  yaw_radius_mm: 100         # radius of gyration for yaw about the rear axle (mass mostly at the rear)
   surge_power_pct: 90        # step model: the front wheel gets up a step only when the mean rear power
   surge_from_pct: 50         #   rose from below 50 % to at least 90 % within the last 0.3 s
   surge_window_s: 0.3        #   (the seed's "sudden surge" that lifts the front wheel)
@@ -54,3 +56,16 @@ sim:                         # simulator model (etrobo_dsl/sim); every value her
   rear_push_s: 0.1           #   pushed against the edge for 0.1 s; below that it stalls (encoders stop)
   gyro_noise_dps: 0.5        # yaw-rate noise (std-dev)
   still_mm_s: 5              # below this speed the robot counts as stopped (parking)
+devices:
+  nxt:
+    # Host-driven over nxt-python: every direct command is a USB/Bluetooth round trip
+    # (~30 ms each over Bluetooth, FACTS), so the loop runs far slower than nxtOSEK's
+    # 4 ms. assumption: 50 ms suits USB; use 150 ms or more over Bluetooth.
+    period_ms: 50
+    ports:                   # assumption: the usual NXTrike wiring; match yours
+      steer_motor: A
+      left_motor: B
+      right_motor: C
+      touch: S1
+      sonar: S2
+      light: S3

@@ -109,6 +109,7 @@ class FakeEV3Sysfs:
         world: Callable[["FakeEV3Sysfs", float], None] | None = None,
     ) -> None:
         self.root = str(root)
+        self._published: dict[Path, str] = {}  # what publish() last wrote, per file
         self.time_s = 0.0
         self.battery_v = battery_v
         self.world = world or kinematic_world
@@ -194,11 +195,17 @@ class FakeEV3Sysfs:
                 fh.truncate(0)
         return content
 
-    @staticmethod
-    def _put(path: Path, value: str) -> None:
-        with open(path, "r+b") as fh:  # in place: the library holds this inode open
-            fh.truncate(0)
-            fh.write(value.encode())
+    def _put(self, path: Path, value: str) -> None:
+        """Store ``value`` in place (the library holds this inode open); skip if unchanged."""
+        old = self._published.get(path)
+        if old == value:
+            return
+        data = value.encode()
+        with open(path, "r+b") as fh:
+            fh.write(data)
+            if old is None or len(data) < len(old):
+                fh.truncate(len(data))
+        self._published[path] = value
 
     def poll(self) -> None:
         """Apply every attribute write the library made since the last poll."""
@@ -213,6 +220,7 @@ class FakeEV3Sysfs:
             action = _longest_prefix(raw, STOP_ACTIONS)
             if action and (action != m.stop_action or raw != action):
                 m.stop_action = action
+                self._published.pop(m.path / "stop_action", None)
                 self._put(m.path / "stop_action", action)
             command = _longest_prefix(self._take(m.path / "command"), MOTOR_COMMANDS)
             if command:
@@ -225,6 +233,7 @@ class FakeEV3Sysfs:
             mode = _longest_prefix(raw, tuple(s.values))
             if mode and (mode != s.mode or raw != mode):
                 s.mode = mode
+                self._published.pop(s.path / "mode", None)
                 self._put(s.path / "mode", mode)
 
     def publish(self) -> None:
@@ -284,6 +293,19 @@ class FakeEV3Sysfs:
         """True when the motor's last command stops it, or it runs direct at zero duty."""
         self.poll()
         return self.motors[address].effective_duty == 0
+
+
+def scratch_dir(prefix: str = "etrobo-fake-sysfs-") -> str:
+    """A new folder for a fake tree, in RAM (``/dev/shm``) when the machine has it.
+
+    The fake empties and rewrites small files every tick; on a disk-backed ``/tmp``
+    each truncate can cost milliseconds, on tmpfs tens of microseconds.
+    """
+    import tempfile
+
+    shm = "/dev/shm"
+    base = shm if os.path.isdir(shm) and os.access(shm, os.W_OK) else None
+    return tempfile.mkdtemp(prefix=prefix, dir=base)
 
 
 def kinematic_world(fake: FakeEV3Sysfs, dt: float) -> None:

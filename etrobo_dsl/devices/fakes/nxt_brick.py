@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 # direct-command opcodes (LEGO MINDSTORMS NXT Direct Commands, appendix 2)
 SET_OUT, SET_IN, GET_OUT, GET_IN, RESET_POS = 0x04, 0x05, 0x06, 0x07, 0x0A
 BATTERY, KEEP_ALIVE, LS_STATUS, LS_WRITE, LS_READ = 0x0B, 0x0D, 0x0E, 0x0F, 0x10
+DEVICE_INFO = 0x9B  # system command: brick name and Bluetooth address (locator filters)
 
 #: NXT motor no-load speed: ~170 rpm at PWM 100 and 9 V (FACTS.md) = 1020 deg/s
 NO_LOAD_DPS = 170 * 6.0
@@ -79,12 +80,15 @@ class FakeNXT:
     light_raw: int = 560  # NXT raw: darker = larger (FACTS: black 591 / white 542)
     sonar_cm: int = 255
     touched: bool = False
+    name: str = "NXT"
+    host: str = "00:16:53:01:02:03"
     time_s: float = 0.0
     outputs: list[Output] = field(default_factory=lambda: [Output() for _ in range(3)])
     inputs: list[Input] = field(default_factory=lambda: [Input() for _ in range(4)])
     log: list[OutputCommand] = field(default_factory=list)
     telegrams: int = 0
     gone: bool = False  # no new connection succeeds
+    fail_reads: bool = False  # sensor reads answer "communication bus error"
     _hung: threading.Event = field(default_factory=threading.Event)
     _i2c_reply: dict[int, bytes] = field(default_factory=dict)
 
@@ -143,6 +147,8 @@ class FakeNXT:
         elif op == SET_IN:
             i = self.inputs[body[0]]
             i.sensor_type, i.mode = body[1], body[2]
+        elif op == GET_IN and self.fail_reads:
+            status, payload = 0xDD, bytes(14)  # communication bus error
         elif op == GET_IN:
             port = body[0]
             i = self.inputs[port]
@@ -157,6 +163,9 @@ class FakeNXT:
             payload = struct.pack("<H", self.battery_mv)
         elif op == KEEP_ALIVE:
             payload = struct.pack("<I", 600000)
+        elif op == DEVICE_INFO:
+            mac = bytes(int(x, 16) for x in self.host.split(":")) + b"\0"
+            payload = self.name.encode("ascii").ljust(15, b"\0") + mac + bytes(4) + struct.pack("<I", 0)
         elif op in (LS_WRITE, LS_STATUS, LS_READ):
             status, payload = self._lowspeed(op, body)
         else:
@@ -185,7 +194,6 @@ class FakeNXT:
         regs[0x00:0x08] = b"V1.0\0\0\0\0"
         regs[0x08:0x10] = b"LEGO\0\0\0\0"
         regs[0x10:0x18] = b"Sonar\0\0\0"
-        regs[0x14:0x1B] = b"10E-2m\0"
         regs[0x42] = max(0, min(255, int(self.sonar_cm)))
         return bytes(regs[register:register + size])
 

@@ -57,7 +57,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         if ty.kind != "quantity" or ty.dim is not Dim.TIME:
             yield Diagnostic(CODE, NAME, SEVERITY, f"the {what} must be a time (ms, s); got "
                              f"{ty.describe()}", expr.span,
-                             f"e.g. {expr_text(expr).split()[0]} s" if ty.bare else None)
+                             f"write a time, e.g. {expr_text(expr).split()[0]} s")
         elif value is not None and value <= 0:
             yield Diagnostic(CODE, NAME, SEVERITY, f"the {what} must be positive; got "
                              f"'{expr_text(expr)}'", expr.span)

@@ -65,7 +65,8 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         target = ctx.analysis.time_of(st.target)
         if target is not None and target > limit:
             yield Diagnostic(CODE, NAME, SEVERITY, f"target {format_quantity(target, 's')} is "
-                             f"longer than the time limit {shown} of {source}", st.target.span)
+                             f"longer than the time limit {shown} of {source}", st.target.span,
+                             "a run ends at the time limit; aim below it")
         return
     total = 0.0
     for item in st.plan:
@@ -74,5 +75,6 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         if total > limit:
             yield Diagnostic(CODE, NAME, SEVERITY, f"the budgets up to here add up to "
                              f"{format_quantity(total, 's')}, longer than the time limit "
-                             f"{shown} of {source}", item.budget.span)  # type: ignore[union-attr]
+                             f"{shown} of {source}", item.budget.span,  # type: ignore[union-attr]
+                             "shorten the budgets, or set a `target` for the course")
             return

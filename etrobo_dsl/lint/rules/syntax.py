@@ -52,7 +52,8 @@ def doc_for(code: str, name: str, description: str) -> str:
     text = description[:1].upper() + description[1:]
     if not text.endswith("."):
         text += "."
-    body = f"{text}\n\nReported by the loader (`{name}`) before any other rule runs; a file " \
-           "with syntax errors gets no further checks until they are fixed."
+    body = f"{text}\n\nReported by the loader while it reads the file. What it cannot read is " \
+           "left out of the strategy; the other rules still check the rest, but report " \
+           "nothing on the lines around a syntax error, so a fix there shows what remains."
     extra = EXTRA.get(code)
     return f"{body}\n\n{extra.strip()}\n" if extra else body + "\n"

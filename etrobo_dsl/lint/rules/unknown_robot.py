@@ -1,8 +1,9 @@
-"""The `robot` header names no shipped robot profile and no profile file.
+"""The `robot` header names no shipped robot profile.
 
-Robot profiles (`etrobo_dsl/data/robots/NAME.yaml`) give the limits that arguments are checked against (steering ±80 deg
-and power ±100 % for the NXTrike) and the sensors the robot has. `etrobo-dsl
-courses` lists the shipped profiles. A strategy without `robot` uses `nxtrike`.
+Robot profiles (`etrobo_dsl/data/robots/NAME.yaml`) give the limits that arguments are
+checked against (steering ±80 deg and power ±100 % for the NXTrike) and the sensors
+the robot has. `etrobo-dsl courses` lists the shipped profiles. A strategy without
+`robot` uses `nxtrike`.
 
 Failing example (etr):
 

@@ -5,6 +5,11 @@ The barcode is a start bit, ``n`` data bits and a stop bit, ``bit_length`` mm ea
 light samples taken inside it (the seed samples at every encoder degree, about 43
 per bit), which stays right while the position error is under half a bit (15 mm).
 The 8 data bits are 4 pairs: column j's obstacle row = 2 b[2j] + b[2j+1].
+
+Before deciding, :func:`phase_offset` re-aligns the bit grid on the black/white
+crossings the samples show (every one lies on a bit boundary): an error in the
+assumed start position below half a bit is then removed rather than merely tolerated,
+so a small odometry bias does not eat into the seed's 15 mm margin.
 """
 
 from __future__ import annotations
@@ -26,6 +31,33 @@ def decide_bits(positions_mm: Sequence[float], lights: Sequence[float], n_data: 
         if 0 <= k < n_data:
             groups[k].append(light)
     return tuple(1 if g and median(g) < threshold else 0 for g in groups)
+
+
+def phase_offset(positions_mm: Sequence[float], lights: Sequence[float], n_data: int,
+                 bit_length_mm: float, threshold: float) -> float:
+    """Median distance of the light's threshold crossings from the nearest bit boundary.
+
+    Crossings are interpolated between neighbouring samples and taken over the code
+    (start bit to stop bit, plus half a bit each side). 0 when there is none (a code
+    of all black bits).
+    """
+    lo, hi = -0.5 * bit_length_mm, (n_data + 2.5) * bit_length_mm
+    offsets: list[float] = []
+    for i in range(len(positions_mm) - 1):
+        a, b = lights[i] - threshold, lights[i + 1] - threshold
+        if a * b < 0.0:
+            p = positions_mm[i] + (positions_mm[i + 1] - positions_mm[i]) * a / (a - b)
+            if lo <= p <= hi:
+                offsets.append(p - round(p / bit_length_mm) * bit_length_mm)
+    return median(offsets) if offsets else 0.0
+
+
+def decode(positions_mm: Sequence[float], lights: Sequence[float], n_data: int,
+           bit_length_mm: float, threshold: float) -> tuple[int, ...]:
+    """Data bits after re-aligning the bit grid (:func:`phase_offset`)."""
+    off = phase_offset(positions_mm, lights, n_data, bit_length_mm, threshold)
+    shifted = [p - off for p in positions_mm]
+    return decide_bits(shifted, lights, n_data, bit_length_mm, threshold)
 
 
 def layout_from_bits(bits: Sequence[int]) -> tuple[int, ...]:

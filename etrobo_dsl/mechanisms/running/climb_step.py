@@ -1,10 +1,12 @@
 """Step climbing by lifting the front wheel (seed element technology; REQ01-01, 01-09).
 
-Phases: SURGE - ``surge`` % for ``surge_time`` s (the sudden surge lifts the front wheel
-onto the step); SQUARE - ``low`` % until the rear wheels stop against the edge (rear-
+Phases: SETTLE - motors off for ``SETTLE_S`` so that the surge is sudden whatever the
+approach speed; SURGE - ``surge`` % for ``surge_time`` s (the sudden surge lifts the
+front wheel onto the step); SQUARE - ``low`` % until the rear wheels stop against the edge (rear-
 wheel stop for ``stall`` s: both wheels are then squared on it); CLIMB - ``climb`` %
-for ``climb_time`` s lifts the rear wheels. Done after the climb; straight ahead
-throughout (front angle 0).
+lifts the rear wheels; done once they have rolled ``ON_TOP_MM`` past the edge (they are
+on top), or after ``climb_time`` s at the latest. Straight ahead throughout (front
+angle 0).
 """
 
 from __future__ import annotations
@@ -14,17 +16,22 @@ from typing import Mapping
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.detection.wheel_stall import WheelStall
-from etrobo_dsl.mechanisms.running.common import finish
+from etrobo_dsl.mechanisms.running.common import finish, travel_mm
 
-SURGE, SQUARE, CLIMB = 0, 1, 2
-PHASES = ("surge", "square", "climb")
+SETTLE, SURGE, SQUARE, CLIMB = 0, 1, 2, 3
+PHASES = ("settle", "surge", "square", "climb")
+#: a brief stop before the surge (one would do; a few periods make it period-independent)
+SETTLE_S = 0.02
+#: rear-wheel travel after the stall that puts them on top of the step: past the edge
+#: by about a wheel radius (81.6 mm wheel, FACTS.md)
+ON_TOP_MM = 50.0
 
 
 class ClimbStep(Action):
     """``climb_step(surge, surge_time, low, climb, stall, climb_time)``."""
 
     __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase",
-                 "_stall", "_t0")
+                 "_stall", "_t0", "_s0")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.surge = num(args, "surge", 100.0)
@@ -34,17 +41,18 @@ class ClimbStep(Action):
         self.climb_time = num(args, "climb_time", 0.6)
         self._stall = WheelStall({"for": num(args, "stall", 0.2),
                                   "min_power": min(10.0, self.low)})
-        self.phase = SURGE
-        self._t0 = 0.0
+        self.phase = SETTLE
+        self._t0 = self._s0 = 0.0
 
     def start(self, tick: Tick) -> None:
         self.done = False
-        self.phase = SURGE
+        self.phase = SETTLE
         self._t0 = tick.t_s
 
     def _enter(self, phase: int, tick: Tick) -> None:
         self.phase = phase
         self._t0 = tick.t_s
+        self._s0 = travel_mm(tick)
         self._stall.reset(tick)
 
     def step(self, tick: Tick) -> None:
@@ -52,13 +60,15 @@ class ClimbStep(Action):
             return
         t = tick.t_s - self._t0
         phase = self.phase
-        if phase == SURGE and t >= self.surge_time:
+        if phase == SETTLE and t >= SETTLE_S:
+            self._enter(SURGE, tick)
+        elif phase == SURGE and t >= self.surge_time:
             self._enter(SQUARE, tick)
         elif phase == SQUARE and self._stall.update(tick):
             self._enter(CLIMB, tick)
-        elif phase == CLIMB and t >= self.climb_time:
+        elif phase == CLIMB and (t >= self.climb_time or travel_mm(tick) - self._s0 >= ON_TOP_MM):
             finish(self, tick)
             return
-        power = (self.surge, self.low, self.climb)[self.phase]
+        power = (0.0, self.surge, self.low, self.climb)[self.phase]
         tick.steer_deg_cmd = 0.0
         tick.left_pct = tick.right_pct = power

@@ -4,7 +4,8 @@ From here the start bit begins after ``lead`` mm (seed: about 5 cm after the rea
 wheels climb onto the barcode board). The run holds the heading at ``speed`` % over
 lead + (bits + 2) x ``bit_length`` and samples the light every encoder degree of body
 travel (seed: 43 samples per 30 mm bit); the bits are decided by the median of each
-bit's samples (:mod:`detection.barcode`). ``result`` = the obstacle layout, a tuple of
+bit's samples, after re-aligning the bit grid on the crossings seen
+(:mod:`detection.barcode`). ``result`` = the obstacle layout, a tuple of
 one row (0..3) per column; ``bits`` the decoded data bits.
 """
 
@@ -15,7 +16,7 @@ from typing import Mapping
 
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Action, Tick
-from etrobo_dsl.mechanisms.detection.barcode import decide_bits, layout_from_bits
+from etrobo_dsl.mechanisms.detection.barcode import decode, layout_from_bits
 from etrobo_dsl.mechanisms.running.common import Geometry, finish, hold_heading, travel_mm
 
 
@@ -57,8 +58,8 @@ class ReadBarcode(Action):
             self.lights.append(tick.light)
             self._next = s + self._pitch
         if s >= self._end:
-            self.bits = decide_bits(self.positions, self.lights, self.n_bits,
-                                    self.bit_length, tick.threshold)
+            self.bits = decode(self.positions, self.lights, self.n_bits, self.bit_length,
+                               tick.threshold)
             self.result = layout_from_bits(self.bits)
             finish(self, tick)
             return

@@ -57,6 +57,8 @@ REAR_CELLS = 0.25
 #: S-bend shape: arc radius (cells) and largest arc angle (deg)
 BEND_RADIUS_CELLS = 0.45
 BEND_ANGLE_DEG = 60.0
+#: resolution of the planner's placement and clearance checks (cells; 13 mm)
+STEP_CELLS = 0.05
 #: the route runs this far past the last column before it ends
 EXIT_CELLS = 1.0
 #: the exit line leaves the far side one cell to the side of its middle (L course)
@@ -123,7 +125,11 @@ class _Plan:
         self.n = len(self.layout)
         self.front = overhang
         self.hw = HALF_WIDTH_MM / CELL_MM
-        self.clear = (OBSTACLE_MM / 2.0 * math.sqrt(2.0) + MARGIN_MM) / CELL_MM
+        clear = (OBSTACLE_MM / 2.0 * math.sqrt(2.0) + MARGIN_MM) / CELL_MM
+        self.clear2 = clear * clear
+        body = math.hypot(max(overhang, REAR_CELLS), self.hw)
+        self.reach = (body + clear) ** 2
+        self._bends: dict[float, list[tuple[float, float, float]]] = {}
         self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
         self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[int, ...],
                                                          tuple[tuple[float, float, float], ...]] | None] = {}
@@ -131,37 +137,50 @@ class _Plan:
     def hits(self, x: float, y: float, h: float) -> bool:
         """Does the body at rear-axle pose (x, y, heading h rad, + right) touch an obstacle?"""
         c, s = math.cos(h), math.sin(h)
+        reach = self.reach
         for ox, oy in self.centres:
             dx, dy = ox - x, oy - y
+            if dx * dx + dy * dy > reach:
+                continue  # outside the body's bounding circle
             ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
-            px = min(max(ax, -REAR_CELLS), self.front)
-            py = min(max(ay, -self.hw), self.hw)
-            if (ax - px) ** 2 + (ay - py) ** 2 < self.clear ** 2:
+            px = -REAR_CELLS if ax < -REAR_CELLS else (self.front if ax > self.front else ax)
+            py = -self.hw if ay < -self.hw else (self.hw if ay > self.hw else ay)
+            if (ax - px) ** 2 + (ay - py) ** 2 < self.clear2:
                 return True
         return False
+
+    def bend_poses(self, h: float) -> list[tuple[float, float, float]]:
+        """Rear-axle poses along an S-bend moving ``h`` sideways, relative to its start."""
+        key = round(h, 9)
+        poses = self._bends.get(key)
+        if poses is None:
+            angle, straight, _ = bend_shape(h)
+            sign = 1.0 if h > 0 else -1.0
+            r, a = BEND_RADIUS_CELLS, math.radians(angle)
+            x = y = hd = 0.0
+            poses = []
+            for length, k in ((r * a, sign / r), (straight, 0.0), (r * a, -sign / r)):
+                m = max(1, int(length / STEP_CELLS))
+                ds = length / m
+                for _ in range(m):
+                    x += ds * math.cos(hd + k * ds / 2.0)
+                    y += ds * math.sin(hd + k * ds / 2.0)
+                    hd += k * ds
+                    poses.append((x, y, hd))
+            self._bends[key] = poses
+        return poses
 
     def bend_clear(self, x0: float, y0: float, y1: float, until: float) -> bool:
         """The S-bend from (x0, y0) to lateral y1 is clear, and so are the straight up
         to it and the straight after it in y1 up to x = ``until``."""
         if self.hits(x0, y0, 0.0):
             return False
-        angle, straight, _ = bend_shape(y1 - y0)
-        sign = 1.0 if y1 > y0 else -1.0
-        r, a = BEND_RADIUS_CELLS, math.radians(angle)
-        x, y, h = x0, y0, 0.0
-        pieces = ((r * a, sign / r), (straight, 0.0), (r * a, -sign / r))
-        step = 0.05
-        for length, k in pieces:
-            m = max(1, int(length / step))
-            ds = length / m
-            for _ in range(m):
-                x += ds * math.cos(h + k * ds / 2.0)
-                y += ds * math.sin(h + k * ds / 2.0)
-                h += k * ds
-                if self.hits(x, y, h):
-                    return False
+        for dx, dy, h in self.bend_poses(y1 - y0):
+            if self.hits(x0 + dx, y0 + dy, h):
+                return False
+        x = x0 + bend_shape(y1 - y0)[2]
         while x < until:
-            x += step
+            x += STEP_CELLS
             if self.hits(x, y1, 0.0):
                 return False
         return True
@@ -172,7 +191,7 @@ class _Plan:
         while x <= limit:
             if self.bend_clear(x, y0, y1, limit):
                 return x
-            x += 0.05
+            x += STEP_CELLS
         return None
 
     def best(self, k: int, y: float, earliest: float, exit_y: float

@@ -1,0 +1,251 @@
+"""The nxt backend: an NXT brick driven from the host with nxt-python (USB or Bluetooth).
+
+The host sends direct commands each control period: motor powers out
+(SETOUTPUTSTATE), encoders in (GETOUTPUTSTATE), the light and touch sensors in
+(GETINPUTVALUES), the ultrasonic sensor over I2C (LSWRITE/LSGETSTATUS/LSREAD) no
+faster than the profile's sonar period, the battery level once a second. Each direct
+command is a round trip (about 30 ms over Bluetooth, FACTS.md), so the loop period is
+much longer than nxtOSEK's on-brick 4 ms: set ``devices.nxt.period_ms`` in the
+profile (or ``run --period``) for your link.
+
+Light: the NXT light sensor's raw 10-bit value, *darker = larger* (FACTS: black 591,
+white 542); calibration normalises it. There is no gyro on the NXTrike: the gyro reads
+0 and is not among the device's sensors, so a strategy that needs it is refused.
+
+Link loss: an NXT keeps running its last motor command when the host goes away. On a
+transport failure ``stop_all`` reconnects once (if it was given a way to) and brakes
+every motor; if that fails too, it says so loudly: stop the robot by hand.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from typing import Any
+
+from etrobo_dsl.devices.calibrate import CalibrationPrompt, sample_light
+from etrobo_dsl.devices.config import DeviceConfig, device_config
+from etrobo_dsl.devices.deadline import deadline
+from etrobo_dsl.devices.port import Reading, Surface
+from etrobo_dsl.devices.realtime import Clock, LoopTimer, Sleep
+from etrobo_dsl.devices.steering import SteeringRule
+from etrobo_dsl.errors import DeviceError
+from etrobo_dsl.robot import RobotProfile
+
+#: assumption: the NXTrike's usual wiring; set devices.nxt.ports to match yours
+DEFAULT_PORTS = {
+    "left_motor": "B", "right_motor": "C", "steer_motor": "A",
+    "touch": "S1", "sonar": "S2", "light": "S3",
+}
+
+BATTERY_EVERY_S = 1.0  # the battery changes slowly; one round trip a second is plenty
+CONNECT_TIMEOUT_S = 10.0  # a Bluetooth connect takes a few seconds
+
+_MAC = re.compile(r"^[0-9A-Fa-f]{2}(:[0-9A-Fa-f]{2}){5}$")
+
+
+def _import_nxt() -> Any:
+    try:
+        import nxt.brick  # noqa: F401 - the hardware library, only on demand
+        import nxt.locator
+        import nxt.motor
+        import nxt.sensor
+        import nxt.sensor.generic
+    except ImportError as exc:
+        raise DeviceError(f"the nxt backend needs nxt-python ({exc})",
+                          hint="pip install 'etrobo-dsl[nxt]'") from None
+    return nxt
+
+
+def locator_kwargs(address: str | None) -> dict[str, Any]:
+    """``--address`` to ``nxt.locator.find`` arguments.
+
+    ``usb`` → the USB backend; ``00:16:53:01:02:03`` → that Bluetooth address;
+    ``HOST:PORT`` → an ``nxt-server`` socket; anything else → the brick's name.
+    """
+    if not address:
+        return {}
+    if address == "usb":
+        return {"backends": ["usb"]}
+    if address in ("bt", "bluetooth"):
+        return {"backends": ["bluetooth"]}
+    if _MAC.match(address):
+        return {"host": address.upper()}
+    host, sep, port = address.rpartition(":")
+    if sep and port.isdigit():
+        return {"backends": ["socket"], "server_host": host, "server_port": int(port)}
+    return {"name": address}
+
+
+class NXTDevice:
+    """The :class:`~etrobo_dsl.devices.port.Device` port on nxt-python.
+
+    Give either ``brick`` (an :class:`nxt.brick.Brick`, already connected) or
+    ``connect`` (a callable returning one, used again to reconnect for a stop), or
+    neither: then ``address`` is looked up with ``nxt.locator.find``.
+    """
+
+    backend = "nxt"
+
+    def __init__(
+        self,
+        profile: RobotProfile,
+        *,
+        address: str | None = None,
+        brick: Any = None,
+        connect: Callable[[], Any] | None = None,
+        clock: Clock | None = None,
+        sleep: Sleep | None = None,
+        prompt: CalibrationPrompt | None = None,
+        period_s: float | None = None,
+        connect_timeout_s: float = CONNECT_TIMEOUT_S,
+    ) -> None:
+        import time
+
+        self.lib = _import_nxt()
+        self.profile = profile
+        self.config: DeviceConfig = device_config(profile, self.backend, DEFAULT_PORTS)
+        self.period_s = period_s or self.config.period_s
+        self.steering = SteeringRule.from_profile(self.config.steering, profile.limits.get("steer_limit_deg"))
+        self.clock = clock or time.monotonic
+        self.timer = LoopTimer(self.period_s, self.clock, sleep or time.sleep)
+        self.prompt = prompt
+        self.address = address or "the first NXT found (USB, then Bluetooth)"
+        self._connect = connect or (None if brick is not None else self._locate(address))
+        self._powers: dict[str, int | None] = {r: None for r in ("left_motor", "right_motor", "steer_motor")}
+        self._last_sonar = (float("-inf"), 255.0)
+        self._last_battery = (float("-inf"), 0.0)
+        self._steer_now = 0.0
+        with deadline(connect_timeout_s, f"nxt: the NXT at {self.address}"):
+            self.brick = brick if brick is not None else self._open_brick()
+            self._setup()
+        self.timer.start()
+
+    # -- connection -----------------------------------------------------------
+    def _locate(self, address: str | None) -> Callable[[], Any]:
+        kwargs = locator_kwargs(address)
+
+        def connect() -> Any:
+            return self.lib.locator.find(**kwargs)
+
+        return connect
+
+    def _open_brick(self) -> Any:
+        assert self._connect is not None  # set whenever no brick was given
+        try:
+            return self._connect()
+        except self.lib.locator.BrickNotFoundError:
+            raise DeviceError(f"nxt: no NXT brick found at {self.address}",
+                              hint="switch the NXT on; check the USB cable, or pair it for Bluetooth "
+                                   "and give --address 00:16:53:XX:XX:XX") from None
+        except DeviceError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - backend errors (USB permissions, BT) as one message
+            raise DeviceError(f"nxt: could not connect to the NXT at {self.address}: {exc}") from None
+
+    def _setup(self) -> None:
+        lib, ports = self.lib, self.config.ports
+        try:
+            self._motor_port = {r: lib.motor.Port[ports[r]] for r in self._powers}
+            self._m = {r: lib.motor.Motor(self.brick, p) for r, p in self._motor_port.items()}
+            self._enc0 = {r: m.get_tacho().tacho_count for r, m in self._m.items()}
+            generic = lib.sensor.generic
+            self._s: dict[str, Any] = {}
+            for role, cls in (("light", generic.Light), ("touch", generic.Touch), ("sonar", generic.Ultrasonic)):
+                if role in ports:
+                    self._s[role] = cls(self.brick, lib.sensor.Port[ports[role]])
+        except (KeyError, ValueError) as exc:
+            raise DeviceError(f"nxt: bad port name {exc} in devices.nxt.ports of profile {self.profile.name!r}",
+                              hint="motors are A, B, C; sensors S1..S4") from None
+        except DeviceError:
+            raise
+        except Exception as exc:  # noqa: BLE001
+            raise DeviceError(f"nxt: the NXT at {self.address} did not set up: {type(exc).__name__}: {exc}") from None
+
+    # -- the Device port -------------------------------------------------------
+    def read(self) -> Reading:
+        now = self.clock()
+        enc = {r: m.get_tacho().tacho_count - self._enc0[r] for r, m in self._m.items()}
+        s = self._s
+        light = float(s["light"].get_input_values().raw_value) if "light" in s else 0.0
+        touch = bool(s["touch"].get_input_values().scaled_value) if "touch" in s else False
+        if "sonar" in s and now - self._last_sonar[0] >= self.config.sonar_period_s:
+            self._last_sonar = (now, float(s["sonar"].get_distance()))
+        if now - self._last_battery[0] >= BATTERY_EVERY_S:
+            self._last_battery = (now, self.brick.get_battery_level() / 1000.0)
+        self._steer_now = self.steering.angle_deg(enc["steer_motor"])
+        return Reading(
+            t_s=self.timer.elapsed_s(), light_raw=light, enc_left_deg=float(enc["left_motor"]),
+            enc_right_deg=float(enc["right_motor"]), steer_deg=self._steer_now, sonar_cm=self._last_sonar[1],
+            gyro_dps=0.0, battery_v=self._last_battery[1], touch=touch,
+        )
+
+    def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
+        wanted = {
+            "left_motor": _power(left_pct), "right_motor": _power(right_pct),
+            "steer_motor": _power(self.steering.pwm(steer_deg, self._steer_now)),
+        }
+        for role, power in wanted.items():
+            if power != self._powers[role]:  # each command costs link time: send changes only
+                self._m[role].run(power)
+                self._powers[role] = power
+
+    def sync(self) -> bool:
+        self.timer.wait()
+        return True
+
+    def stop_all(self) -> None:
+        try:
+            self._brake(self._m)
+        except Exception as first:  # noqa: BLE001 - the link may be gone: reconnect once
+            if self._connect is None:
+                raise DeviceError(f"nxt: could not stop the motors: {first}",
+                                  hint="the NXT keeps its last command: stop the robot by hand") from None
+            try:
+                self.brick = self._connect()
+                self._m = {r: self.lib.motor.Motor(self.brick, p) for r, p in self._motor_port.items()}
+                self._brake(self._m)
+            except Exception as second:  # noqa: BLE001
+                raise DeviceError(
+                    f"nxt: link to the NXT at {self.address} lost ({first}); reconnecting failed ({second})",
+                    hint="the NXT keeps its last command: stop the robot by hand") from None
+        finally:
+            self._powers = {r: None for r in self._powers}
+
+    @staticmethod
+    def _brake(motors: dict[str, Any]) -> None:
+        errors = []
+        for motor in motors.values():
+            try:
+                motor.brake()
+            except Exception as exc:  # noqa: BLE001 - try every motor first
+                errors.append(exc)
+        if errors:
+            raise errors[0]
+
+    def calibration_sample(self, surface: Surface) -> float:
+        touch = self._s.get("touch")
+        light = self._s.get("light")
+        value = sample_light(
+            surface,
+            read_light=lambda: float(light.get_input_values().raw_value) if light is not None else 0.0,
+            touch=(lambda: bool(touch.get_input_values().scaled_value)) if touch is not None else None,
+            prompt=self.prompt,
+            sleep=self.timer.sleep,
+            period_s=self.period_s,
+        )
+        self.timer.start()  # the run's clock and schedule begin after the user is done
+        return value
+
+    def timing(self) -> dict[str, float | int]:
+        return self.timer.timing()
+
+    def close(self) -> None:
+        try:
+            self.brick.close()
+        except Exception:  # noqa: BLE001 - best effort on the way out
+            pass
+
+
+def _power(pct: float) -> int:
+    return int(round(max(-100.0, min(100.0, pct))))
