@@ -114,6 +114,62 @@ def sim_alone(commands: list[tuple[float, float, float]], course: str, robot: An
     return wall, sim.t, n
 
 
+def engine_alone(s: Any, robot: Any, ticks: int) -> float:
+    """µs per tick of the engine by itself: the strategy's plan on a device, front end
+    and actions that do nothing (the detectors are the real ones). The robot never
+    moves, so this measures the first plan item's per-tick path (its detectors and
+    end condition, the loop), which is the shape of every item."""
+    from etrobo_dsl.devices.port import Reading
+    from etrobo_dsl.mechanisms.base import Action
+    from etrobo_dsl.runtime import bind, default_implementations
+
+    class Still:
+        period_s = robot.period_s
+
+        def __init__(self) -> None:
+            self.r = Reading(0.0, 560.0, 0.0, 0.0, 0.0, 255.0, 0.0, 9.0, False)
+
+        def read(self) -> Reading:
+            return self.r
+
+        def write(self, left: float, right: float, steer: float) -> None:
+            pass
+
+        def sync(self) -> bool:
+            self.r.t_s += self.period_s
+            return True
+
+        def stop_all(self) -> None:
+            pass
+
+        def calibration_sample(self, surface: str) -> float:
+            return 560.0
+
+    class Front:
+        def __init__(self, *args: Any) -> None:
+            pass
+
+        def update(self, reading: Reading, tick: Any) -> None:
+            tick.t_s = reading.t_s
+
+        def output(self, tick: Any) -> tuple[float, float, float]:
+            return tick.left_pct, tick.right_pct, tick.steer_deg_cmd
+
+    class Idle(Action):
+        def __init__(self, args: Any, robot: Any) -> None:
+            pass
+
+        def step(self, tick: Any) -> None:
+            pass
+
+    impls = default_implementations()
+    impls.actions = {name: Idle for name in impls.actions}
+    prog = bind(s, robot=robot, check=False, implementations=impls)
+    t0 = CLOCK()
+    result = prog.run(Still(), time_limit_s=ticks * robot.period_s, frontend=Front)
+    return 1e6 * (CLOCK() - t0) / max(1, result.ticks)
+
+
 def bench_sim_figure() -> float | None:
     """The simulator engineer's full-step figure (µs), from ``benchmarks/bench_sim.py``."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -171,6 +227,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  closed loop   : {us_loop:7.2f} us/tick  {sim_s / best_loop:7.0f}x real time")
     print(f"  simulator only: {us_sim:7.2f} us/tick  {sim_s / best_sim:7.0f}x real time")
     print(f"  interpreter   : {us_loop - us_sim:7.2f} us/tick (engine + mechanisms + front end)")
+    print(f"  engine alone  : {engine_alone(s, robot, int(ticks)):7.2f} us/tick (no-op device, "
+          "front end and actions: the runtime's own share)")
     print(f"  ratio closed loop / simulator alone: {best_loop / best_sim:.2f}  (target <= 2)")
     print(f"  target >= 300x real time: {'met' if sim_s / best_loop >= 300 else 'NOT met'}")
     sim_bench = bench_sim_figure()
@@ -180,7 +238,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.profile:
         from pyinstrument import Profiler
 
-        profiler = Profiler(interval=0.0005)
+        profiler = Profiler(interval=0.001)
         sim2, prog2 = simulator(course, robot, seed), program(s, robot)
         profiler.start()
         prog2.run(sim2, time_limit_s=float(sim2.course.time_limit_s))

@@ -59,6 +59,8 @@ def bench_full(cmds: list[tuple[float, float, float]], record: bool) -> tuple[fl
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seconds", type=float, default=15.0, help="simulated seconds per figure")
+    parser.add_argument("--repeat", type=int, default=5,
+                        help="best of N repetitions (the machine is shared; default 5)")
     args = parser.parse_args()
     sim = Simulator("R", seed=0)
     period = sim.period_s
@@ -66,15 +68,18 @@ def main() -> None:
     t_init = time.perf_counter()
     Simulator("R", seed=1)
     t_init = time.perf_counter() - t_init
-    rows = [("bare pymunk step (R scene)", bench_pymunk(sim, n), n)]
+    reps = max(1, args.repeat)
+    rows = [("bare pymunk step (R scene)", min(bench_pymunk(sim, n) for _ in range(reps)), n)]
     cmds = drive_to_goal()
     for record in (False, True):
-        per, steps, score = bench_full(cmds, record)
+        runs = [bench_full(cmds, record) for _ in range(reps)]
+        per = min(r[0] for r in runs)
+        steps, score = runs[0][1], runs[0][2]
         rows.append((f"full simulator step{' + trace' if record else ''}", per, steps))
     gates = {g["name"]: g["t_s"] for g in score["gates"]}
     print(f"replayed run: {len(cmds) * period:.1f} s simulated, gates {gates}, failure {score['failure']}")
     print(f"control period {period * 1000:.1f} ms; simulator construction {t_init * 1000:.0f} ms "
-          "(raster cached per course)")
+          f"(raster cached per course); best of {reps}")
     for name, per, steps in rows:
         print(f"{name:34s} {per * 1e6:8.2f} us/step  {period / per:8.0f} x real time  ({steps} steps)")
 

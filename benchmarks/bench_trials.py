@@ -15,6 +15,7 @@ It includes starting the workers, so it shrinks as n grows.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -63,7 +64,11 @@ def main() -> int:
     # warm up this process (imports, course files) so every configuration starts alike
     execute(simulate_trial, trials[0])
 
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"(the machine is shared: wall times include other users' work)")
+    cpu0 = time.process_time()
     bare, ref = timed("bare loop (no engine)", lambda: [execute(simulate_trial, t) for t in trials])
+    bare_cpu = time.process_time() - cpu0
     w1, rec1 = timed("local, 1 worker (in-process)", on(lambda: LocalExecutor(1), trials))
     p1, _ = timed("local pool, 1 worker process", on(lambda: LocalExecutor(1, pool=True), trials))
     w2, rec2 = timed("local pool, 2 workers", on(lambda: LocalExecutor(2), trials))
@@ -76,7 +81,9 @@ def main() -> int:
         same = same and [comparable(r) for r in rec1] == [comparable(r) for r in recd]
     errors = sum(1 for r in rec1 if r.get("status") == "error")
 
-    print(f"\nper trial (bare loop): {bare / n * 1000:.0f} ms; errored trials: {errors}")
+    print(f"\nper trial (bare loop): {bare / n * 1000:.0f} ms wall, {bare_cpu / n * 1000:.0f} ms CPU; "
+          f"errored trials: {errors}")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     eff = w1 / (2 * w2)
     print(f"scaling 1 -> 2 workers (local): speed-up {w1 / w2:.2f}x, efficiency {100 * eff:.0f} % "
           f"(target >= 85 %)")
@@ -96,6 +103,10 @@ def main() -> int:
         on(factory, noop, noop_trial)()
         print(f"  {label:<22} {(time.perf_counter() - start) / 200 * 1000:8.2f} ms per trial (startup included)")
     print(f"records identical across engines and worker counts: {same}")
+    if not same:
+        ref_by = {r["key"]: comparable(r) for r in rec1}
+        odd = [r["trial"] for r in rec2 if comparable(r) != ref_by.get(r["key"])]
+        print(f"  local 2-worker records that differ from 1 worker: trials {odd}")
     return 0
 
 

@@ -74,6 +74,7 @@ class Rehearsal:
 
     def close(self) -> None:
         self.sim.close()
+        self.fake.close()  # keeps the motor log for inspection
         shutil.rmtree(self._dir, ignore_errors=True)
 
     # -- the bridge: one simulator period per fake time step -------------------

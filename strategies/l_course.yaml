@@ -1,3 +1,5 @@
+# Generated from l_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
+# (equal IR). The reasons behind the numbers are the comments in l_course.etr.
 strategy: seed_l_course
 robot: nxtrike
 course: L
@@ -21,16 +23,22 @@ calibration:
   req: [REQ03-01, REQ03-02, REQ03-03, REQ03-04]
 profiles:
   straight:
-    controller: advanced_pid(kp=0.6, ki=0.02, kd=0, max=100 %, high=100 %, low=84 %)
+    controller: advanced_pid(kp=0.8, ki=0.1, kd=0, max=100 %, high=100 %, low=84 %)
     req: [REQ03-06, REQ03-07, REQ02-09]
   curve:
-    controller: advanced_pid(kp=1.4, ki=0.05, kd=0.4, max=80 %, high=80 %, low=32 %)
+    controller: advanced_pid(kp=1.4, ki=0.3, kd=0.02, max=80 %, high=80 %, low=32 %)
     req: [REQ03-06, REQ03-07, REQ02-09]
   sharp:
-    controller: advanced_pid(kp=1.8, ki=0.1, kd=0.8, max=65 %, high=65 %, low=26 %)
+    controller: advanced_pid(kp=1.8, ki=0.6, kd=0.04, max=65 %, high=65 %, low=26 %)
     req: [REQ03-06, REQ03-07, REQ02-09]
+  tight:
+    controller: pid(kp=1.5, ki=0, kd=0.05, speed=30 %)
+    req: [REQ03-06]
+  board:
+    controller: pid(kp=1, ki=0, kd=0.2, speed=25 %)
+    req: [REQ03-06]
   slow:
-    controller: pid(kp=1.2, ki=0, kd=0.3, speed=35 %)
+    controller: pid(kp=1.2, ki=0, kd=0.03, speed=35 %)
     req: [REQ03-06]
 plan:
   - section: start_straight
@@ -43,7 +51,7 @@ plan:
     req: [REQ02-06, REQ02-09]
   - section: to_bridge
     do: line_trace(edge=left, profile=sharp)
-    until: course_distance >= 5400 mm
+    until: course_distance >= 4700 mm
     budget: 15 s
     req: [REQ02-06, REQ02-09]
   - run: double_bridge(trace=bridge_trace)
@@ -76,7 +84,7 @@ machines:
       found: final
   double_bridge:
     params:
-      trace: 600 mm
+      trace: 750 mm
     req: [REQ01-01, REQ01-02, REQ01-03, REQ01-04]
     initial: approach
     states:
@@ -84,10 +92,17 @@ machines:
         do: line_trace(edge=left, profile=slow)
         transitions:
           - when: wheel_stall(for=200 ms)
-            goto: climb
+            goto: square
         timeout:
           after: 10 s
-          goto: climb
+          goto: square
+        req: [REQ01-01]
+      square:
+        entry: [reanchor(course_distance=4921 mm)]
+        do: drive(steer=0 deg, left=0 %, right=0 %, time=300 ms)
+        transitions:
+          - when: done
+            goto: climb
         req: [REQ01-01]
       climb:
         do: climb_step()
@@ -102,13 +117,13 @@ machines:
             goto: step_down
         req: [REQ01-02]
       step_down:
-        do: straight(distance=120 mm, speed=40 %)
+        do: straight(distance=230 mm, speed=30 %)
         transitions:
           - when: done
             goto: align
         req: [REQ01-03]
       align:
-        do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=40 mm)
+        do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=80 mm)
         transitions:
           - when: wheel_stall(for=150 ms)
             goto: check
@@ -132,27 +147,40 @@ machines:
       finish: final
   area_2:
     req: [REQ01-05, REQ01-06, REQ01-07, REQ01-08]
-    initial: approach
+    initial: to_curve
     states:
+      to_curve:
+        do: line_trace(edge=right, profile=tight)
+        transitions:
+          - when: course_distance >= 6450 mm
+            goto: approach
+        req: [REQ01-05]
       approach:
-        do: line_trace(edge=left, profile=slow)
+        do: line_trace(edge=right, profile=board)
         transitions:
           - when: wheel_stall(for=200 ms)
-            goto: climb
+            goto: square
         timeout:
           after: 10 s
-          goto: climb
+          goto: square
+        req: [REQ01-05]
+      square:
+        entry: [reanchor(course_distance=6564 mm)]
+        do: drive(steer=0 deg, left=0 %, right=0 %, time=300 ms)
+        transitions:
+          - when: done
+            goto: climb
         req: [REQ01-05]
       climb:
         do: climb_step()
         transitions:
           - when: done
-            goto: square
+            goto: settle
         req: [REQ01-05]
-      square:
-        do: line_trace(edge=left, speed=25 %)
+      settle:
+        do: turn(angle=-9 deg, speed=20 %)
         transitions:
-          - when: distance >= 20 mm
+          - when: done
             goto: read
         req: [REQ01-05]
       read:

@@ -1,3 +1,5 @@
+# Generated from r_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
+# (equal IR). The reasons behind the numbers are the comments in r_course.etr.
 strategy: seed_r_course
 robot: nxtrike
 course: R
@@ -9,6 +11,11 @@ params:
     range: [0 mm, 30 mm]
     doc: Figure L back-up before the turn (REQ01-11)
     req: [REQ01-11]
+  park_back:
+    value: 10 mm
+    range: [0 mm, 60 mm]
+    doc: parallel parking back-up between the turns
+    req: [REQ01-21]
   train_wait:
     value: 1 s
     range: [0 s, 3 s]
@@ -21,81 +28,74 @@ calibration:
   req: [REQ03-01, REQ03-02, REQ03-03, REQ03-04]
 profiles:
   straight:
-    controller: advanced_pid(kp=0.6, ki=0.02, kd=0, max=100 %, high=100 %, low=84 %)
+    controller: advanced_pid(kp=0.8, ki=0.1, kd=0, max=100 %, high=100 %, low=84 %)
     req: [REQ03-06, REQ03-07, REQ02-05]
   curve:
-    controller: advanced_pid(kp=1.4, ki=0.05, kd=0.4, max=80 %, high=80 %, low=32 %)
+    controller: advanced_pid(kp=1.4, ki=0.3, kd=0.02, max=80 %, high=80 %, low=32 %)
     req: [REQ03-06, REQ03-07, REQ02-05]
   sharp:
-    controller: advanced_pid(kp=1.8, ki=0.1, kd=0.8, max=65 %, high=65 %, low=26 %)
+    controller: advanced_pid(kp=1.8, ki=0.6, kd=0.04, max=65 %, high=65 %, low=26 %)
     req: [REQ03-06, REQ03-07, REQ02-05]
   board:
-    controller: pid(kp=1.2, ki=0, kd=0.3, speed=40 %)
+    controller: pid(kp=0.8, ki=0, kd=0.05, speed=25 %)
+    req: [REQ03-06]
+  on_board:
+    controller: pid(kp=0.6, ki=0, kd=0.05, speed=15 %)
     req: [REQ03-06]
 plan:
   - section: start_straight
     do: line_trace(edge=left, profile=straight)
-    until: course_distance >= 3900 mm
+    until: course_distance >= 3600 mm
     req: [REQ02-01, REQ02-05]
   - section: curve_1
     do: line_trace(edge=left, profile=curve)
-    until: course_distance >= 4600 mm
+    until: course_distance >= 4450 mm
     req: [REQ02-01, REQ02-05]
   - section: straight_2
     do: line_trace(edge=left, profile=straight)
-    until: course_distance >= 5400 mm
+    until: course_distance >= 5500 mm
     req: [REQ02-01, REQ02-05]
   - section: curve_2
-    do: line_trace(edge=left, profile=sharp)
-    until: course_distance >= 6450 mm
+    do: line_trace(edge=left, profile=curve)
+    until: course_distance >= 6700 mm
     req: [REQ02-01, REQ02-05]
   - section: to_gate_r
     do: line_trace(edge=left, profile=straight)
-    until: course_distance >= 7450 mm
+    until: course_distance >= 8650 mm
+    req: [REQ02-01, REQ02-05]
+  - section: gate_r
+    do: line_trace(edge=left, profile=curve)
+    until: course_distance >= 8960 mm
     budget: 20 s
     req: [REQ02-01, REQ02-05]
-  - run: u_turn()
-    as: turn_back
+  - section: turn_back
+    do: circle_turn(angle=200 deg, radius=210 mm, speed=50 %)
+    until: line_found and distance >= 400 mm
     req: [REQ02-02]
-  - section: return_straight
-    do: line_trace(edge=right, profile=straight)
-    until: course_distance >= 11600 mm
+  - section: settle
+    do: line_trace(edge=right, profile=board)
+    until: course_distance >= 10100 mm
     req: [REQ02-03, REQ02-05]
   - section: to_goal
-    do: line_trace(edge=right, profile=curve)
-    until: course_distance >= 12300 mm
+    do: line_trace(edge=right, profile=straight)
+    until: course_distance >= 11450 mm
     budget: 20 s
     req: [REQ02-03, REQ02-05]
-  - section: to_figure_l
-    do: line_trace(edge=left, profile=board)
-    until: course_distance >= 12800 mm
+  - section: after_goal
+    do: line_trace(edge=right, profile=sharp)
+    until: course_distance >= 12200 mm
     req: [REQ02-04, REQ02-05]
   - run: figure_l(back=back_up)
     as: figure_l
-    budget: 30 s
+    budget: 30 s  # etrobo: ignore[E401] counted after the goal gate, not part of the 45 s run time
     req: [REQ02-04]
   - run: shinkansen(wait_after=train_wait)
     as: shinkansen
     req: [REQ01-18, REQ01-19]
-  - run: parallel_parking()
+  - run: parallel_parking(back=park_back)
     as: parallel_parking
     req: [REQ01-20, REQ01-21]
 machines:
-  u_turn:
-    req: [REQ02-02]
-    initial: swing
-    states:
-      swing:
-        do: drive(steer=80 deg, left=60 %, right=10 %)
-        transitions:
-          - when: heading >= 170 deg
-            goto: find
-      find:
-        do: search_line(swing=60 deg, first=right)
-        transitions:
-          - when: done
-            goto: finish
-      finish: final
   figure_l:
     params:
       back: 15 mm
@@ -103,7 +103,7 @@ machines:
     initial: approach
     states:
       approach:
-        do: line_trace(edge=left, profile=board)
+        do: line_trace(edge=right, profile=board)
         transitions:
           - when: wheel_stall(for=200 ms)
             goto: climb
@@ -112,18 +112,20 @@ machines:
           goto: climb
         req: [REQ01-09]
       climb:
-        do: climb_step()
+        entry: [reanchor(course_distance=12730 mm)]
+        do: climb_step(climb=100 %, climb_time=400 ms)
         transitions:
           - when: done
             goto: find_t
         req: [REQ01-09]
       find_t:
-        do: line_trace(edge=right, profile=board)
+        do: line_trace(edge=right, profile=on_board)
         transitions:
-          - when: t_junction
+          - when: t_junction(length=10 mm)
+            if: distance >= 150 mm
             goto: back
             effect: [stop()]
-          - when: distance >= 600 mm
+          - when: distance >= 260 mm
             goto: back
             effect: [stop()]
         req: [REQ01-10]
@@ -131,32 +133,50 @@ machines:
         do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=back)
         transitions:
           - when: done
+            goto: ahead
+        req: [REQ01-11]
+      ahead:
+        do: straight(distance=160 mm, speed=30 %)
+        transitions:
+          - when: done
             goto: turn
         req: [REQ01-11]
       turn:
-        do: drive(steer=55 deg, left=80 %, right=0 %, distance=50 mm)
+        do: turn(angle=80 deg, speed=25 %)
         transitions:
           - when: done
             goto: descend
         req: [REQ01-12]
       descend:
-        do: line_trace(edge=left, profile=board)
+        do: line_trace(edge=right, profile=on_board)
         transitions:
-          - when: distance >= 400 mm
+          - when: course_distance >= 13640 mm
+            goto: step_down
+        req: [REQ01-13]
+      step_down:
+        do: straight(distance=250 mm, speed=30 %)
+        transitions:
+          - when: done
             goto: finish
         req: [REQ01-13]
       finish: final
   shinkansen:
     params:
       wait_after: 1 s
-      platform: 250 mm
     req: [REQ01-18, REQ01-19]
-    initial: approach
+    initial: curve
     states:
-      approach:
-        do: line_trace(edge=left, profile=board)
+      curve:
+        do: circle_turn(angle=-120 deg, radius=200 mm, speed=40 %)
         transitions:
-          - when: distance >= 300 mm
+          - when: line_found and distance >= 250 mm
+            goto: approach
+          - when: done
+            goto: approach
+      approach:
+        do: line_trace(edge=right, profile=board)
+        transitions:
+          - when: course_distance >= 14420 mm
             goto: watch_1
             effect: [stop()]
         req: [REQ01-19]
@@ -176,15 +196,15 @@ machines:
             goto: cross_1
         req: [REQ01-18]
       cross_1:
-        do: straight(distance=250 mm, speed=70 %)
+        do: straight(distance=300 mm, speed=60 %)
         transitions:
           - when: done
             goto: platform
         req: [REQ01-18]
       platform:
-        do: line_trace(edge=left, profile=board)
+        do: line_trace(edge=right, profile=on_board)
         transitions:
-          - when: distance >= platform
+          - when: course_distance >= 14900 mm
             goto: watch_2
             effect: [stop()]
         req: [REQ01-19]
@@ -204,43 +224,45 @@ machines:
             goto: cross_2
         req: [REQ01-18]
       cross_2:
-        do: straight(distance=250 mm, speed=70 %)
+        do: straight(distance=650 mm, speed=60 %)
         transitions:
           - when: done
             goto: finish
         req: [REQ01-18]
       finish: final
   parallel_parking:
+    params:
+      back: 10 mm
     req: [REQ01-20, REQ01-21]
     initial: approach
     states:
       approach:
-        do: line_trace(edge=left, profile=board)
+        do: line_trace(edge=right, profile=board)
         transitions:
-          - when: distance >= 500 mm
+          - when: course_distance >= 16250 mm
             goto: turn_in
             effect: [stop()]
         req: [REQ01-20]
       turn_in:
-        do: drive(steer=67 deg, left=60 %, right=13 %)
+        do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: left_encoder >= 455 deg and right_encoder >= 100 deg
+          - when: right_encoder >= 430 deg
             goto: back
         req: [REQ01-21]
       back:
-        do: straight(distance=-49 mm, speed=30 %)
+        do: straight(distance=-back, speed=30 %)
         transitions:
           - when: done
             goto: turn_out
         req: [REQ01-21]
       turn_out:
-        do: drive(steer=67 deg, left=60 %, right=13 %)
+        do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: left_encoder >= 455 deg and right_encoder >= 100 deg
+          - when: right_encoder >= 430 deg
             goto: parked
         req: [REQ01-21]
       parked:
-        do: stop()
+        do: wait(time=1500 ms)
         transitions:
           - when: done
             goto: finish

@@ -79,9 +79,14 @@ def run(args: argparse.Namespace) -> int:
         prompt_used = prompt
     meta = {"strategy": strategy.name, "path": path, "device": args.device, "robot": profile.name,
             "address": args.address or "", "overrides": list(args.overrides)}
+    origin = (0.0, 0.0, 0.0)
     if rehearsal is not None:
         meta.update({"course": args.rehearse, "rehearsal": True})
-    code = execute(strategy, parsed, profile, device, meta=meta, trace_path=args.trace,
+        truth = rehearsal.sim.truth
+        origin = (truth.x_mm, truth.y_mm, truth.heading_deg)
+    elif strategy.course:
+        origin = _course_start(strategy.course, meta)
+    code = execute(strategy, parsed, profile, device, meta=meta, trace_path=args.trace, origin=origin,
                    confirm=None if (args.yes or prompt_used is None) else prompt_used,
                    time_limit_s=args.time_limit, name=f"{args.device} robot")
     if rehearsal is not None:
@@ -93,6 +98,18 @@ def run(args: argparse.Namespace) -> int:
     return code
 
 
+def _course_start(course: str, meta: dict[str, Any]) -> tuple[float, float, float]:
+    """The start pose of the strategy's course, so a real run's trace overlays the course plot."""
+    try:
+        from etrobo_dsl.sim import load_course
+
+        start = load_course(course).start
+    except Exception:  # noqa: BLE001 - an unknown course only costs the overlay
+        return (0.0, 0.0, 0.0)
+    meta["course"] = course
+    return (start.x_mm, start.y_mm, start.heading_deg)
+
+
 def open_device(backend: str, profile: RobotProfile, address: str | None, period_ms: float | None,
                 prompt: Any) -> Any:
     """Connect to the robot (hardware library imported only now)."""
@@ -100,10 +117,7 @@ def open_device(backend: str, profile: RobotProfile, address: str | None, period
     if backend == "ev3dev":
         from etrobo_dsl.devices.ev3dev import EV3DevDevice
 
-        device = EV3DevDevice(profile, sysfs_root=address, prompt=prompt)
-        if period_s:
-            device.period_s = device.timer.period_s = period_s
-        return device
+        return EV3DevDevice(profile, sysfs_root=address, prompt=prompt, period_s=period_s)
     from etrobo_dsl.devices.nxt import NXTDevice
 
     return NXTDevice(profile, address=address, prompt=prompt, period_s=period_s)
@@ -111,7 +125,7 @@ def open_device(backend: str, profile: RobotProfile, address: str | None, period
 
 def execute(strategy: Any, overrides: dict[str, Any], profile: RobotProfile, device: Any, *,
             meta: dict[str, Any], trace_path: str | None, confirm: Any, time_limit_s: float,
-            name: str, out: Any = None) -> int:
+            name: str, out: Any = None, origin: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> int:
     """Bind and run ``strategy`` on ``device`` under the fail-safe; returns the exit code.
 
     The trace (when asked for) is written in ``finally``: after a fault, Ctrl-C or a
@@ -131,7 +145,7 @@ def execute(strategy: Any, overrides: dict[str, Any], profile: RobotProfile, dev
     result, code = None, 0
     try:
         with safe:
-            factory = _frontend_factory(recorder, log, confirm, device)
+            factory = _frontend_factory(recorder, log, confirm, device, origin)
             result = program.run(safe, time_limit_s=time_limit_s, frontend=factory)
     except RunAborted as exc:
         code = exc.exit_code
@@ -165,7 +179,8 @@ def _recorder(meta: dict[str, Any]) -> Any:
     return TraceRecorder(meta=dict(meta))
 
 
-def _frontend_factory(recorder: Any, log: Any, confirm: Any, device: Any) -> Any:
+def _frontend_factory(recorder: Any, log: Any, confirm: Any, device: Any,
+                      origin: tuple[float, float, float]) -> Any:
     """The runtime's front end, plus a trace row per tick and the start confirmation.
 
     The runtime builds the front end right after calibration and before the first
@@ -181,17 +196,27 @@ def _frontend_factory(recorder: Any, log: Any, confirm: Any, device: Any) -> Any
             wait_for_user("ready: the motors will move. Press Enter to start (Ctrl-C stops at any time)",
                           confirm, None, timer.sleep if timer else (lambda s: None), 0.01)
         inner = FrontEnd(robot, black, white, threshold)
-        return inner if recorder is None else _RecordingFrontEnd(inner, recorder, log)
+        return inner if recorder is None else _RecordingFrontEnd(inner, recorder, log, origin)
 
     return factory
 
 
 class _RecordingFrontEnd:
-    """Records one trace row per tick from what the runtime computed (odometry pose)."""
+    """Records one trace row per tick from what the runtime computed (odometry pose).
 
-    def __init__(self, inner: Any, recorder: Any, log: Any) -> None:
+    The odometry starts at (0, 0) heading along +x, turning + = right with y to the
+    right; the trace is in the course frame (y up, heading counter-clockwise), placed
+    at ``origin`` (x, y, heading) = the course's start pose when there is one.
+    """
+
+    def __init__(self, inner: Any, recorder: Any, log: Any,
+                 origin: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        import math
+
         self.inner, self.recorder, self.log = inner, recorder, log
         self._label = None
+        self._x0, self._y0, self._h0 = origin
+        self._cos, self._sin = math.cos(math.radians(self._h0)), math.sin(math.radians(self._h0))
 
     def update(self, reading: Any, tick: Any) -> None:
         self.inner.update(reading, tick)
@@ -202,8 +227,10 @@ class _RecordingFrontEnd:
             self._label = self.log.label
             self.recorder.set_label(self._label)
         odo = tick.odo
-        # the runtime's odometry turns + = right with y to the right; traces are y up, CCW
-        self.recorder.row(tick.t_s, odo.x_mm, -odo.y_mm, -odo.heading_deg, tick.light_raw, tick.sonar_cm,
+        ahead, leftward = odo.x_mm, -odo.y_mm
+        x = self._x0 + ahead * self._cos - leftward * self._sin
+        y = self._y0 + ahead * self._sin + leftward * self._cos
+        self.recorder.row(tick.t_s, x, y, self._h0 - odo.heading_deg, tick.light_raw, tick.sonar_cm,
                           left, right, tick.steer_deg, odo.speed_mm_s)
         return left, right, steer
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import tempfile
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -35,8 +36,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
     add_common(parser)
     parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to FILE")
-    parser.add_argument("--plot", metavar="FILE.png", help="draw the run (course, path, signals) to FILE.png")
-    parser.add_argument("--events", action="store_true", help="list the event log (with --json: in the object)")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="draw the run (course, path, signals) to FILE.png")
+    parser.add_argument("--events", action="store_true",
+                        help="list the event log (with --json: in the object)")
 
 
 def per_run_path(path: str | None, index: int, count: int, name: str) -> str | None:
@@ -53,22 +56,25 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
     from etrobo_dsl.simulate import simulate
 
     runs = []
-    for i, path in enumerate(paths):
-        name = Path(path).stem
-        trace_i = per_run_path(trace, i, len(paths), name)
-        plot_i = per_run_path(plot, i, len(paths), name)
-        if plot_i and not trace_i:
-            trace_i = str(Path(plot_i).with_suffix(".trace.npz"))
-        try:
-            run = simulate(path, course=course, seed=args.seed, overrides=args.overrides,
-                           randomize=args.randomize, trace_path=trace_i,
-                           events=bool(getattr(args, "events", False)))
-        except StrategyError as err:
-            print_refusal(path, err)
-            raise Refused() from None
-        if plot_i:
-            run["plot"] = str(draw(run["trace"], plot_i, f"{run['strategy']} on {run['course']}"))
-        runs.append(run)
+    with tempfile.TemporaryDirectory(prefix="etrobo-dsl-") as scratch:
+        for i, path in enumerate(paths):
+            name = Path(path).stem
+            trace_i = per_run_path(trace, i, len(paths), name)
+            plot_i = per_run_path(plot, i, len(paths), name)
+            if plot_i and not trace_i:  # a plot needs a trace; not kept unless asked for
+                trace_i = str(Path(scratch) / f"{i}-{name}.npz")
+            try:
+                run = simulate(path, course=course, seed=args.seed, overrides=args.overrides,
+                               randomize=args.randomize, trace_path=trace_i,
+                               events=bool(getattr(args, "events", False)))
+            except StrategyError as err:
+                print_refusal(path, err)
+                raise Refused() from None
+            if plot_i:
+                run["plot"] = str(draw(run["trace"], plot_i, f"{run['strategy']} on {run['course']}"))
+                if not trace:
+                    del run["trace"]
+            runs.append(run)
     return runs
 
 
@@ -184,8 +190,9 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
             parts.append(f"— {f['detail']}")
         con.print("  " + " ".join(parts))
     speed = r["sim_time_s"] / r["wall_time_s"] if r.get("wall_time_s") else 0.0
+    count = r["events"] if isinstance(r["events"], int) else len(r["events"])
     con.print(f"  [dim]simulated {r['sim_time_s']:.2f} s in {r['wall_time_s']:.2f} s wall "
-              f"({speed:.0f}x real time), {r['events'] if isinstance(r['events'], int) else len(r['events'])} events[/]")
+              f"({speed:.0f}x real time), {count} events[/]")
     if r.get("trace"):
         con.print(f"  trace: {r['trace']}")
     if r.get("plot"):

@@ -45,6 +45,11 @@ _ROLE_NAMES = {
 
 
 def _import_ev3dev2() -> Any:
+    import logging
+
+    # ev3dev2.button warns at import when evdev (the brick's buttons) is missing, which is
+    # always the case off the brick (rehearsal); we never use the buttons.
+    logging.getLogger("ev3dev2.button").addHandler(logging.NullHandler())
     try:
         import ev3dev2  # noqa: F401 - the hardware library, only on demand
         import ev3dev2.motor
@@ -95,23 +100,26 @@ class EV3DevDevice:
         clock: Clock | None = None,
         sleep: Sleep | None = None,
         prompt: CalibrationPrompt | None = None,
+        period_s: float | None = None,
     ) -> None:
         import time
 
         self.profile = profile
         self.config: DeviceConfig = device_config(profile, self.backend, DEFAULT_PORTS)
-        self.period_s = self.config.period_s
+        self.period_s = period_s or self.config.period_s
         self.steering = SteeringRule.from_profile(self.config.steering, profile.limits.get("steer_limit_deg"))
         self.clock = clock or time.monotonic
         self.timer = LoopTimer(self.period_s, self.clock, sleep or time.sleep)
         self.prompt = prompt
         self._steer_target = 0.0
+        self._steer_now = 0.0  # last measured steering angle, for the position control
         self._running = False
         self._last_sonar = (float("-inf"), 255.0)
         lib = _import_ev3dev2()
         root = sysfs_root or os.environ.get("ETROBO_EV3_SYSFS")
         self._m: dict[str, Any] = {}
         self._s: dict[str, Any] = {}
+        self._modes: dict[int, str] = {}  # sensor -> the mode this adapter set
         with _device_root(root):
             motor_classes = {
                 "left_motor": lib.motor.LargeMotor, "right_motor": lib.motor.LargeMotor, "steer_motor": lib.motor.Motor,
@@ -131,10 +139,13 @@ class EV3DevDevice:
                     motor.stop_action = "brake"
                     motor.command = "stop"
                 self._enc0 = {role: motor.position for role, motor in self._m.items()}
-                if "light" in self._s:
-                    self._s["light"].mode = "COL-REFLECT"
-                if "gyro" in self._s:
-                    self._s["gyro"].mode = "GYRO-RATE"
+                for role, mode in (("light", "COL-REFLECT"), ("gyro", "GYRO-RATE"), ("touch", "TOUCH"),
+                                   ("sonar", "US-DIST-CM")):
+                    if role in self._s:
+                        self._s[role].mode = mode
+                        self._modes[id(self._s[role])] = mode
+                # US-DIST-CM reports fixed point (decimals = 1 on the EV3 sensor)
+                self._sonar_scale = 10.0 ** -self._s["sonar"].decimals if "sonar" in self._s else 1.0
             except DeviceError:
                 self._close_quietly()
                 raise
@@ -174,7 +185,7 @@ class EV3DevDevice:
         gyro = float(self._value(s["gyro"], "GYRO-RATE")) if "gyro" in s else 0.0
         touch = bool(self._value(s["touch"], "TOUCH")) if "touch" in s else False
         if "sonar" in s and now - self._last_sonar[0] >= self.config.sonar_period_s:
-            sonar = self._value(s["sonar"], "US-DIST-CM") * s["sonar"]._scale("US_DIST_CM")
+            sonar = self._value(s["sonar"], "US-DIST-CM") * self._sonar_scale
             self._last_sonar = (now, float(min(255.0, max(0.0, round(sonar)))))
         battery = (self._battery.measured_voltage / 1e6) if self._battery is not None else float(
             self.profile.section("battery").get("new_v", 9.0))
@@ -184,12 +195,14 @@ class EV3DevDevice:
             steer_deg=steer, sonar_cm=self._last_sonar[1], gyro_dps=gyro, battery_v=battery, touch=touch,
         )
 
-    @staticmethod
-    def _value(sensor: Any, mode: str) -> int:
-        # Same as the library's typed properties, minus a mode read per tick when the
-        # mode is already right (it is set once at start-up).
-        if sensor.mode != mode:
+    def _value(self, sensor: Any, mode: str) -> int:
+        """``value0`` in ``mode``. The adapter owns the sensors' modes, so it remembers
+        the mode it set instead of reading it back every tick (the library's typed
+        properties read ``mode`` on every call: one more sysfs read per sensor)."""
+        key = id(sensor)
+        if self._modes.get(key) != mode:
             sensor.mode = mode
+            self._modes[key] = mode
         return int(sensor.value(0))
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
@@ -197,7 +210,7 @@ class EV3DevDevice:
         m = self._m
         m["left_motor"].duty_cycle_sp = _duty(left_pct)
         m["right_motor"].duty_cycle_sp = _duty(right_pct)
-        m["steer_motor"].duty_cycle_sp = _duty(self.steering.pwm(steer_deg, getattr(self, "_steer_now", 0.0)))
+        m["steer_motor"].duty_cycle_sp = _duty(self.steering.pwm(steer_deg, self._steer_now))
         if not self._running:
             for motor in m.values():
                 motor.command = "run-direct"

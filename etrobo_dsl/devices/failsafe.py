@@ -29,7 +29,7 @@ from typing import Any, TypeVar
 
 from etrobo_dsl.devices.deadline import deadline
 from etrobo_dsl.devices.port import Device, Reading, Surface
-from etrobo_dsl.errors import DeviceError
+from etrobo_dsl.errors import DeviceError, DeviceTimeout
 
 T = TypeVar("T")
 
@@ -81,12 +81,21 @@ class FailSafe:
         self._previous: dict[int, Any] = {}
         self._holding = False  # signals are held off while stopping
         self._pending: int | None = None
+        self._alarm = False  # the read watchdog's SIGALRM handler is installed
 
     # -- the Device port -------------------------------------------------------
     def read(self) -> Reading:
-        def _read() -> Reading:
-            with deadline(self.read_deadline_s, f"{self.name}: sensor read", self._emergency_stop):
-                return self.device.read()
+        if self._alarm:  # main thread: the handler is installed for the run, arm it per read
+            def _read() -> Reading:
+                signal.setitimer(signal.ITIMER_REAL, self.read_deadline_s)
+                try:
+                    return self.device.read()
+                finally:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+        else:
+            def _read() -> Reading:
+                with deadline(self.read_deadline_s, f"{self.name}: sensor read", self._emergency_stop):
+                    return self.device.read()
 
         return self._guard("read", _read)
 
@@ -115,9 +124,13 @@ class FailSafe:
 
     # -- context ---------------------------------------------------------------
     def __enter__(self) -> "FailSafe":
-        if self.handle_signals and threading.current_thread() is threading.main_thread():
+        main = threading.current_thread() is threading.main_thread()
+        if self.handle_signals and main:
             for signum in (signal.SIGINT, signal.SIGTERM):
                 self._previous[signum] = signal.signal(signum, self._on_signal)
+        if main and hasattr(signal, "setitimer") and self.read_deadline_s > 0:
+            self._previous[signal.SIGALRM] = signal.signal(signal.SIGALRM, self._on_alarm)
+            self._alarm = True
         return self
 
     def __exit__(
@@ -131,6 +144,9 @@ class FailSafe:
         try:
             self._stop()
         finally:
+            if self._alarm:
+                signal.setitimer(signal.ITIMER_REAL, 0)
+                self._alarm = False
             for signum, handler in self._previous.items():
                 signal.signal(signum, handler)
             self._previous.clear()
@@ -142,6 +158,12 @@ class FailSafe:
             return
         self.fault = f"stopped by {signal.Signals(signum).name}"
         raise RunAborted(signum)
+
+    def _on_alarm(self, signum: int, frame: FrameType | None) -> None:
+        # Raised inside the blocked read (PEP 475: a handler that raises ends the system
+        # call), which unwinds any transport lock; _guard then stops the motors.
+        raise DeviceTimeout(f"{self.name}: sensor read did not answer within {self.read_deadline_s:g} s",
+                            hint="check the cable or Bluetooth link and that the device is switched on")
 
     def _guard(self, what: str, call: Callable[[], T]) -> T:
         try:

@@ -19,6 +19,7 @@ every motor; if that fails too, it says so loudly: stop the robot by hand.
 
 from __future__ import annotations
 
+import logging
 import re
 from collections.abc import Callable
 from typing import Any
@@ -110,7 +111,7 @@ class NXTDevice:
         self.clock = clock or time.monotonic
         self.timer = LoopTimer(self.period_s, self.clock, sleep or time.sleep)
         self.prompt = prompt
-        self.address = address or "the first NXT found (USB, then Bluetooth)"
+        self.address = address or "any address (USB, then Bluetooth)"
         self._connect = connect or (None if brick is not None else self._locate(address))
         self._powers: dict[str, int | None] = {r: None for r in ("left_motor", "right_motor", "steer_motor")}
         self._last_sonar = (float("-inf"), 255.0)
@@ -131,21 +132,28 @@ class NXTDevice:
         return connect
 
     def _open_brick(self) -> Any:
-        assert self._connect is not None  # set whenever no brick was given
+        if self._connect is None:
+            raise DeviceError("nxt: neither a brick nor a way to connect to one was given")
+        said = _BackendLog()
         try:
-            return self._connect()
+            with said:
+                return self._connect()
         except self.lib.locator.BrickNotFoundError:
-            raise DeviceError(f"nxt: no NXT brick found at {self.address}",
+            raise DeviceError(f"nxt: no NXT brick found at {self.address}{said.text()}",
                               hint="switch the NXT on; check the USB cable, or pair it for Bluetooth "
                                    "and give --address 00:16:53:XX:XX:XX") from None
         except DeviceError:
             raise
         except Exception as exc:  # noqa: BLE001 - backend errors (USB permissions, BT) as one message
-            raise DeviceError(f"nxt: could not connect to the NXT at {self.address}: {exc}") from None
+            hint = ("USB needs libusb and pyusb, Bluetooth needs pybluez (pip install pyusb pybluez)"
+                    if "backend" in str(exc).lower() else None)
+            raise DeviceError(f"nxt: could not connect to the NXT at {self.address}: {exc}{said.text()}",
+                              hint=hint) from None
 
     def _setup(self) -> None:
         lib, ports = self.lib, self.config.ports
         try:
+            self.brick.keep_alive()  # one round trip: is anybody there (and keep the brick awake)
             self._motor_port = {r: lib.motor.Port[ports[r]] for r in self._powers}
             self._m = {r: lib.motor.Motor(self.brick, p) for r, p in self._motor_port.items()}
             self._enc0 = {r: m.get_tacho().tacho_count for r, m in self._m.items()}
@@ -245,6 +253,34 @@ class NXTDevice:
             self.brick.close()
         except Exception:  # noqa: BLE001 - best effort on the way out
             pass
+
+
+class _BackendLog(logging.Handler):
+    """Collects what nxt-python's backends log while connecting (they log failures with
+    a traceback; the user gets the one-line reasons inside our error instead)."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.INFO)
+        self.lines: list[str] = []
+        self._logger = logging.getLogger("nxt")
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if record.levelno >= logging.WARNING:
+            reason = f": {record.exc_info[1]}" if record.exc_info and record.exc_info[1] else ""
+            self.lines.append(record.getMessage() + reason)
+
+    def __enter__(self) -> "_BackendLog":
+        self._propagate = self._logger.propagate
+        self._logger.addHandler(self)
+        self._logger.propagate = False
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._logger.removeHandler(self)
+        self._logger.propagate = self._propagate
+
+    def text(self) -> str:
+        return f" ({'; '.join(self.lines)})" if self.lines else ""
 
 
 def _power(pct: float) -> int:

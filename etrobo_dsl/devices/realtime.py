@@ -51,13 +51,13 @@ class LoopTimer:
         """Account this tick and sleep until the next deadline."""
         if self._tick_start is None:
             self.start()
-        assert self._tick_start is not None
+        start = self._tick_start if self._tick_start is not None else self.clock()
         now = self.clock()
-        loop = now - self._tick_start
+        loop = now - start
         self.ticks += 1
         self.total_loop_s += loop
         self.max_loop_s = max(self.max_loop_s, loop)
-        deadline = self._tick_start + self.period_s
+        deadline = start + self.period_s
         if now > deadline:
             # Overrun: skip the lost deadlines instead of bursting to catch up.
             self.missed += 1

@@ -63,16 +63,16 @@ class LexError(Exception):
         self.char, self.line, self.column = char, line, column
 
 
-def terminal_tables(terminals: Iterable[Any]) -> tuple[dict[str, str], dict[str, tuple[str, ...]], Any]:
+def terminal_tables(terminals: Iterable[Any]) -> tuple[dict[str, str], dict[str, tuple[str, ...]], str]:
     """From lark's terminal definitions: word -> keyword terminal, sign -> candidate
-    terminals, and the compiled ``REQ_ID`` pattern."""
+    terminals, and the regex (blanks skipped first) that scans a ``REQ_ID``."""
     keywords: dict[str, str] = {}
     punct: dict[str, list[str]] = {p: [] for p in PUNCTUATION}
-    req_id = None
+    req_id = ""
     for term in terminals:
         regexp = term.pattern.to_regexp()
         if term.name == "REQ_ID":
-            req_id = re.compile(_SKIP_RE + "(?P<REQ_ID>" + regexp + ")")
+            req_id = _SKIP_RE + "(?P<REQ_ID>" + regexp + ")"
         if type(term.pattern).__name__ == "PatternStr" and _WORD.fullmatch(term.pattern.value):
             keywords[term.pattern.value] = term.name
         for p in PUNCTUATION:

@@ -1,10 +1,10 @@
 """The parser: lark's LALR(1) tables for ``grammar/etr.lark``, run by a small driver.
 
-lark analyses the grammar once per process (tables, rule callbacks bound to the
-:class:`~etrobo_dsl.lang.transformer.IRBuilder`); :func:`parse` then runs those
-tables with :mod:`etrobo_dsl.lang.lexer` in a tight loop, because lark's own
-interactive parser costs too much per token for a 2,000-state strategy. The result is
-the same as lark's ``Lark.parse`` with the same transformer (a test checks this).
+lark analyses the grammar once (:mod:`etrobo_dsl.lang.tables`, cached between runs,
+so a later run does not even import lark); :func:`parse` runs those tables with
+:mod:`etrobo_dsl.lang.lexer` in a tight loop, because lark's own interactive parser
+costs too much per token for a 2,000-state strategy. The result is the same as
+lark's ``Lark.parse`` with the same transformer (a test checks this).
 
 Syntax errors never raise: the driver reports the error, skips the offending token
 and continues, so a file with several mistakes gets several findings. Only the first
@@ -13,24 +13,22 @@ error of each statement is reported; the ones after it are usually its echoes.
 
 from __future__ import annotations
 
-import os
 import re
 import threading
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
-from lark import Lark
-from lark.parse_tree_builder import ExpandSingleChild
-
 from etrobo_dsl import ir
 from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lang.codes import diag
-from etrobo_dsl.lang.lexer import Lexer, LexError, terminal_tables
+from etrobo_dsl.lang import tables
+from etrobo_dsl.lang.lexer import Lexer, LexError
 from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH, MAX_SYNTAX_ERRORS
 from etrobo_dsl.lang.syntax_errors import Problem, to_diagnostic
-from etrobo_dsl.lang.transformer import ExprTooDeep, IRBuilder
+from etrobo_dsl.lang.items import ExprTooDeep
+from etrobo_dsl.lang.transformer import IRBuilder
 from etrobo_dsl.units import UNITS
 
 START_SYMBOLS = ("start", "expr_start", "action_start")
@@ -42,8 +40,7 @@ def grammar_text() -> str:
 
 
 @dataclass
-class _Tables:
-    lark: Lark
+class _Runtime:
     builder: IRBuilder
     #: state -> terminal or rule name -> (shift?, next state | rule index)
     states: dict[int, dict[str, tuple[bool, int]]]
@@ -60,72 +57,40 @@ class _Tables:
 
 
 _lock = threading.Lock()
-_tables: _Tables | None = None
+_runtime: _Runtime | None = None
+_lark: Any = None
 
 
-def _cache_file() -> str | None:
-    """Where lark keeps its analysed tables between runs (0.4 s -> 0.02 s at start-up).
+def lark_parser() -> Any:
+    """lark's own parser for the grammar, with the same callbacks (tests compare with it)."""
+    global _lark
+    from lark import Token
 
-    In the user's own cache directory, not the shared temp directory, since lark
-    stores the tables as a pickle; lark checks the grammar's hash before using it.
-    ``None`` (no cache) when that directory cannot be made.
-    """
-    if os.environ.get("ETROBO_DSL_NO_CACHE"):
-        return None
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = os.path.join(base, "etrobo-dsl")
-    try:
-        os.makedirs(folder, mode=0o700, exist_ok=True)
-    except OSError:
-        return None
-    if not os.access(folder, os.W_OK):
-        return None
-    import lark
+    from etrobo_dsl.lang.transformer import TOKEN_CLASSES
 
-    return os.path.join(folder, f"etr-grammar-lark{lark.__version__}.cache")
+    TOKEN_CLASSES.add(Token)
+    if _lark is None:
+        _get_tables()
+        if _lark is None:
+            _lark = tables.build_with_lark(grammar_text(), list(START_SYMBOLS), _runtime.builder)[1]  # type: ignore[union-attr]
+    return _lark
 
 
-def lark_parser() -> Lark:
-    """lark's own parser for the grammar (same tables and callbacks); tests compare with it."""
-    return _get_tables().lark
-
-
-def _get_tables() -> _Tables:
-    global _tables
-    if _tables is None:
+def _get_tables() -> _Runtime:
+    global _runtime, _lark
+    if _runtime is None:
         builder = IRBuilder()
-        # keep_all_tokens: each callback sees its keywords and brackets and so knows its
-        # own extent; that is our propagate_positions, which lark does not offer to an
-        # internal transformer.
-        lk = Lark(grammar_text(), parser="lalr", lexer="contextual", start=list(START_SYMBOLS),
-                  keep_all_tokens=True, maybe_placeholders=True, transformer=builder,
-                  cache=_cache_file() or False)
-        inner = lk.parser.parser.parser  # lark's LALR _Parser: parse_table + callbacks
-        table, callbacks = inner.parse_table, inner.callbacks
-        rule_index: dict[Any, int] = {}
-        rules: list[tuple[int, Any, str]] = []
-        states: dict[int, dict[str, tuple[bool, int]]] = {}
-        for state, actions in table.states.items():
-            row: dict[str, tuple[bool, int]] = {}
-            for symbol, (action, arg) in actions.items():
-                # plain str keys: lark's Token keys compare slowly
-                if action.name == "Shift":
-                    row[str(symbol)] = (True, arg)
-                else:
-                    if arg not in rule_index:
-                        cb = callbacks[arg]
-                        size = len(arg.expansion)
-                        passes = isinstance(cb, ExpandSingleChild) and size == 1
-                        rule_index[arg] = len(rules)
-                        rules.append((size, None if passes else cb, str(arg.origin.name)))
-                    row[str(symbol)] = (False, rule_index[arg])
-            states[state] = row
-        keywords, punct, req_id = terminal_tables(lk.terminals)
-        patterns = {t.name: (t.pattern.value if type(t.pattern).__name__ == "PatternStr" else None)
-                    for t in lk.terminals}
-        _tables = _Tables(lk, builder, states, rules, dict(table.start_states),
-                          dict(table.end_states), keywords, punct, req_id, patterns, {})
-    return _tables
+        # the cache key covers the grammar and the callbacks' names
+        grammar = grammar_text()
+        key = grammar + "\n" + " ".join(sorted(n for n in dir(builder) if not n.startswith("_")))
+        data = tables.load_cached(key)
+        if data is None:
+            data, _lark = tables.build_with_lark(grammar, list(START_SYMBOLS), builder)
+            tables.save_cached(key, data)
+        rules = [(spec[0], tables.callback(spec, builder), spec[5]) for spec in data.rules]
+        _runtime = _Runtime(builder, data.states, rules, data.start_states, data.end_states,
+                            data.keywords, data.punct, re.compile(data.req_id), data.patterns, {})
+    return _runtime
 
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
@@ -232,7 +197,7 @@ def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,
         return (None if errors else node), errors + builder.diagnostics
 
 
-def _drive(t: _Tables, text: str, start: str, errors: list[Diagnostic], context: str) -> Any:
+def _drive(t: _Runtime, text: str, start: str, errors: list[Diagnostic], context: str) -> Any:
     """The LALR(1) loop (lark's feed_token, flattened). One algorithm, so one function."""
     states, rules, builder, chains = t.states, t.rules, t.builder, t.chains
     end_state = t.end_states[start]
@@ -242,6 +207,7 @@ def _drive(t: _Tables, text: str, start: str, errors: list[Diagnostic], context:
     next_tok = lexer.next
     reported_at = -1  # builder.statements when the last error was reported
     prev: Any = None  # the token before the current one (for hints)
+    skipping = 0  # depth of a '{' block being skipped after an error
 
     def report(problem: Problem) -> bool:
         """Record one error (unless it echoes the previous); False = stop parsing."""
@@ -261,6 +227,11 @@ def _drive(t: _Tables, text: str, start: str, errors: list[Diagnostic], context:
             lexer.skip_char()
             continue
         ttype = tok.type
+        if skipping and ttype != "$END":
+            # a block opened inside a statement we could not parse is skipped whole, so
+            # its '}' does not close the enclosing block and cause a second, false error
+            skipping += 1 if ttype == "LBRACE" else -1 if ttype == "RBRACE" else 0
+            continue
         while True:
             top = state_stack[-1]
             action = states[top].get(ttype)
@@ -268,6 +239,8 @@ def _drive(t: _Tables, text: str, start: str, errors: list[Diagnostic], context:
                 expected = _acceptable(t, state_stack)
                 if not report(Problem(tok, expected, value_stack, previous=prev)) or ttype == "$END":
                     return None
+                if ttype == "LBRACE":
+                    skipping = 1
                 break  # skip the token and carry on from the same state
             shift, arg = action
             if shift:
@@ -298,7 +271,7 @@ def _drive(t: _Tables, text: str, start: str, errors: list[Diagnostic], context:
                 return value_stack[-1]
 
 
-def _acceptable(t: _Tables, state_stack: list[int]) -> set[str]:
+def _acceptable(t: _Runtime, state_stack: list[int]) -> set[str]:
     """Terminals the parser would really shift next (an LALR row also lists lookaheads
     merged in from other contexts; simulate the reductions to weed those out)."""
     out: set[str] = set()
@@ -324,7 +297,7 @@ def _acceptable(t: _Tables, state_stack: list[int]) -> set[str]:
     return out
 
 
-def _follow_chain(t: _Tables, below: int, origin: str, ttype: str, end_state: int) -> int:
+def _follow_chain(t: _Runtime, below: int, origin: str, ttype: str, end_state: int) -> int:
     """Apply pass-through reductions from ``below`` until another action is due."""
     state = t.states[below][origin][1]
     while not (state == end_state and ttype == "$END"):

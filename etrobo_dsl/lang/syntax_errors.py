@@ -108,16 +108,41 @@ def open_block(value_stack: list[Any]) -> tuple[str, str, int] | None:
     return None
 
 
+def open_paren(value_stack: list[Any]) -> Any:
+    """The innermost ``(`` still open (completed calls are already reduced), or None."""
+    for i in range(len(value_stack) - 1, -1, -1):
+        v = value_stack[i]
+        if getattr(v, "type", None) == "LPAR":
+            return v
+    return None
+
+
+_STATEMENT_WORDS = {"param", "profile", "calibration", "plan", "machine", "state", "final", "initial",
+                    "on", "do", "entry", "exit", "timeout", "section", "run", "until", "budget",
+                    "robot", "course", "target", "req"}
+
+
 def _hint(tok: Any, expected: set[str], stack: list[Any], after_number: bool,
-          previous: Any = None) -> str | None:
+          previous: Any = None, patterns: dict[str, str | None] | None = None) -> str | None:
     t = tok.type
-    if t == "$END" and "RBRACE" in expected:
-        block = open_block(stack)
-        if block:
-            kind, name, line = block
-            what = f"the {kind} '{name}'" if name else f"the {kind} block"
+    block = open_block(stack) if "RBRACE" in expected else None
+    if block and (t == "$END" or (t in _BLOCK_KEYWORDS and "RBRACE" in expected and t not in expected)):
+        kind, name, line = block
+        what = f"the {kind} '{name}'" if name else f"the {kind} block"
+        if t == "$END":
             return f"{what} opened on line {line} is never closed: add '}}'"
+        return f"{what} opened on line {line} is still open: is a '}}' missing before this?"
+    if t == "$END" and "RBRACE" in expected:
         return "a '}' is missing"
+    if "RPAR" in expected and t in ("RBRACE", "$END") or (t in _BLOCK_KEYWORDS and "RPAR" in expected):
+        paren = open_paren(stack)
+        if paren is not None:
+            return f"the '(' on line {paren.line}, column {paren.column} is never closed: add ')'"
+    if previous is not None and previous.type == "NAME" and previous.value in _STATEMENT_WORDS:
+        return (f"'{previous.value}' on line {previous.line} was read as a name: "
+                "is the statement before it missing its value?")
+    if t == "RBRACE" and "RBRACE" not in expected and open_block(stack) is None:
+        return "this '}' closes no block; remove it"
     if after_number:
         return f"units are {UNIT_LIST}"
     if previous is not None and previous.type == "__ANON_1" and "NAME" in expected:
@@ -134,10 +159,18 @@ def _hint(tok: Any, expected: set[str], stack: list[Any], after_number: bool,
         return f"'{tok.value}' belongs inside the 'plan {{ ... }}' block"
     if t == "STRATEGY":
         return "a file has one 'strategy NAME' line, at the top"
+    if t == "NAME" and patterns:
+        from etrobo_dsl.lang.codes import did_you_mean
+
+        words = [w for w in (patterns.get(n) for n in expected) if w and w.isidentifier()]
+        close = did_you_mean(tok.value, words)
+        if close:
+            return f"did you mean '{close}'?"
     return None
 
 
 _CHAR_HINTS = {
+    ".": "a range is 'range LOW .. HIGH' (two dots); decimals need a digit before the dot: 0.5",
     ":": "the text syntax uses '=' and '{ }', not ':' (YAML strategies end in .yaml)",
     "'": 'strings use double quotes: "like this"',
     ";": "statements need no separator; start the next one on a new line",
@@ -156,6 +189,8 @@ def to_diagnostic(problem: Problem, text: str, span_of: Callable[[int, int, int,
         hint = _CHAR_HINTS.get(ch)
         if ch == '"':
             hint = 'a string must end with " on the same line'
+        elif hint is None and not ch.isascii():
+            hint = "names and units use ASCII letters, digits and _ (text in a \"string\" may use any)"
         return diag("E001", f"{context}unexpected character {ch!r}; expected "
                     f"{expected_words(expected, patterns)}", span, hint)
     if tok.type == "$END":
@@ -170,4 +205,4 @@ def to_diagnostic(problem: Problem, text: str, span_of: Callable[[int, int, int,
         message = f"'{tok.value}' is not a unit"
     else:
         message = f"expected {expected_words(expected, patterns)}, found {found_words(tok)}"
-    return diag("E001", context + message, span, _hint(tok, expected, problem.stack, after_number, prev))
+    return diag("E001", context + message, span, _hint(tok, expected, problem.stack, after_number, prev, patterns))

@@ -6,7 +6,7 @@ the Python stack. The grammar is built with ``keep_all_tokens``, so every method
 sees its keyword and punctuation tokens and computes its own :class:`Span` from its
 first and last child.
 
-Helper rules (``reqs``, ``guard``, ``state_do`` ...) return an :class:`_Item`; the
+Helper rules (``reqs``, ``guard``, ``state_do`` ...) return an :class:`Item`; the
 enclosing statement sorts its items by kind. Problems a grammar cannot express
 (a setting given twice, a calibration key that does not exist) are collected in
 ``self.diagnostics`` instead of stopping the parse.
@@ -15,14 +15,12 @@ enclosing statement sorts its items by kind. Problems a grammar cannot express
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
-
-from lark import Token as LarkToken
 
 from etrobo_dsl import ir
 from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.lang.codes import diag, did_you_mean
+from etrobo_dsl.lang.items import ExprTooDeep, Item, unescape
 from etrobo_dsl.lang.lexer import Tok
 from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH
 
@@ -32,44 +30,13 @@ _VALUE_TOKENS = frozenset({"NAME", "NUMBER", "STRING", "REQ_ID", "COMP_OP", "ADD
 
 CALIBRATION_KEYS = ("black", "white", "threshold")
 
-#: our driver's tokens, and lark's (when a test runs lark's own parser)
-Token = (Tok, LarkToken)
+#: token classes: ours, plus lark's when a test runs lark's own parser
+#: (registered by :func:`etrobo_dsl.lang.parser.lark_parser`; lark is not imported here)
+TOKEN_CLASSES: set[type] = {Tok}
 
 
-class ExprTooDeep(Exception):
-    """Raised from a callback when an expression nests deeper than the limit."""
-
-    def __init__(self, span: ir.Span) -> None:
-        super().__init__("expression nested too deeply")
-        self.span = span
-
-
-@dataclass(slots=True)
-class _Item:
-    """The result of a helper rule: a kind, its value and where it was written."""
-
-    kind: str
-    value: Any
-    span: ir.Span
-
-
-def unescape(literal: str) -> str:
-    """The value of a double-quoted string literal (``\\"``, ``\\\\``, ``\\n``, ``\\t``)."""
-    body = literal[1:-1]
-    if "\\" not in body:
-        return body
-    out: list[str] = []
-    i = 0
-    while i < len(body):
-        ch = body[i]
-        if ch == "\\" and i + 1 < len(body):
-            nxt = body[i + 1]
-            out.append({"n": "\n", "t": "\t"}.get(nxt, nxt))
-            i += 2
-        else:
-            out.append(ch)
-            i += 1
-    return "".join(out)
+def is_token(x: Any) -> bool:
+    return x.__class__ in TOKEN_CLASSES
 
 
 class IRBuilder:
@@ -112,7 +79,7 @@ class IRBuilder:
         for x in children:
             if x is None:
                 continue
-            if x.__class__ is Tok or isinstance(x, LarkToken):
+            if x.__class__ in TOKEN_CLASSES:
                 line, col = x.line + lo, x.column + (co if x.line == 1 else 0)
             else:
                 line, col = x.span.line, x.span.column
@@ -121,7 +88,7 @@ class IRBuilder:
             x = children[i]
             if x is None:
                 continue
-            if x.__class__ is Tok or isinstance(x, LarkToken):
+            if x.__class__ in TOKEN_CLASSES:
                 end_line, end_col = x.end_line + lo, x.end_column + (co if x.end_line == 1 else 0)
             else:
                 end_line, end_col = x.span.end_line, x.span.end_column
@@ -213,23 +180,23 @@ class IRBuilder:
         bind = c[1].value if c[1] is not None else None
         return ir.ActionRef(call, bind, self._span(c))
 
-    def bind(self, c: list[Any]) -> _Item:
-        return _Item("bind", c[1].value, self._span(c))
+    def bind(self, c: list[Any]) -> Item:
+        return Item("bind", c[1].value, self._span(c))
 
-    def reqs(self, c: list[Any]) -> _Item:
-        ids = tuple(t.value for t in c if isinstance(t, Token) and t.type == "REQ_ID")
-        return _Item("req", ids, self._span(c))
+    def reqs(self, c: list[Any]) -> Item:
+        ids = tuple(t.value for t in c if is_token(t) and t.type == "REQ_ID")
+        return Item("req", ids, self._span(c))
 
-    def guard(self, c: list[Any]) -> _Item:
-        return _Item("guard", c[1], self._span(c))
+    def guard(self, c: list[Any]) -> Item:
+        return Item("guard", c[1], self._span(c))
 
-    def effects(self, c: list[Any]) -> _Item:
-        return _Item("effects", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
+    def effects(self, c: list[Any]) -> Item:
+        return Item("effects", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
 
     def _keyword_item(kind: str) -> Any:  # type: ignore[misc]
-        def method(self: "IRBuilder", c: list[Any]) -> _Item:
+        def method(self: "IRBuilder", c: list[Any]) -> Item:
             self.statements += 1
-            return _Item(kind, c[1], self._span(c))
+            return Item(kind, c[1], self._span(c))
         method.__name__ = kind
         return method
 
@@ -242,30 +209,30 @@ class IRBuilder:
     section_until = _keyword_item("until")
     section_budget = run_budget = _keyword_item("budget")
 
-    def state_entry(self, c: list[Any]) -> _Item:
+    def state_entry(self, c: list[Any]) -> Item:
         self.statements += 1
-        return _Item("entry", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
+        return Item("entry", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
 
-    def state_exit(self, c: list[Any]) -> _Item:
+    def state_exit(self, c: list[Any]) -> Item:
         self.statements += 1
-        return _Item("exit", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
+        return Item("exit", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
 
-    def param_range(self, c: list[Any]) -> _Item:
-        return _Item("range", (c[1], c[3]), self._span(c))
+    def param_range(self, c: list[Any]) -> Item:
+        return Item("range", (c[1], c[3]), self._span(c))
 
-    def calib_entry(self, c: list[Any]) -> _Item:
+    def calib_entry(self, c: list[Any]) -> Item:
         self.statements += 1
-        return _Item("entry", (c[0].value, c[2], self.tok_span(c[0])), self._span(c))
+        return Item("entry", (c[0].value, c[2], self.tok_span(c[0])), self._span(c))
 
     # ------------------------------------------------------------------ declarations
     def _reqs_of(self, c: list[Any]) -> tuple[str, ...]:
         out: list[str] = []
         for x in c:
-            if isinstance(x, _Item) and x.kind == "req":
+            if isinstance(x, Item) and x.kind == "req":
                 out.extend(x.value)
         return tuple(out)
 
-    def _single(self, items: list[_Item], kind: str, where: str) -> _Item | None:
+    def _single(self, items: list[Item], kind: str, where: str) -> Item | None:
         """The one item of ``kind``; a second one is reported (E011)."""
         found = [i for i in items if i.kind == kind]
         for extra in found[1:]:
@@ -276,15 +243,15 @@ class IRBuilder:
 
     def param_decl(self, c: list[Any]) -> ir.Param:
         self.statements += 1
-        rng = next((x.value for x in c if isinstance(x, _Item) and x.kind == "range"), (None, None))
-        doc = next((unescape(x.value) for x in c[4:] if isinstance(x, Token) and x.type == "STRING"), None)
+        rng = next((x.value for x in c if isinstance(x, Item) and x.kind == "range"), (None, None))
+        doc = next((unescape(x.value) for x in c[4:] if is_token(x) and x.type == "STRING"), None)
         return ir.Param(c[1].value, c[3], rng[0], rng[1], doc, self._reqs_of(c), self._span(c))
 
     def machine_param(self, c: list[Any]) -> ir.Param:
         return ir.Param(c[0].value, c[2], span=self._span(c))
 
-    def machine_params(self, c: list[Any]) -> _Item:
-        return _Item("params", tuple(x for x in c if isinstance(x, ir.Param)), self._span(c))
+    def machine_params(self, c: list[Any]) -> Item:
+        return Item("params", tuple(x for x in c if isinstance(x, ir.Param)), self._span(c))
 
     def calibration(self, c: list[Any]) -> ir.Calibration:
         self.statements += 1
@@ -292,7 +259,7 @@ class IRBuilder:
         entries: dict[str, ir.Expr] = {}
         first_line: dict[str, int] = {}
         for item in c:
-            if not (isinstance(item, _Item) and item.kind == "entry"):
+            if not (isinstance(item, Item) and item.kind == "entry"):
                 continue
             key, value, key_span = item.value
             if key not in CALIBRATION_KEYS:
@@ -322,7 +289,7 @@ class IRBuilder:
     def section(self, c: list[Any]) -> ir.Section:
         self.statements += 1
         span = self._span(c)
-        items = [x for x in c if isinstance(x, _Item)]
+        items = [x for x in c if isinstance(x, Item)]
         where = f"section '{c[1].value}'"
         do, until = self._single(items, "do", where), self._single(items, "until", where)
         budget = self._single(items, "budget", where)
@@ -337,31 +304,31 @@ class IRBuilder:
         self.statements += 1
         head = c[1]
         machine = head if isinstance(head, ir.Call) else ir.Call(head.value, (), self.tok_span(head))
-        name = c[3].value if isinstance(c[3], Token) else None
-        budget = next((x.value for x in c if isinstance(x, _Item) and x.kind == "budget"), None)
+        name = c[3].value if is_token(c[3]) else None
+        budget = next((x.value for x in c if isinstance(x, Item) and x.kind == "budget"), None)
         return ir.RunMachine(machine, name, budget, self._reqs_of(c), self._span(c))
 
-    def plan(self, c: list[Any]) -> _Item:
+    def plan(self, c: list[Any]) -> Item:
         self.statements += 1
         items = tuple(x for x in c if isinstance(x, (ir.Section, ir.RunMachine)))
-        return _Item("plan", items, self._span(c))
+        return Item("plan", items, self._span(c))
 
     # ------------------------------------------------------------------ machines
     def transition(self, c: list[Any]) -> ir.Transition:
         self.statements += 1
-        items = {x.kind: x.value for x in c if isinstance(x, _Item) and x.kind != "req"}
-        target = next(t for t in c[2:] if isinstance(t, Token) and t.type == "NAME")
+        items = {x.kind: x.value for x in c if isinstance(x, Item) and x.kind != "req"}
+        target = next(t for t in c[2:] if is_token(t) and t.type == "NAME")
         return ir.Transition(c[1], target.value, items.get("guard"), items.get("effects", ()),
                              self._reqs_of(c), self._span(c))
 
-    def timeout(self, c: list[Any]) -> _Item:
+    def timeout(self, c: list[Any]) -> Item:
         self.statements += 1
         span = self._span(c)
-        return _Item("timeout", ir.Timeout(c[1], c[3].value, span), span)
+        return Item("timeout", ir.Timeout(c[1], c[3].value, span), span)
 
     def state(self, c: list[Any]) -> ir.State:
         self.statements += 1
-        items = [x for x in c if isinstance(x, _Item)]
+        items = [x for x in c if isinstance(x, Item)]
         where = f"state '{c[1].value}'"
         do = self._single(items, "do", where)
         timeout = self._single(items, "timeout", where)
@@ -377,7 +344,7 @@ class IRBuilder:
 
     def machine(self, c: list[Any]) -> ir.Machine:
         self.statements += 1
-        items = [x for x in c if isinstance(x, _Item)]
+        items = [x for x in c if isinstance(x, Item)]
         initial = self._single(items, "initial", f"machine '{c[1].value}'")
         params = next((x.value for x in items if x.kind == "params"), ())
         return ir.Machine(
@@ -389,7 +356,7 @@ class IRBuilder:
 
     # ------------------------------------------------------------------ the file
     def start(self, c: list[Any]) -> ir.Strategy:
-        items = [x for x in c if isinstance(x, _Item)]
+        items = [x for x in c if isinstance(x, Item)]
         where = "the strategy"
         header = {k: self._single(items, k, where) for k in ("robot", "course", "target")}
         plan = self._single(items, "plan", where)

@@ -63,8 +63,10 @@ class _Stop(Exception):
 
 _TAB_HINT = "YAML does not allow tabs for indentation; use spaces"
 _YAML_HINTS = {
-    "mapping values are not allowed here": "a ':' inside a value needs quotes around the value, "
-                                           "or the line above is indented wrongly",
+    "mapping values are not allowed": "a ': ' inside a value needs quotes around the value, "
+                                      "or the line above is indented wrongly",
+    "did not find expected key": "check the indentation: the keys of one mapping start in the same column",
+    "while scanning a quoted scalar": "a quoted value must end with the same quote it starts with",
     "found undefined alias": "define the anchor (&name) before the alias (*name) that repeats it",
     "could not find expected ':'": "a key needs ':' after it; check the indentation of this line",
 }
@@ -92,7 +94,7 @@ def read_yaml(text: str, path: str) -> tuple[YNode | None, list[Diagnostic]]:
             line, col = last_line, len(text.splitlines()[-1]) + 1 if text.splitlines() else 1
         problem = err.problem or "malformed YAML"
         context = f" ({err.context})" if err.context else ""
-        hint = next((h for k, h in _YAML_HINTS.items() if k in problem), None)
+        hint = next((h for k, h in _YAML_HINTS.items() if k in problem + context), None)
         if mark is not None and 0 <= mark.index < len(text) and text[mark.index] == "\t":
             hint = _TAB_HINT
         diags.append(diag("E002", f"YAML syntax error: {problem}{context}",

@@ -37,6 +37,25 @@ TRANSITION_KEYS = ("when", "if", "goto", "effect", "req")
 TIMEOUT_KEYS = ("after", "goto")
 
 _KIND_WORDS = {"map": "a mapping", "seq": "a list", "scalar": "a single value"}
+
+#: (words in the description, expected kind, hint): the first match explains the shape
+_SHAPE_HINTS = (
+    ("the strategy", "map", "a strategy file is a mapping that starts with 'strategy: NAME'"),
+    ("'machines'", "map", "one 'NAME:' per machine under 'machines:', each with initial: and states:"),
+    ("states of", "map", "one 'NAME:' per state, e.g. 'approach: {do: line_trace(edge=left)}'"),
+    ("timeout", "map", "e.g. 'timeout: {after: 8 s, goto: escape}'"),
+    ("params", "map", "one 'NAME: VALUE' per param, e.g. 'back_up: 15 mm'"),
+    ("'profiles'", "map", "one 'NAME: CONTROLLER' per profile, e.g. 'curve: pid(kp=1.2, ki=0, kd=0.1)'"),
+    ("'calibration'", "map", "e.g. 'calibration: {black: sample, white: sample, threshold: 50 %}'"),
+    ("transitions", "seq", "a list of '- when: EVENT' items, each with 'goto: STATE'"),
+    ("'plan'", "seq", "a list of '- section: NAME' and '- run: MACHINE' items"),
+    ("range", "seq", "write the range as [LOW, HIGH]"),
+    ("'do'", "scalar", "write the action as text, e.g. 'do: line_trace(edge=left)'"),
+    ("'entry'", "scalar", "write each action as text, e.g. 'entry: [stop()]'"),
+    ("'exit'", "scalar", "write each action as text, e.g. 'exit: [stop()]'"),
+    ("'effect'", "scalar", "write each action as text, e.g. 'effect: [stop()]'"),
+    ("", "scalar", "write it as text on the same line, e.g. 'goto: escape' or 'after: 8 s'"),
+)
 _Entries = dict[str, tuple[YNode, YNode]]
 
 
@@ -58,7 +77,8 @@ class YamlBuilder:
             return False  # already reported (E007)
         if node.kind != kind:
             found = "nothing" if node.tag == NULL else _KIND_WORDS[node.kind]
-            self._err("E006", f"{what} must be {_KIND_WORDS[kind]}, found {found}", node)
+            hint = next((h for words, k, h in _SHAPE_HINTS if k == kind and words in what), None)
+            self._err("E006", f"{what} must be {_KIND_WORDS[kind]}, found {found}", node, hint)
             return False
         return True
 
@@ -78,6 +98,8 @@ class YamlBuilder:
                 hint = ("transitions use 'when:'; or quote the key: 'on':" if text.lower() == "on"
                         else f"quote the key: '{text}':")
                 self._err("E004", f"YAML reads the key '{text}' in {what} as a boolean", key, hint)
+                if text.lower() == "on" and "when" in allowed and "when" not in out:
+                    out["when"] = (key, value)  # surely meant `when:`; read it so, to check the rest
                 continue
             if text in out:
                 first = out[text][0]
@@ -103,7 +125,7 @@ class YamlBuilder:
                 self._err("E004", f"YAML reads the key '{key.value}' in {what} as a boolean", key,
                           f"quote it: '{key.value}':")
                 continue
-            name = self.name(key, f"a name in {what}")
+            name = self.name(key, f"a key of {what}")
             if name is None:
                 continue
             if name in seen:

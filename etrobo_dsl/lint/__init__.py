@@ -149,8 +149,9 @@ def _is_strategy_yaml(path: str) -> bool:
 
 
 def discover(paths: Iterable[str]) -> list[str]:
-    """Files to lint: given files as they are; under a directory every .etr file and
-    every .yaml/.yml file with a top-level `strategy:` key, sorted."""
+    """Files to lint: given files as they are (requirements files skipped); under a
+    directory every .etr file and every .yaml/.yml file with a top-level `strategy:`
+    key, sorted."""
     out: list[str] = []
     for p in paths:
         if os.path.isdir(p):
@@ -163,8 +164,8 @@ def discover(paths: Iterable[str]) -> list[str]:
                                               and _is_strategy_yaml(full)):
                         found.append(full)
             out.extend(sorted(found))
-        else:
-            out.append(p)
+        elif not (p.endswith((".yaml", ".yml")) and is_requirements_file(p)):
+            out.append(p)  # a named file is linted whatever its suffix; not requirements
     return out
 
 

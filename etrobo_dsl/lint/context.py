@@ -295,15 +295,16 @@ class LintContext:
 
         return Flow(self)
 
-    def all_calls(self) -> Iterator[tuple[Call, str, Machine | None, Span | None]]:
-        """Every call that names a primitive or machine: (call, role, scope, span)."""
+    def all_calls(self) -> Iterator[tuple[Call, str, Machine | None, str]]:
+        """Every call that names a primitive or machine: (call, role, scope, site role)
+        with role action/controller/run and site role do/entry/exit/effect/section."""
         for site in self.action_sites:
-            yield site.ref.call, "action", site.machine, site.ref.call.span
+            yield site.ref.call, "action", site.machine, site.role
         for p in self.strategy.profiles:
-            yield p.controller, "controller", None, p.controller.span
+            yield p.controller, "controller", None, "profile"
         for item in self.strategy.plan:
             if not isinstance(item, Section):
-                yield item.machine, "run", None, item.machine.span
+                yield item.machine, "run", None, "run"
 
 
     def all_exprs(self) -> Iterator[tuple[Expr, Machine | None]]:

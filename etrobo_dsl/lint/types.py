@@ -31,10 +31,10 @@ class Ty:
 
     def describe(self) -> str:
         if self.kind == "quantity":
-            if self.dim is Dim.NUMBER:
+            if self.dim in (None, Dim.NUMBER):
                 return "a plain number"
-            return f"{'an' if self.dim is Dim.ANGLE or self.dim is Dim.ANGULAR_SPEED else 'a'} " \
-                   f"{dim_text(self.dim)}"
+            article = "an" if self.dim in (Dim.ANGLE, Dim.ANGULAR_SPEED) else "a"
+            return f"{article} {dim_text(self.dim)}"
         return {"bool": "a true/false condition", "profile": f"the profile '{self.word}'",
                 "value": f"the produced value '{self.word}'", "enum": f"the word '{self.word}'",
                 "string": "a string"}.get(self.kind, "an unknown value")
@@ -83,6 +83,9 @@ class Typer:
         self.sink = sink
         self._param_ty: dict[tuple[int, str], Ty] = {}
         self._busy: set[tuple[int, str]] = set()
+        #: True while typing a condition (`on`, `if`, `until`): readings and detectors
+        #: exist only there; the runtime evaluates them against the robot's state
+        self.in_condition = False
 
     def report(self, kind: str, message: str, span: Span | None, hint: str | None = None,
                fixes: tuple[Fix, ...] = ()) -> None:
@@ -146,6 +149,9 @@ class Typer:
             if ty is None:
                 self._unknown_name(expr, machine)
                 return UNKNOWN
+            if not self.in_condition and self._is_condition(expr.id, machine):
+                self._outside_condition(expr.id, expr)
+                return UNKNOWN
             return ty
         if isinstance(expr, Call):
             return self._call(expr, machine)
@@ -192,8 +198,24 @@ class Typer:
             fixes = (Fix(span, best),) if best and span else ()
             self.report("unknown-primitive", what, span, hint, fixes)
             return UNKNOWN
+        if not self.in_condition:
+            self._outside_condition(call.func, call)
+            return UNKNOWN
         self.check_args(call, self.ctx.signature(call.func), machine)  # type: ignore[arg-type]
         return condition_ty(prim.value)
+
+    def _is_condition(self, name: str, machine: Machine | None) -> bool:
+        """Whether a bare name resolves to a condition primitive (not a param first)."""
+        if self.declared(name, machine) is not None or name in self.ctx.produced:
+            return False
+        prim = self.ctx.catalog.get(name)
+        return prim is not None and prim.kind is Kind.CONDITION
+
+    def _outside_condition(self, name: str, expr: Expr) -> None:
+        self.report("wrong-type", f"'{name}' is a condition; it can be used only in `on`, "
+                    "`if` and `until`", expr.span,
+                    "arguments, params, budgets and timeouts take values known before the "
+                    "run: literals, params or machine parameters")
 
     def check_args(self, call: Call, sig: object, machine: Machine | None) -> None:
         """Hook: the full analysis checks a condition call's arguments here."""
@@ -240,6 +262,10 @@ class Typer:
             if right.dim is Dim.NUMBER:
                 return Ty("quantity", left.dim, False)
             return UNKNOWN  # a product of two dimensions has no unit of ours
+        if self.const(expr.right, machine) == 0:
+            self.report("out-of-range", f"'{_text(expr)}' divides by zero", expr.right.span,
+                        "the divisor is zero with the params' current values")
+            return UNKNOWN
         if right.dim is Dim.NUMBER:
             return Ty("quantity", left.dim, left.bare and right.bare)
         return Ty("quantity", Dim.NUMBER) if left.dim is right.dim else UNKNOWN

@@ -57,8 +57,8 @@ class Analysis(Typer):
                 self._check_param(p, m)
         self._check_overrides()
         self._check_calibration()
-        for call, role, machine, _span in ctx.all_calls():
-            self._check_call_site(call, role, machine)
+        for call, role, machine, site_role in ctx.all_calls():
+            self._check_call_site(call, role, machine, site_role)
         for site in ctx.action_sites:
             sig = ctx.signature(site.ref.call.func)
             if site.ref.bind and sig is not None and sig.primitive is not None \
@@ -68,7 +68,9 @@ class Analysis(Typer):
                             "only actions that produce a value (read_barcode, plan_route) "
                             "take `-> name`")
         for cond in ctx.cond_sites:
+            self.in_condition = True
             ty = self.infer(cond.expr, cond.machine)
+            self.in_condition = False
             what = {"until": "`until`", "guard": "a guard"}.get(cond.role, "an `on` event")
             self.want_bool(ty, cond.expr, f"{what} must be a condition")
         self.times: dict[int, tuple[Ty, float | None]] = {}
@@ -81,7 +83,8 @@ class Analysis(Typer):
                 if s.timeout is not None:
                     self.check_value(s.timeout.after, TIMEOUT_SPEC, m, "timeout")
 
-    def _check_call_site(self, call: Call, role: str, machine: Machine | None) -> None:
+    def _check_call_site(self, call: Call, role: str, machine: Machine | None,
+                         site_role: str = "") -> None:
         sig = self.ctx.signature(call.func)
         want = {"action": ("action", "machine"), "controller": ("controller",),
                 "run": ("machine",)}[role]
@@ -90,11 +93,18 @@ class Analysis(Typer):
             noun = {"action": "action or machine", "controller": "controller",
                     "run": "machine"}[role]
             what = f"unknown {noun} '{call.func}'" if sig is None else \
-                f"'{call.func}' is a {sig.kind}, not {'an' if noun[0] == 'a' else 'a'} {noun}"
+                f"'{call.func}' is {_a(sig.kind)} {sig.kind}, not {_a(noun)} {noun}"
             hint, best = did_you_mean(call.func, self.ctx.call_candidates(role))
             span = name_span(call.span, call.func)
             fixes = (Fix(span, best),) if best and span else ()
             self.report(kind, what, span, hint, fixes)
+            return
+        if sig.kind == "machine" and site_role in ("entry", "exit", "effect"):
+            self.report("unknown-primitive", f"'{call.func}' is a machine; a machine can run "
+                        f"only as a state's or section's `do`, not as {site_role} action",
+                        name_span(call.span, call.func),
+                        f"give it a state of its own: `state run_{call.func} "
+                        f"{{ do {call.func}() on done -> NEXT }}`")
             return
         self.check_args(call, sig, machine)
 
@@ -143,6 +153,13 @@ class Analysis(Typer):
     def check_args(self, call: Call, sig: Signature | None, machine: Machine | None) -> None:
         if sig is None:
             return
+        outer, self.in_condition = self.in_condition, False  # arguments are values
+        try:
+            self._check_args(call, sig, machine)
+        finally:
+            self.in_condition = outer
+
+    def _check_args(self, call: Call, sig: Signature, machine: Machine | None) -> None:
         seen: set[str] = set()
         for index, arg in enumerate(call.args):
             if arg.name is None:
@@ -294,6 +311,10 @@ class Analysis(Typer):
         self.report("wrong-type", f"{where} expects a value produced by an action, got "
                     f"{ty.describe() if isinstance(ty, Ty) else expr_text(expr)}", expr.span,
                     "bind it where it is made: `read_barcode() -> layout`")
+
+
+def _a(noun: str) -> str:
+    return "an" if noun[:1] in "aeiou" else "a"
 
 
 def _unit_of(dim: Dim) -> str:

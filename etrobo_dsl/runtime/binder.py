@@ -112,7 +112,8 @@ class _Binder:
         self.profile = robot
         self.robot = robot_constants(robot)
         self.impls = impls
-        self.ctx = RunContext(Tick(dt_s=robot.period_s), log if log is not None else EventLog(), ValueStore())
+        events = log if log is not None else EventLog()  # an empty log is falsy: test None
+        self.ctx = RunContext(Tick(dt_s=robot.period_s), events, ValueStore())
         params: dict[str, Compiled] = {}
         self.root = Scope(catalog, params, self.ctx.values, _produced_names(strategy))
         for name, expr in overrides.items():

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from etrobo_dsl.errors import CourseError
 from etrobo_dsl.sim.course_io import Node, parse_yaml
-from etrobo_dsl.sim.geometry import LinePath, Piece, Pose, bbox
+from etrobo_dsl.sim.geometry import LinePath, Pose
 
 Poly = tuple[tuple[float, float], ...]
 RECT_EDGES = {"entry": 0, "right": 1, "exit": 2, "left": 3}
@@ -40,6 +40,10 @@ class Board:
     polygon: Poly
     climb: frozenset[int]
     descent: frozenset[int]
+    edge_names: tuple[str, ...] = ()  # rect boards: entry, right, exit, left
+
+    def edge_name(self, i: int) -> str:
+        return self.edge_names[i] if i < len(self.edge_names) else f"edge {i}"
 
 
 @dataclass(frozen=True)
@@ -237,4 +241,4 @@ def rect_polygon(frame: Pose, length_mm: float, width_mm: float, left_mm: float 
 
 
 __all__ = ["Course", "Gate", "Board", "Obstacle", "Grid", "Barcode", "Train", "Section",
-           "load_course", "shipped_courses", "rect_polygon", "bbox", "Piece"]
+           "load_course", "shipped_courses", "rect_polygon"]

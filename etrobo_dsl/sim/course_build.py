@@ -119,8 +119,10 @@ class _Builder:
         for b in r.items("boards"):
             b.check_keys(("name", "height_mm", "frame", "polygon", "rect", "climb", "descent"))
             poly = self.polygon(b)
+            names = ("entry edge", "right side", "exit edge", "left side") if b.has("rect") else ()
             boards.append(Board(b.text("name"), b.num("height_mm", 10.0, positive=True), poly,
-                                self.edges(b, "climb", len(poly)), self.edges(b, "descent", len(poly))))
+                                self.edges(b, "climb", len(poly)), self.edges(b, "descent", len(poly)),
+                                names))
         obstacles = []
         for o in r.items("obstacles"):
             o.check_keys(("name", "frame", "polygon", "rect"))

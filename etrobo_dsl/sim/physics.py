@@ -1,4 +1,7 @@
-"""One control period of the simulated robot (the hot loop; see ``Simulator`` for the model).
+"""One physics step of the simulated robot (the hot loop; see ``Simulator`` for the model).
+
+A control period is one step when it is at most 5 ms (NXTrike: 4 ms), else it is split
+into equal sub-steps of at most 5 ms (EV3 class: 10 ms → 2 × 5 ms).
 
 Written with plain floats and locals: this runs 250 times per simulated second. The
 expensive parts (boards, pymunk contact queries, gates, parking) run only when the zone
@@ -8,7 +11,7 @@ grid says something is near.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from etrobo_dsl.sim.terrain import Z_BOARD, Z_GATE, Z_OBSTACLE, Z_SPACE, Z_TRACK
 
@@ -25,10 +28,19 @@ def constants(s: "Simulator") -> tuple[float, ...]:
     c = s.conditions
     vb = c.battery_v / s.v_nom
     pmin, pmax = s.steer_pwm
-    return (s.period_s, s.v0 * 0.01 * vb * c.gain_left, s.v0 * 0.01 * vb * c.gain_right,
-            s.steer_counts, s.steer_p * s.steer_counts, pmin, pmax, s.steer_rate / pmax * vb * s.period_s,
+    dt = s.dt_s
+    return (dt, s.v0 * 0.01 * vb * c.gain_left, s.v0 * 0.01 * vb * c.gain_right,
+            s.steer_counts, s.steer_p * s.steer_counts, pmin, pmax, s.steer_rate / pmax * vb * dt,
             2.0 * s.tau, 0.5 * s.tread, 0.5 * s.accel_max, s.yaw_radius * s.yaw_radius, s.wheelbase,
-            s.front_grip * s.period_s, s.climb["surge_from_pct"])
+            s.front_grip * dt, s.climb["surge_from_pct"])
+
+
+def constants2(s: "Simulator") -> tuple[Any, ...]:
+    """Encoder scale, mat size, the wheels' reach (a wheelbase), time limit, zone grid."""
+    w, h = s.course.mat_mm
+    z = s.zones
+    return (s.dt_s / (s.r_wheel * DEG), w, h, s.wheelbase + 1.0, s.course.time_limit_s - 1e-9,
+            z.cells, z.nx, len(z.cells))
 
 
 def step(s: "Simulator") -> None:
@@ -79,7 +91,9 @@ def step(s: "Simulator") -> None:
         s.t_low = t
     s.n = n
     s.t = t
-    zone = s.zones.at(nx, ny)
+    f_enc, mat_w, mat_h, reach, t_end, zcells, znx, zsize = s._k2
+    zi = (int(ny * 0.004) + 1) * znx + int(nx * 0.004) + 1  # Zones: 250 mm cells, one border
+    zone = zcells[zi] if 0 <= zi < zsize else 0
     blocked = False
     lv = s.levels
     if zone & Z_BOARD or lv[0] >= 0 or lv[1] >= 0 or lv[2] >= 0:
@@ -105,20 +119,16 @@ def step(s: "Simulator") -> None:
         # encoders: the wheel's ground speed, or the spinning speed when traction is exceeded
         el = (wl - fl * tau2) if slip_l else (v - om * half)
         er = (wr - fr * tau2) if slip_r else (v + om * half)
-        f = dt / (s.r_wheel * DEG)
-        s.enc_l += el * f
-        s.enc_r += er * f
+        s.enc_l += el * f_enc
+        s.enc_r += er * f_enc
         s.x, s.y, s.th, s.v, s.om = nx, ny, nth, v, om
         if zone & Z_GATE:
             for ev in s.scorer.moved(t, x, y, nx, ny):
                 s.mark(t, "gate", ev, "sim")
-        w, hgt = s.course.mat_mm
-        reach = s.wheelbase + 1.0  # every wheel is within a wheelbase of the rear axle
-        if not (reach < nx < w - reach and reach < ny < hgt - reach):
-            half = 0.5 * s.tread
-            for i, (ahead, left) in enumerate(((s.wheelbase, 0.0), (0.0, half), (0.0, -half))):
+        if not (reach < nx < mat_w - reach and reach < ny < mat_h - reach):
+            for i, (ahead, left) in enumerate(((wheelbase, 0.0), (0.0, half), (0.0, -half))):
                 px, py = _wheel(nx, ny, nth, ahead, left)
-                if not (0.0 <= px <= w and 0.0 <= py <= hgt):
+                if not (0.0 <= px <= mat_w and 0.0 <= py <= mat_h):
                     s._end("course_out", f"{WHEELS[i]} wheel left the mat", px, py)
                     return
     if zone & Z_SPACE:
@@ -129,7 +139,7 @@ def step(s: "Simulator") -> None:
         sa = s.sonar_ahead
         s.sonar = s.world.sonar_cm(s.x + sa * _cos(s.th), s.y + sa * _sin(s.th), s.th,
                                    s.sonar_cone, s.sonar_max)
-    if t >= s.course.time_limit_s - 1e-9:
+    if t >= t_end:
         s._end("time_limit", f"time limit {s.course.time_limit_s:g} s", s.x, s.y)
 
 
@@ -181,7 +191,7 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
             if edge in board.descent:
                 levels[i] = -1
             else:
-                s._end("fall", f"{WHEELS[i]} wheel fell off {board.name} (edge {edge})", bx, by)
+                s._end("fall", f"{WHEELS[i]} wheel fell off {board.name} ({board.edge_name(edge)})", bx, by)
                 return True
         else:  # straight from one board onto a touching one
             levels[i] = new

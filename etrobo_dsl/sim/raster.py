@@ -39,15 +39,20 @@ class Raster:
 
 
 _CACHE: dict[tuple[int, tuple[tuple[int, ...], ...], float], tuple[object, Raster]] = {}
+_BASE: dict[tuple[int, float], tuple[object, np.ndarray, np.ndarray]] = {}
 
 
 def raster_for(course: Course, spot_mm: float) -> Raster:
-    """The (cached) blurred reflectance raster of ``course`` for a sensor spot of ``spot_mm``."""
+    """The (cached) blurred reflectance raster of ``course`` for a sensor spot of ``spot_mm``.
+
+    The lines and markers are rendered once per course; a new obstacle layout only
+    repaints and re-blurs the barcode's neighbourhood (trials randomise the layout).
+    """
     bits = tuple(course.barcode_bits(b) for b in course.barcodes)
     key = (id(course.line), bits, round(spot_mm, 3))
     hit = _CACHE.get(key)
     if hit is None:
-        if len(_CACHE) >= 8:
+        if len(_CACHE) >= 16:
             _CACHE.pop(next(iter(_CACHE)))
         hit = (course.line, render(course, spot_mm))  # keep the line alive: its id is the key
         _CACHE[key] = hit
@@ -116,30 +121,61 @@ def _box_blur(img: np.ndarray, k: int) -> np.ndarray:
     return out
 
 
+def _base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
+    """Unblurred and blurred images of the lines and grey markers (cached per course)."""
+    key = (id(course.line), round(spot_mm, 3))
+    hit = _BASE.get(key)
+    if hit is None:
+        w = int(math.ceil(course.mat_mm[0] / PIXEL_MM))
+        h = int(math.ceil(course.mat_mm[1] / PIXEL_MM))
+        img = np.full((h, w), WHITE, dtype=np.uint8)
+        for path in (course.line, *course.marks):
+            pts, _ = path.samples(1.0)
+            _stamp(img, pts, path.width_mm / 2, BLACK)
+        pts, ss = course.line.samples(1.0)
+        for s0, length in course.markers:
+            sel = pts[(ss >= s0) & (ss <= s0 + length)]
+            _stamp(img, sel, course.line.width_mm, GREY)  # assumption: marker twice the line width
+        blurred = np.clip(np.rint(_box_blur(img, _kernel(spot_mm))), 0, 255).astype(np.uint8)
+        if len(_BASE) >= 8:
+            _BASE.pop(next(iter(_BASE)))
+        hit = _BASE[key] = (course.line, img, blurred)
+    return hit[1], hit[2]
+
+
+def _kernel(spot_mm: float) -> int:
+    return max(1, int(round(spot_mm / PIXEL_MM)))
+
+
 def render(course: Course, spot_mm: float) -> Raster:
     """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot."""
-    w = int(math.ceil(course.mat_mm[0] / PIXEL_MM))
-    h = int(math.ceil(course.mat_mm[1] / PIXEL_MM))
-    img = np.full((h, w), WHITE, dtype=np.uint8)
-    for path in (course.line, *course.marks):
-        pts, _ = path.samples(1.0)
-        _stamp(img, pts, path.width_mm / 2, BLACK)
-    pts, ss = course.line.samples(1.0)
-    for s0, length in course.markers:
-        sel = pts[(ss >= s0) & (ss <= s0 + length)]
-        _stamp(img, sel, course.line.width_mm, GREY)  # assumption: marker twice the line width
+    base, blurred = _base(course, spot_mm)
+    if not course.barcodes:
+        return Raster(blurred.tobytes(), base.shape[1], base.shape[0], PIXEL_MM)
+    img = base.copy()
+    out = blurred.copy()
+    k = _kernel(spot_mm)
     for bc in course.barcodes:
         bits = course.barcode_bits(bc)
         f = bc.frame
         half = bc.width_mm / 2
         total = bc.bit_mm * len(bits)
-        _fill_rect(img, (f.point(0, half), f.point(0, -half), f.point(total, -half), f.point(total, half)),
-                   WHITE)
+        corners = (f.point(0, half), f.point(0, -half), f.point(total, -half), f.point(total, half))
+        _fill_rect(img, corners, WHITE)
         for i, bit in enumerate(bits):
             if bit:
                 a, b = i * bc.bit_mm, (i + 1) * bc.bit_mm
                 _fill_rect(img, (f.point(a, half), f.point(a, -half), f.point(b, -half), f.point(b, half)),
                            BLACK)
-    blurred = _box_blur(img, max(1, int(round(spot_mm / PIXEL_MM))))
-    data = np.clip(np.rint(blurred), 0, 255).astype(np.uint8)
-    return Raster(data.tobytes(), w, h, PIXEL_MM)
+        # re-blur a window around the barcode (margin = two kernel widths) and paste its core
+        xs = [c[0] / PIXEL_MM for c in corners]
+        ys = [c[1] / PIXEL_MM for c in corners]
+        m = 3 * k
+        x0, x1 = max(0, int(min(xs)) - 2 * m), min(img.shape[1], int(max(xs)) + 2 * m + 1)
+        y0, y1 = max(0, int(min(ys)) - 2 * m), min(img.shape[0], int(max(ys)) + 2 * m + 1)
+        win = np.clip(np.rint(_box_blur(img[y0:y1, x0:x1], k)), 0, 255).astype(np.uint8)
+        cx0, cy0 = (m if x0 > 0 else 0), (m if y0 > 0 else 0)
+        cx1 = win.shape[1] - (m if x1 < img.shape[1] else 0)
+        cy1 = win.shape[0] - (m if y1 < img.shape[0] else 0)
+        out[y0 + cy0:y0 + cy1, x0 + cx0:x0 + cx1] = win[cy0:cy1, cx0:cx1]
+    return Raster(out.tobytes(), img.shape[1], img.shape[0], PIXEL_MM)

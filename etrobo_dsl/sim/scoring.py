@@ -3,7 +3,8 @@
 - Gates are passed in file order by the rear-axle centre crossing them forwards.
 - Run time = time at the goal gate; 120 s (the limit) if it is never reached (assumption).
 - Bonus = sum of the bonuses of cleared sections, minus ``penalty_s`` of a section whose
-  ``no_contact`` condition was broken (Shinkansen: touching the train costs 30 s).
+  ``no_contact`` thing was touched at any time (Shinkansen: touching the train costs
+  30 s). A contact before the section's exit also loses its bonus.
   Sections after the goal still count while the time limit lasts (FACTS); a cleared
   section counts even when the goal was not reached (assumption).
 - Result time = run time − bonus; the team result is L + R (:func:`combine_scores`).
@@ -33,6 +34,7 @@ class SectionState:
     t_exit: float | None = None
     climbed: bool = False
     touched: str = ""
+    touched_t: float | None = None
     still_since: float | None = None
     t_parked: float | None = None
     inside_still: bool = False
@@ -95,9 +97,9 @@ class Scorer:
                 continue
             nc = st.section.no_contact
             if train and "train" in nc:
-                st.touched = "touched the train"
+                st.touched, st.touched_t = "touched the train", t
             elif obstacles and "obstacles" in nc:
-                st.touched = f"touched obstacle {obstacles[0]} (moved it)"
+                st.touched, st.touched_t = f"touched obstacle {obstacles[0]} (moved it)", t
 
     def parking(self, t: float, space: str, inside: bool, still: bool) -> None:
         for st in self.states:
@@ -115,9 +117,12 @@ class Scorer:
     def _section(self, st: SectionState, failure: dict[str, Any] | None) -> dict[str, Any]:
         s = st.section
         why = "cleared"
-        if st.t_enter is None:
+        # a contact after the section was cleared does not undo it, but still costs the penalty
+        touched_in = bool(st.touched) and (st.t_exit is None or st.touched_t is None
+                                           or st.touched_t <= st.t_exit)
+        if st.t_enter is None and not touched_in:
             why = "not reached"
-        elif st.touched:
+        elif touched_in:
             why = st.touched
         elif s.on_boards and not st.climbed:
             why = f"did not get all wheels onto {', '.join(s.on_boards)}"
@@ -127,7 +132,7 @@ class Scorer:
             why = f"not stopped inside {s.parked_in}"
         cleared = why == "cleared"
         t_done = st.t_exit if s.exit is not None else st.t_parked
-        earned = s.bonus_s if cleared else (-s.penalty_s if st.touched and s.penalty_s else 0.0)
+        earned = (s.bonus_s if cleared else 0.0) - (s.penalty_s if st.touched else 0.0)
         return {"name": s.name, "kind": s.kind, "cleared": cleared, "bonus_s": earned, "why": why,
                 "time_s": (t_done - st.t_enter) if (t_done is not None and st.t_enter is not None) else None,
                 "t_enter_s": st.t_enter, "t_exit_s": t_done, "bonus_value_s": s.bonus_s}

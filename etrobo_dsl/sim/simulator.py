@@ -29,11 +29,11 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from etrobo_dsl.devices.port import Reading, Surface
-from etrobo_dsl.errors import UsageError
+from etrobo_dsl.errors import CourseError, UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
 from etrobo_dsl.sim.course import Course, load_course
 from etrobo_dsl.sim.geometry import Pose, point_in_polygon
-from etrobo_dsl.sim.physics import constants, step
+from etrobo_dsl.sim.physics import constants, constants2, step
 from etrobo_dsl.sim.randomize import Conditions, draw, parse_keys
 from etrobo_dsl.sim.raster import raster_for
 from etrobo_dsl.sim.scoring import Scorer
@@ -43,6 +43,7 @@ from etrobo_dsl.tracefile import TraceRecorder
 
 WHEELS = ("front", "rear-left", "rear-right")
 DEG = math.pi / 180.0
+_cos, _sin, _floor = math.cos, math.sin, math.floor
 
 
 class Simulator:
@@ -62,6 +63,9 @@ class Simulator:
                                      ("geometry", "motor", "steering", "light", "sonar", "battery"))
         sim = self.robot.section("sim")
         self.period_s = self.robot.period_s
+        # physics sub-steps of at most 5 ms keep the motor model and edge checks accurate
+        self.substeps = max(1, math.ceil(self.period_s / 0.005 - 1e-9))
+        self.dt_s = self.period_s / self.substeps
         tr = base.train
         c = draw(self.seed, self.randomize, float(lt.get("noise_raw", 1.5)),
                  (float(bat.get("new_v", 9.0)), float(bat.get("worn_v", 7.2))),
@@ -104,7 +108,6 @@ class Simulator:
         self.footprint = foot
         # the world
         self.raster = raster_for(self.course, float(lt.get("spot_mm", 8)))
-        self._inv_px = 1.0 / self.raster.pixel_mm
         self.terrain = Terrain(self.course, float(sim.get("wheel_width_mm", 20)))
         self.zones = Zones(self.course, foot[1] + 60.0)
         train = None
@@ -126,7 +129,8 @@ class Simulator:
         self.delta = 0.0
         self.enc_l = self.enc_r = 0.0
         self.cmd_l = self.cmd_r = self.cmd_steer = 0.0
-        self.n = 0
+        self.n = 0  # physics steps
+        self.ticks = 0  # control periods
         self.t = 0.0
         self.sonar = 255.0
         self._next_sonar = 0.0
@@ -137,20 +141,34 @@ class Simulator:
         self.ended = False
         self.contacts: list[str] = []
         self.recorder: TraceRecorder | None = None
+        self._samples: Any = None
         self._every = 1
         self._light = self.black
         self._k = constants(self)
+        self._k2 = constants2(self)
+        self._kr = self._read_constants()
         self._check_start()
 
     # -- the device port ---------------------------------------------------------
     def read(self) -> Reading:
         """The sensors at the start of this period."""
-        self._light = light = self._light_raw()
-        ni = self._ni = (self._ni + 1) & 4095
-        gyro = -self.om / DEG + self.gyro_noise * self._noise[ni]  # + = turning right
-        return Reading(self.t, light, float(math.floor(self.enc_l)), float(math.floor(self.enc_r)),
-                       round(self.delta * self.steer_counts) / self.steer_counts, self.sonar, gyro,
-                       self.conditions.battery_v, False)
+        (black, scale, offset, noise, flicker, ahead, inv_px, data, width, height, gyro_noise,
+         battery) = self._kr
+        th = self.th
+        ix = int((self.x + ahead * _cos(th)) * inv_px)
+        iy = int((self.y + ahead * _sin(th)) * inv_px)
+        refl = data[iy * width + ix] if 0 <= ix < width and 0 <= iy < height else 255
+        tab = self._noise
+        ni = (self._ni + 1) & 4095
+        self._ni = (ni + 1) & 4095
+        raw = black - scale * refl - offset + noise * tab[ni]
+        if flicker:
+            raw += flicker * _sin(628.3185307179587 * self.t)  # 100 Hz mains flicker
+        self._light = light = float(round(raw))
+        counts = self.steer_counts
+        return Reading(self.t, light, float(_floor(self.enc_l)), float(_floor(self.enc_r)),
+                       round(self.delta * counts) / counts, self.sonar,
+                       -self.om / DEG + gyro_noise * tab[self._ni], battery, False)
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
         """Motor powers in % (+ forward) and the steering target in deg (+ right)."""
@@ -180,8 +198,12 @@ class Simulator:
         """Advance one control period; False once the run has ended."""
         if self.ended:
             return False
-        step(self)
-        if self.recorder is not None and self.n % self._every == 0:
+        for _ in range(self.substeps):
+            step(self)
+            if self.ended:
+                break
+        self.ticks += 1
+        if self.recorder is not None and self.ticks % self._every == 0:
             self.recorder.row(self.t, self.x, self.y, self.th / DEG, self._light, self.sonar, self.cmd_l,
                               self.cmd_r, self.delta, self.v)
         return not self.ended
@@ -191,7 +213,18 @@ class Simulator:
     def truth(self) -> Truth:
         names = tuple(self.terrain.names[i] if i >= 0 else "" for i in self.levels)
         return Truth(self.t, self.x, self.y, self.th / DEG, self.v, self.delta, names,
-                     tuple(self.contacts), self.ended, self.failure)
+                     tuple(self.contacts), self.ended, self.failure,
+                     tuple(g.name for g in self.course.gates if g.name in self.scorer.gate_t))
+
+    def course_distance_mm(self) -> float:
+        """Course distance ``s`` of the line point nearest the rear axle (ground truth)."""
+        if self._samples is None:
+            self._samples = self.course.line.samples(10.0)
+        pts, ss = self._samples
+        if not len(ss):
+            return 0.0
+        d = (pts[:, 0] - self.x) ** 2 + (pts[:, 1] - self.y) ** 2
+        return float(ss[int(d.argmin())])
 
     def pose_of(self, part: str) -> tuple[float, float]:
         """Course position of ``rear``, ``front``, ``rear-left``, ``rear-right``, ``sensor``, ``sonar``."""
@@ -229,24 +262,18 @@ class Simulator:
             self.recorder.set_label(text)
 
     # -- helpers used by physics ------------------------------------------------------
-    def _light_raw(self) -> float:
+    def _read_constants(self) -> tuple[Any, ...]:
+        """Light model constants folded once per run (see the module docstring)."""
         c = self.conditions
-        sx = self.x + self.sensor_ahead * math.cos(self.th)
-        sy = self.y + self.sensor_ahead * math.sin(self.th)
         r = self.raster
-        ix, iy = int(sx * self._inv_px), int(sy * self._inv_px)
-        refl = r.data[iy * r.width + ix] if 0 <= ix < r.width and 0 <= iy < r.height else 255
-        ni = self._ni = (self._ni + 1) & 4095
-        raw = self.black - (self.black - self.white) * c.contrast * refl * (1 / 255.0) - c.ambient_raw \
-            + c.noise_raw * self._noise[ni]
-        if c.flicker_raw:
-            raw += c.flicker_raw * math.sin(2 * math.pi * 100.0 * self.t)
-        return float(round(raw))
+        return (self.black, (self.black - self.white) * c.contrast / 255.0, c.ambient_raw, c.noise_raw,
+                c.flicker_raw, self.sensor_ahead, 1.0 / r.pixel_mm, r.data, r.width, r.height,
+                self.gyro_noise, c.battery_v)
 
     def _end(self, kind: str, where: str, x: float, y: float) -> None:
         self.ended = True
         self.failure = {"kind": kind, "t_s": round(self.t, 6), "x_mm": round(x, 1), "y_mm": round(y, 1),
-                        "where": where}
+                        "s_mm": round(self.course_distance_mm(), 0), "where": where}
         self.mark(self.t, kind, where, "sim")
 
     def _parking_check(self, final: bool = False) -> None:
@@ -265,8 +292,8 @@ class Simulator:
     def _check_start(self) -> None:
         w, h = self.course.mat_mm
         if not (0 < self.x < w and 0 < self.y < h):
-            raise UsageError(f"course {self.course.name!r}: the start ({self.x:.0f}, {self.y:.0f}) mm "
-                             "is outside the mat")
+            raise CourseError(f"{self.course.source}: start: the start ({self.x:.0f}, {self.y:.0f}) mm "
+                              "is outside the mat", hint="check 'start' and 'line.start' against 'mat'")
         for i, part in enumerate(WHEELS):
             self.levels[i] = self.terrain.board_at(*self.pose_of(part))
 

@@ -13,7 +13,7 @@ from etrobo_dsl.sim.course import Course
 from etrobo_dsl.sim.geometry import (bbox, crossed_edge, nearest_edge, offset_polygon,
                                      point_in_polygon)
 
-ZONE_MM = 250.0
+ZONE_MM = 250.0  # physics.step inlines Zones.at with 1 / ZONE_MM = 0.004
 Z_BOARD, Z_OBSTACLE, Z_TRACK, Z_GATE, Z_SPACE = 1, 2, 4, 8, 16
 
 

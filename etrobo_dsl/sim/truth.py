@@ -8,7 +8,8 @@ from typing import Any
 
 @dataclass(frozen=True)
 class Truth:
-    """Pose of the rear-axle centre in the course frame (heading counter-clockwise from +x)."""
+    """Pose of the rear-axle centre in the course frame (heading counter-clockwise from +x,
+    continuous: it is not wrapped to ±180 deg, so turns can be counted)."""
 
     t_s: float
     x_mm: float
@@ -20,6 +21,7 @@ class Truth:
     contacts: tuple[str, ...]     # obstacles and "train" touched so far
     ended: bool
     failure: dict[str, Any] | None
+    gates: tuple[str, ...] = ()   # gates passed so far, in order
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -216,3 +216,71 @@ def test_second_signal_during_the_stop_does_not_cut_it_short(fake_root: Path) ->
             drive(safe, 3, rig)
             rig.mark_fault()
     _check(rig)
+
+
+class _HangingRead:
+    """Wraps an adapter; ``read`` blocks (an I2C sensor driver stalling a sysfs read)."""
+
+    def __init__(self, inner: Any, hang_s: float) -> None:
+        self.inner, self.hang_s = inner, hang_s
+        self.period_s = inner.period_s
+        self.stops = 0
+
+    def read(self) -> Any:
+        import time
+
+        time.sleep(self.hang_s)
+        return self.inner.read()
+
+    def write(self, left: float, right: float, steer: float) -> None:
+        self.inner.write(left, right, steer)
+
+    def sync(self) -> bool:
+        return self.inner.sync()
+
+    def stop_all(self) -> None:
+        self.stops += 1
+        self.inner.stop_all()
+
+    def calibration_sample(self, surface: str) -> float:
+        return self.inner.calibration_sample(surface)
+
+    def close(self) -> None:
+        self.inner.close()
+
+
+def test_hanging_read_times_out_on_ev3dev(fake_root: Path) -> None:
+    rig = Rig("ev3dev", fake_root)
+    rig.device.read()
+    rig.device.write(50.0, 50.0, 0.0)
+    hanging = _HangingRead(rig.device, hang_s=30.0)
+    with pytest.raises(DeviceTimeout, match="sensor read did not answer"):
+        with FailSafe(hanging, read_deadline_s=0.2) as safe:
+            rig.mark_fault()
+            safe.read()
+    _check(rig)
+
+
+def test_watchdog_off_the_main_thread_stops_from_its_own_thread(fake_root: Path) -> None:
+    import threading
+
+    rig = Rig("ev3dev", fake_root)
+    rig.device.read()
+    rig.device.write(50.0, 50.0, 0.0)
+    hanging = _HangingRead(rig.device, hang_s=0.6)
+    outcome: dict[str, BaseException] = {}
+
+    def worker() -> None:
+        safe = FailSafe(hanging, read_deadline_s=0.1, handle_signals=False)
+        try:
+            safe.read()
+        except BaseException as exc:  # noqa: BLE001 - collected for the assertion
+            outcome["exc"] = exc
+
+    thread = threading.Thread(target=worker)
+    rig.mark_fault()
+    thread.start()
+    thread.join(10)
+    assert isinstance(outcome.get("exc"), DeviceTimeout)
+    assert hanging.stops >= 1  # the watchdog stopped the motors while the read still hung
+    _check(rig)

@@ -53,3 +53,32 @@ def test_shortcuts_and_memo_give_what_the_parser_gives(text: str, start: str) ->
     full, full_diags = parse_full(text, start, "f.yaml", 4, 7)
     assert fast_diags == full_diags == []
     assert _walk(fast) == _walk(full)
+
+
+def test_cached_tables_start_without_lark(tmp_path: Path) -> None:
+    """The first run analyses the grammar with lark and caches the tables; the next
+    run parses without importing lark (or yaml) at all."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path))
+    env.pop("ETROBO_DSL_NO_CACHE", None)
+    code = ("import sys; from etrobo_dsl.lang import load_text; "
+            "r = load_text('strategy x\\nmachine m { state a { on done -> a } }', 'a.etr'); "
+            "print(r.ok, 'lark' in sys.modules, 'yaml' in sys.modules)")
+    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert first.stdout.split() == ["True", "True", "False"]
+    assert list((tmp_path / "etrobo-dsl").glob("etr-tables-*.json"))
+    second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert second.stdout.split() == ["True", "False", "False"]
+
+
+def test_a_damaged_cache_is_rebuilt(tmp_path: Path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    from etrobo_dsl.lang import tables
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    folder = tmp_path / "etrobo-dsl"
+    folder.mkdir()
+    (folder / f"etr-tables-{tables.grammar_hash('g')}.json").write_text("{not json")
+    assert tables.load_cached("g") is None

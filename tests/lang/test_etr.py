@@ -182,3 +182,26 @@ def test_yaml_habits_get_a_hint() -> None:
 def test_missing_strategy_line() -> None:
     d = load_text("robot nxtrike\n", "t.etr").diagnostics[0]
     assert d.code == "E001" and "expected 'strategy'" in d.message
+
+
+HINTS = [
+    ("machine m {\n  state a { do line_trace(edge=left }\n}\n", "the '(' on line 3, column 26 is never closed"),
+    ("machine m {\n  state a { do x()\n  state b {}\n}\n", "the state 'a' opened on line 3 is still open"),
+    ("machine m {\n}\n}\n", "this '}' closes no block"),
+    ("machine m {\n  stat a {}\n}\n", "did you mean 'state'?"),
+    ("machin m {}\n", "did you mean 'machine'?"),
+    ("param x =\nparam y = 3\n", "'param' on line 3 was read as a name"),
+    ("param x = 3 mm range 1 mm . 5 mm\n", "two dots"),
+    ("param x = 3 µm\n", "ASCII"),
+    ("target f(1,", "the '(' on line 2, column 9 is never closed"),
+    ('param x = 1 "abc\n', 'a string must end with " on the same line'),
+    ("machine m { state a { on distance = 3 mm -> a } }", "compare with '=='"),
+    ("machine m { state a { on done b } }", "put '->' before the target state"),
+    ("param x = 3 [1]", "comma-separated"),
+]
+
+
+@pytest.mark.parametrize("body, hint", HINTS, ids=[h[1][:30] for h in HINTS])
+def test_common_mistakes_get_a_helpful_hint(body: str, hint: str) -> None:
+    d = etr(body).diagnostics[0]
+    assert d.code == "E001" and hint in (d.hint or ""), d

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from cases import SYNTAXES, machine, section
+from .cases import SYNTAXES, machine, section
 from etrobo_dsl.lint import lint_text
 
 pytest.importorskip("etrobo_dsl.lang")
@@ -43,6 +43,9 @@ SECTION_CASES = [
      dict(do="stop()", until="done")),
     ("bind-without-value", dict(do="stop() -> x", until="done"), "E302",
      dict(do="read_barcode() -> x", until="done")),
+    ("division-by-zero", dict(do="drive(left=30 %, right=30 %, distance=p)", until="done",
+                              params={"p": "10 mm / 0"}), "E305",
+     dict(do="drive(left=30 %, right=30 %, distance=p)", until="done", params={"p": "10 mm / 2"})),
     ("no-until", dict(do="line_trace(edge=left)", until=None), "E502",
      dict(do="line_trace(edge=left)")),
 ]
@@ -122,3 +125,40 @@ def test_no_follow_on_findings_where_the_loader_failed(syntax: str) -> None:
     report = lint_text(section(syntax, "line_trace(edge=left)", "course_distance >= 3 mmm"),
                        f"t.{syntax}")
     assert [d.code for d in report.diagnostics] == ["E001"]
+
+
+OUTSIDE = {
+    "machine-as-entry": (
+        "strategy demo\nplan { run m() }\nmachine m {\n  initial a\n"
+        "  state a { entry n() do stop() on done -> f }\n  final f\n}\n"
+        "machine n {\n  initial x\n  state x { do stop() on done -> y }\n  final y\n}\n",
+        "strategy: demo\nplan:\n  - run: m()\nmachines:\n  m:\n    initial: a\n    states:\n"
+        "      a: {entry: [n()], do: stop(), transitions: [{when: done, goto: f}]}\n"
+        "      f: final\n  n:\n    initial: x\n    states:\n"
+        "      x: {do: stop(), transitions: [{when: done, goto: y}]}\n      y: final\n",
+        "E101"),
+    "condition-as-param-default": (
+        "strategy demo\nparam p = done\nplan {\n  section s { do wait(time=p) until done }\n}\n",
+        "strategy: demo\nparams:\n  p: done\nplan:\n  - {section: s, do: wait(time=p), until: done}\n",
+        "E302"),
+    "machine-named-like-a-primitive": (
+        "strategy demo\nplan { run stop() }\nmachine stop {\n  initial a\n"
+        "  state a { do drive(left=1 %, right=1 %, distance=1 mm) on done -> f }\n  final f\n}\n",
+        "strategy: demo\nplan:\n  - run: stop()\nmachines:\n  stop:\n    initial: a\n"
+        "    states:\n      a: {do: 'drive(left=1 %, right=1 %, distance=1 mm)', "
+        "transitions: [{when: done, goto: f}]}\n      f: final\n",
+        "E107"),
+    "reading-as-argument": (
+        "strategy demo\nplan {\n  section s { do wait(time=elapsed) until done }\n}\n",
+        "strategy: demo\nplan:\n  - {section: s, do: wait(time=elapsed), until: done}\n",
+        "E302"),
+}
+
+
+@pytest.mark.parametrize("syntax", SYNTAXES)
+@pytest.mark.parametrize("name", list(OUTSIDE))
+def test_things_only_the_runtime_can_evaluate(name: str, syntax: str) -> None:
+    etr, yaml, code = OUTSIDE[name]
+    report = lint_text(etr if syntax == "etr" else yaml, f"t.{syntax}")
+    assert not [d for d in report.diagnostics if d.code.startswith("E0")], report.diagnostics
+    assert code in [d.code for d in report.diagnostics], report.diagnostics

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from cases import section
+from .cases import section
 from etrobo_dsl.cli.main import main
 
 pytest.importorskip("etrobo_dsl.lang")
@@ -67,6 +67,9 @@ def test_directory_discovery_skips_requirements_files(tmp_path: Path,
     assert main(["lint", str(tmp_path), "--format", "json"]) == 1
     paths = {Path(d["path"]).name for d in json.loads(capsys.readouterr().out)}
     assert paths == {"bad.etr"}
+    # a shell glob passes the requirements file too; it is skipped, not linted as a strategy
+    assert main(["lint", str(tmp_path / "requirements.yaml"), str(tmp_path / "y.yaml")]) == 0
+    assert "All clean: 1 file checked." in capsys.readouterr().out
 
 
 def test_set_and_requirements_options(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from cases import section
+from .cases import section
 from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lint import LintReport, format_diagnostics, lint_text

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from cases import SYNTAXES, section
+from .cases import SYNTAXES, section
 from etrobo_dsl.lint import LintConfig, lint_file, lint_paths
 
 pytest.importorskip("etrobo_dsl.lang")
@@ -135,3 +135,17 @@ def test_bad_config_is_reported(tmp_path: Path) -> None:
     assert len(messages) == 3
     assert any("X999" in m for m in messages) and any("fatal" in m for m in messages)
     assert any("foo" in m for m in messages)
+
+
+@pytest.mark.parametrize("syntax", SYNTAXES)
+def test_time_limit_comes_from_the_course_file(tmp_path: Path, syntax: str) -> None:
+    from etrobo_dsl.lint.context import course_time_limit, shipped_course_names
+
+    if "R" not in shipped_course_names() or course_time_limit("R") is None:
+        pytest.skip("course R with time_limit_s is not shipped")
+    limit = course_time_limit("R")
+    text = section(syntax, "line_trace(edge=left)",
+                   header={"course": "R", "target": f"{limit + 10:g} s"})
+    report = lint_file(_write(tmp_path, f"s.{syntax}", text), config=LintConfig())
+    (d,) = [d for d in report.diagnostics if d.code == "E403"]
+    assert "course 'R'" in d.message

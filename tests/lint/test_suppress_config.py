@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from cases import SYNTAXES, section
+from .cases import SYNTAXES, section
 from etrobo_dsl.lint import LintConfig, lint_text, load_config
 from etrobo_dsl.lint.config import matches, severity_for
 

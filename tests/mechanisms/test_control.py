@@ -178,6 +178,11 @@ def test_pid_turns_towards_the_edge(edge: float, light: float, faster: str) -> N
     assert {"left": left > right, "right": right > left, "none": left == right}[faster]
 
 
+def test_pid_inner_wheel_never_reverses() -> None:
+    left, right = PID({"kp": 10.0, "speed": 40.0}).wheels(_tick(0.0), 1.0, 0.5, None)
+    assert (left, right) == (0.0, 80.0)
+
+
 PROFILES = [(100, 100, 84), (80, 80, 32), (65, 65, 26)]  # the seed's straight/curve/sharp
 
 

@@ -41,15 +41,17 @@ BINDER_REFUSES = {
                                  "plan { section s { do line_trace(profile=p) until distance >= 1 mm } }"),
     "condition in a budget": "plan { section s { do stop() until done budget distance } }",
     "machine as a condition": "plan { section s { do stop() until m() } }\nmachine m { initial x final x }",
-}
-#: refused by the binder, not yet by the linter (reported to the linter's owner)
-LINT_GAPS = {
     "machine as an effect": ("plan { run m() }\nmachine m { initial a state a { do stop() on done -> f / n() }"
                              " final f }\nmachine n { initial x final x }"),
     "machine as an entry action": ("plan { run m() }\nmachine m { initial a state a { entry n() do stop()"
                                    " on done -> f } final f }\nmachine n { initial x final x }"),
     "done as a param default": "param p = done\nplan { section s { do stop() until done } }",
+    "division by zero in a param": ("param p = 10 mm / 0\n"
+                                    "plan { section s { do drive(left=30 %, right=30 %, distance=p) until done } }"),
 }
+#: refused by the binder, not yet by the linter: each one a strict xfail until the
+#: linter's owner adds the rule (then it moves up into BINDER_REFUSES)
+LINT_GAPS: dict[str, str] = {}
 
 
 @pytest.mark.parametrize("name", list(BINDER_REFUSES) + [

@@ -47,3 +47,11 @@ def test_sim_unknown_override_is_refused(tmp_path: Path, capsys: pytest.CaptureF
     good = Path(__file__).resolve().parents[2] / "examples" / "01_line_trace.etr"
     assert main(["sim", str(good), "--set", "nothing=3mm"]) == 1
     assert "nothing" in capsys.readouterr().out
+
+
+def test_several_runs_get_their_own_trace_files() -> None:
+    from etrobo_dsl.cli.cmd_sim import per_run_path
+
+    assert per_run_path("run.npz", 0, 1, "r_course") == "run.npz"
+    assert per_run_path("out/run.npz", 1, 2, "l_course") == "out/run-l_course.npz"
+    assert per_run_path(None, 0, 2, "x") is None

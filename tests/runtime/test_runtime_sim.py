@@ -101,3 +101,9 @@ def test_cli_sim_human_summary_and_combined(oval: Path, capsys: pytest.CaptureFi
     assert main(["score", str(oval), str(oval), "--seed", "1", "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
     assert obj["combined"]["result_time_s"] == pytest.approx(2 * obj["runs"][0]["result_time_s"])
+
+
+def test_cli_sim_lists_events_with_their_locations(oval: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sim", str(oval), "--seed", "1", "--events"]) == 0
+    out = capsys.readouterr().out
+    assert "item_start" in out and f"{oval}:9:3" in out and "budget" in out

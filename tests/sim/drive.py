@@ -2,19 +2,21 @@
 
 from __future__ import annotations
 
+import weakref
+
 from etrobo_dsl.sim import Simulator
 
 
-_CAL: dict[int, tuple[float, float]] = {}
+_CAL: "weakref.WeakKeyDictionary[Simulator, tuple[float, float]]" = weakref.WeakKeyDictionary()
 
 
 def normalised(sim: Simulator, raw: float) -> float:
     """0 = black .. 1 = white, from the sim's calibration samples (seed REQ03-03)."""
-    cal = _CAL.get(id(sim))
+    cal = _CAL.get(sim)
     if cal is None:
         b = sum(sim.calibration_sample("black") for _ in range(5)) / 5
         w = sum(sim.calibration_sample("white") for _ in range(5)) / 5
-        cal = _CAL[id(sim)] = (b, w)
+        cal = _CAL[sim] = (b, w)
     return (raw - cal[0]) / (cal[1] - cal[0])
 
 

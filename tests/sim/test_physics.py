@@ -100,6 +100,7 @@ def test_leaving_a_board_at_its_side_is_a_fall() -> None:
     assert not drive(sim, 50, 50, 45, 3.0)  # turn off the board's side
     failure = sim.score()["failure"]
     assert failure["kind"] == "fall" and "step" in failure["where"]
+    assert 1000 <= failure["s_mm"] <= 1700  # where along the line: at the board (s 1000..1600)
 
 
 def test_descending_at_the_descent_edge_is_fine() -> None:
@@ -115,3 +116,13 @@ def test_leaving_the_mat_is_a_course_out() -> None:
     sim = Simulator("straight")
     assert not drive(sim, 60, 60, -10, 10.0)  # a 1.9 m circle does not fit the 1 m mat
     assert sim.score()["failure"]["kind"] == "course_out"
+
+
+def test_longer_control_periods_are_sub_stepped() -> None:
+    from etrobo_dsl.robot import RobotProfile, load_robot
+
+    slow = RobotProfile("nxtrike_10ms", {**load_robot("nxtrike").data, "period_ms": 10})
+    sim = Simulator("straight", robot=slow)  # 10 ms period -> 2 physics steps of 5 ms
+    assert sim.period_s == 0.01 and sim.substeps == 2
+    drive(sim, 50, 50, 0, 1.0)
+    assert sim.read().t_s == pytest.approx(1.0) and sim.truth.speed_mm_s > 300

@@ -55,6 +55,16 @@ def test_shinkansen_contact_costs_thirty_seconds() -> None:
     assert not sec["cleared"] and sec["bonus_s"] == -30
 
 
+def test_train_touched_after_clearing_keeps_the_bonus_but_costs_the_penalty() -> None:
+    c = load_course("R")
+    sc = Scorer(c)
+    _cross(sc, 30.0, 14450, c)
+    _cross(sc, 35.0, 15500, c)
+    sc.contact(40.0, [], True)
+    sec = sc.result(50, None)["sections"][1]
+    assert sec["cleared"] and sec["bonus_s"] == 0.0  # +30 bonus - 30 penalty
+
+
 def test_area_two_lost_when_an_obstacle_is_touched() -> None:
     c = load_course("L")
     sc = Scorer(c)

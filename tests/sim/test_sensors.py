@@ -118,3 +118,25 @@ def test_sonar_sees_area_two_obstacles() -> None:
         drive(sim, 0, 0, 0, 0.1)
     assert 40 <= near.read().sonar_cm <= 70
     assert far.read().sonar_cm > 100
+
+
+def test_layout_change_repaints_only_the_barcode_but_exactly() -> None:
+    import numpy as np
+
+    from etrobo_dsl.sim import raster as R
+
+    course = load_course("barcode")
+    fast = R.render(course, 8.0).as_array()
+    img, _ = R._base(course, 8.0)
+    img = img.copy()
+    bc = course.barcodes[0]
+    f, half = bc.frame, bc.width_mm / 2
+    bits = course.barcode_bits(bc)
+    total = bc.bit_mm * len(bits)
+    R._fill_rect(img, (f.point(0, half), f.point(0, -half), f.point(total, -half), f.point(total, half)), 255)
+    for i, bit in enumerate(bits):
+        a, b = i * bc.bit_mm, (i + 1) * bc.bit_mm
+        if bit:
+            R._fill_rect(img, (f.point(a, half), f.point(a, -half), f.point(b, -half), f.point(b, half)), 0)
+    full = np.clip(np.rint(R._box_blur(img, 4)), 0, 255).astype(np.uint8)
+    assert np.array_equal(fast, full)

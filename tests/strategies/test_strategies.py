@@ -47,3 +47,11 @@ def test_strategy_header(course: str, name: str) -> None:
             limits[prof.name] = tuple(prof.controller.arg(k).value.value  # type: ignore[union-attr]
                                       for k in ("max", "high", "low"))
     assert limits == {"straight": (100, 100, 84), "curve": (80, 80, 32), "sharp": (65, 65, 26)}
+
+
+@pytest.mark.parametrize("course", COURSES)
+def test_yaml_twin_is_up_to_date(course: str) -> None:
+    from tests.strategies.twins import yaml_twin
+
+    committed = (STRATEGIES / f"{course}.yaml").read_text(encoding="utf-8")
+    assert committed == yaml_twin(course), "run: python -m tests.strategies.twins"

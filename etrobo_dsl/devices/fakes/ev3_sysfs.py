@@ -110,6 +110,7 @@ class FakeEV3Sysfs:
     ) -> None:
         self.root = str(root)
         self._published: dict[Path, str] = {}  # what publish() last wrote, per file
+        self.closed = False
         self.time_s = 0.0
         self.battery_v = battery_v
         self.world = world or kinematic_world
@@ -207,8 +208,15 @@ class FakeEV3Sysfs:
                 fh.truncate(len(data))
         self._published[path] = value
 
+    def close(self) -> None:
+        """Take the last writes; afterwards the log and state stay readable, the files may go."""
+        self.poll()
+        self.closed = True
+
     def poll(self) -> None:
         """Apply every attribute write the library made since the last poll."""
+        if self.closed:
+            return
         for port, m in self.motors.items():
             duty = self._take(m.path / "duty_cycle_sp")
             if duty:

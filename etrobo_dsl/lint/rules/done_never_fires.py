@@ -57,6 +57,7 @@ from __future__ import annotations
 
 from typing import Iterator
 
+from etrobo_dsl.catalog import Kind
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import ActionRef, Call, Expr, Name, Section
 from etrobo_dsl.lint.context import LintContext
@@ -84,8 +85,8 @@ def _check(ctx: LintContext, expr: Expr, do: ActionRef | None) -> Iterator[Diagn
     if do is None:
         return
     prim = ctx.catalog.get(do.call.func)
-    if prim is None or prim.completes:
-        return
+    if prim is None or prim.completes or prim.kind is not Kind.ACTION:
+        return  # unknown or not an action: unknown-primitive reports it
     for node in walk_expr(expr):
         if (isinstance(node, Name) and node.id == "done") or \
                 (isinstance(node, Call) and node.func == "done"):

@@ -1,5 +1,6 @@
 """Two definitions share a name: states of one machine, machines, profiles, params,
-parameters of one machine, or plan items (section names and `run ... as` labels).
+parameters of one machine, or plan items (section names and `run ... as` labels);
+or a machine is named like a catalog primitive.
 
 References by name would be ambiguous, and per-section results (times, budgets,
 success rates) are keyed by these names. The first definition is the one used; the
@@ -60,6 +61,11 @@ SEVERITY = Severity.ERROR
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     st = ctx.strategy
     yield from _dups("machine", ((m.name, m.span) for m in st.machines))
+    for m in st.machines:
+        if m.name in ctx.catalog:
+            yield Diagnostic(CODE, NAME, SEVERITY, f"machine '{m.name}' has the name of the "
+                             f"catalog primitive {m.name}()", m.span,
+                             "rename the machine: a call would be ambiguous")
     yield from _dups("profile", ((p.name, p.span) for p in st.profiles))
     yield from _dups("param", ((p.name, p.span) for p in st.params))
     yield from _dups("plan item", ((i.name if isinstance(i, Section) else i.label, i.span)

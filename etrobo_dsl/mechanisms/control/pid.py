@@ -60,8 +60,17 @@ class PID:
 
     def wheels(self, tick: Tick, edge_sign: float, threshold: float,
                speed: float | None) -> tuple[float, float]:
-        """left = base + turn, right = base - turn, turn = -edge_sign * u (+ = right)."""
+        """left = base + turn, right = base - turn, turn = -edge_sign * u (+ = right).
+
+        |turn| is capped at the base power: the inner wheel stops but never reverses
+        in a line trace (a reversing inner wheel spins the robot off the line).
+        """
         u = self.step(100.0 * (threshold - tick.light), tick.dt_s)
         base = self.speed if speed is None else speed
         turn = -edge_sign * u
+        cap = abs(base)
+        if turn > cap:
+            turn = cap
+        elif turn < -cap:
+            turn = -cap
         return base + turn, base - turn

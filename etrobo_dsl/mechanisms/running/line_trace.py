@@ -18,7 +18,7 @@ from etrobo_dsl.mechanisms.running.common import Geometry
 
 #: the controller used when no profile is given (tuned on the simulator's circle and
 #: S-curve test courses, tests/mechanisms/sim)
-DEFAULT_PID: dict[str, object] = {"kp": 1.2, "ki": 0.0, "kd": 0.03, "speed": 50.0}
+DEFAULT_PID: dict[str, object] = {"kp": 0.8, "ki": 0.0, "kd": 0.05, "speed": 50.0}
 
 
 class LineTrace(Action):

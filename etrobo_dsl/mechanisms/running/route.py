@@ -19,8 +19,9 @@ The seed's rules [interpreted, DIGEST.md "Area II"]:
   steady-circle arcs joined by a straight) that ends as the robot's front reaches that
   obstacle, and whose swept lanes must be clear of every obstacle over the body's
   length while it is made;
-* the exit line is on ``exit_side``: the route ends past the last column in the
-  outermost lane on that side; among the feasible lane choices the one with the fewest
+* the exit line leaves the far side ``EXIT_OFFSET_CELLS`` to ``exit_side`` of its
+  middle (as the L course lays it out): the route ends on it, at most ``EXIT_CELLS``
+  past the last column; among the feasible lane choices the one with the fewest
   and smallest lane changes wins (the entry column is then the one whose obstacle lies
   on the exit-line side, so the robot passes it on the exit side);
 * the first two columns are trusted (read first, least odometry drift); when no route
@@ -60,7 +61,7 @@ BEND_ANGLE_DEG = 60.0
 #: resolution of the planner's placement and clearance checks (cells; 13 mm)
 STEP_CELLS = 0.05
 #: the route runs this far past the last column before it ends
-EXIT_CELLS = 1.0
+EXIT_CELLS = 1.5
 #: the exit line leaves the far side one cell to the side of its middle (L course)
 EXIT_OFFSET_CELLS = 1.0
 
@@ -215,6 +216,8 @@ class _Plan:
                 if start is None:
                     continue
                 nxt = start + bend_shape(y1 - y)[2]
+                if k == n and nxt > n + EXIT_CELLS + 1e-9:
+                    continue  # must be on the exit line within EXIT_CELLS of the far side
                 bend = ((start, y, y1),)
             if k < n:
                 tail = self.best(k + 1, y1, nxt, exit_y)

@@ -49,3 +49,19 @@ def test_line_trace_keeps_the_line(setting: str, course: str, edge: str, travel_
     assert loop.sim.truth.failure is None
     assert res.fired == {}, f"line lost after {res.fired}"
     assert res.ended_by == "until"  # it got round, not stuck
+
+
+DEFAULT_CASES = [("s_curve", "left"), ("s_curve", "right"), ("straight", "left")]
+
+
+@pytest.mark.parametrize("course,edge", DEFAULT_CASES, ids=[f"{c}-{e}" for c, e in DEFAULT_CASES])
+@pytest.mark.parametrize("speed", [30.0, None])  # None: the default controller's 50 %
+def test_line_trace_default_controller(course: str, edge: str, speed: float | None) -> None:
+    loop = Loop(course)
+    trace = LineTrace({"edge": edge, "profile": None, "speed": speed, "threshold": None}, loop.robot)
+    # settle over the first 300 mm (the start is not on the edge), then hold the line
+    settle = loop.run([Phase(trace, until=lambda t: t.odo.distance_mm >= 300.0, timeout_s=4.0)])
+    assert settle[0].ended_by == "until"
+    res = loop.run([Phase(trace, until=lambda t: t.odo.distance_mm >= 2300.0, timeout_s=12.0,
+                          watch={"line_lost": LineLost({"length": 40.0})})])[0]
+    assert loop.sim.truth.failure is None and res.fired == {} and res.ended_by == "until"

@@ -45,7 +45,7 @@ def test_rear_wheel_stop_is_detected_against_the_step(window_s: float) -> None:
     t_block, t_detect = approach(loop, window_s)
     assert loop.sim.truth.boards == ("", "", "")  # still in front of the step
     # detected one window after the wheels stopped (encoders are whole degrees: a few ms)
-    assert window_s <= t_detect - t_block <= window_s + 0.03
+    assert window_s - 1e-9 <= t_detect - t_block <= window_s + 0.03
 
 
 def _on_board_watch(loop: Loop, seen: list[tuple[str, str, str]]):  # type: ignore[no-untyped-def]

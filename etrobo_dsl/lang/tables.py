@@ -1,0 +1,190 @@
+"""The LALR tables of ``grammar/etr.lark``, as plain data, cached between runs.
+
+lark analyses the grammar (about 0.4 s, plus 0.1 s to import lark). The result we need
+is plain data — the action table, each rule's length and how its children are
+passed to its callback — so it is saved as JSON in the user's cache directory, keyed
+by the grammar's hash, and later runs start without importing lark at all.
+
+How children reach a callback reproduces lark's ``ExpandSingleChild`` and
+``ChildFilterLALR`` (inlined ``_rules``, ``None`` for a missing ``[optional]``);
+``tests/lang/test_etr.py`` checks the result against lark's own parser.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import dataclass
+from typing import Any, Callable
+
+#: bump when the cached layout or the builder's method names change
+FORMAT = 1
+
+#: one rule: (symbols, callback name or None (lark would build a tree), expand a single
+#: child?, children to pass: [(index, inline its children?, Nones before it)], Nones after)
+RuleSpec = tuple[int, "str | None", bool, "list[tuple[int, bool, int]] | None", int, str]
+
+
+@dataclass
+class Tables:
+    """Everything the driver and the lexer need."""
+
+    states: dict[int, dict[str, tuple[bool, int]]]
+    rules: list[RuleSpec]
+    start_states: dict[str, int]
+    end_states: dict[str, int]
+    keywords: dict[str, str]
+    punct: dict[str, tuple[str, ...]]
+    req_id: str
+    patterns: dict[str, str | None]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"states": {str(k): v for k, v in self.states.items()}, "rules": self.rules,
+                "start_states": self.start_states, "end_states": self.end_states,
+                "keywords": self.keywords, "punct": self.punct, "req_id": self.req_id,
+                "patterns": self.patterns}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> "Tables":
+        states = {int(k): {sym: (bool(a[0]), int(a[1])) for sym, a in row.items()}
+                  for k, row in data["states"].items()}
+        rules = [(int(r[0]), r[1], bool(r[2]), None if r[3] is None else [tuple(x) for x in r[3]],
+                  int(r[4]), str(r[5])) for r in data["rules"]]
+        return cls(states, rules, dict(data["start_states"]), dict(data["end_states"]),
+                   dict(data["keywords"]), {k: tuple(v) for k, v in data["punct"].items()},
+                   str(data["req_id"]), dict(data["patterns"]))  # type: ignore[arg-type]
+
+
+def grammar_hash(grammar: str) -> str:
+    return hashlib.sha256(f"{FORMAT}\n{grammar}".encode("utf-8")).hexdigest()[:16]
+
+
+def cache_dir() -> str | None:
+    """The user's own cache folder for etrobo-dsl, or ``None`` (no caching)."""
+    if os.environ.get("ETROBO_DSL_NO_CACHE"):
+        return None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = os.path.join(base, "etrobo-dsl")
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+    except OSError:
+        return None
+    return folder if os.access(folder, os.W_OK) else None
+
+
+def load_cached(grammar: str) -> Tables | None:
+    folder = cache_dir()
+    if folder is None:
+        return None
+    path = os.path.join(folder, f"etr-tables-{grammar_hash(grammar)}.json")
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return Tables.from_json(json.load(fh))
+    except (OSError, ValueError, KeyError, TypeError, IndexError):
+        return None  # absent or damaged: rebuild
+
+
+def save_cached(grammar: str, tables: Tables) -> None:
+    folder = cache_dir()
+    if folder is None:
+        return
+    path = os.path.join(folder, f"etr-tables-{grammar_hash(grammar)}.json")
+    tmp = f"{path}.{os.getpid()}.tmp"
+    try:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            json.dump(tables.to_json(), fh, separators=(",", ":"))
+        os.replace(tmp, path)
+    except OSError:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+
+
+def build_with_lark(grammar: str, start: list[str], builder: Any) -> tuple[Tables, Any]:
+    """Analyse the grammar with lark; returns the tables and the lark parser itself."""
+    from lark import Lark
+    from lark.parse_tree_builder import ChildFilter, ExpandSingleChild
+
+    from etrobo_dsl.lang.lexer import terminal_tables
+
+    lk = Lark(grammar, parser="lalr", lexer="contextual", start=start,
+              keep_all_tokens=True, maybe_placeholders=True, transformer=builder)
+    inner = lk.parser.parser.parser  # lark's LALR _Parser: parse_table + callbacks
+    table, callbacks = inner.parse_table, inner.callbacks
+    rule_index: dict[Any, int] = {}
+    rules: list[RuleSpec] = []
+    states: dict[int, dict[str, tuple[bool, int]]] = {}
+    for state, actions in table.states.items():
+        row: dict[str, tuple[bool, int]] = {}
+        for symbol, (action, arg) in actions.items():
+            if action.name == "Shift":
+                row[str(symbol)] = (True, arg)
+                continue
+            if arg not in rule_index:
+                cb = callbacks[arg]  # lark wraps: ChildFilter(ExpandSingleChild(method))
+                include = None
+                append_none = 0
+                if isinstance(cb, ChildFilter):
+                    # (index, inline?, Nones before) or, without placeholders, (index, inline?)
+                    include = [(x[0], bool(x[1]), int(x[2]) if len(x) > 2 else 0) for x in cb.to_include]
+                    append_none = int(getattr(cb, "append_none", 0) or 0)
+                    cb = cb.node_builder
+                expand1 = isinstance(cb, ExpandSingleChild)
+                name = arg.alias or arg.options.template_source or arg.origin.name
+                has_method = callable(getattr(builder, str(name), None))
+                rule_index[arg] = len(rules)
+                rules.append((len(arg.expansion), str(name) if has_method else None, expand1,
+                              include, append_none, str(arg.origin.name)))
+            row[str(symbol)] = (False, rule_index[arg])
+        states[state] = row
+    keywords, punct, req_id = terminal_tables(lk.terminals)
+    patterns = {t.name: (t.pattern.value if type(t.pattern).__name__ == "PatternStr" else None)
+                for t in lk.terminals}
+    tables = Tables(states, rules, dict(table.start_states), dict(table.end_states), keywords,
+                    punct, req_id, patterns)
+    return tables, lk
+
+
+class Inline:
+    """What an inlined helper rule (``_top_item``) hands its parent: its children."""
+
+    __slots__ = ("children",)
+
+    def __init__(self, children: list[Any]) -> None:
+        self.children = children
+
+
+def callback(spec: RuleSpec, builder: Any) -> Callable[[list[Any]], Any] | None:
+    """The reduce callback for one rule; ``None`` for a chain rule that passes its one
+    child on (``?sum: term``)."""
+    size, name, expand1, include, append_none, _origin = spec
+    if expand1 and size == 1 and include is None:
+        return None
+    node: Callable[[list[Any]], Any] = getattr(builder, name) if name else Inline
+    if expand1:
+        inner = node
+
+        def node(children: list[Any]) -> Any:
+            return children[0] if len(children) == 1 else inner(children)
+    if include is not None:
+        node = _filter(node, include, append_none)
+    return node
+
+
+def _filter(node: Callable[[list[Any]], Any], include: list[tuple[int, bool, int]],
+            append_none: int) -> Callable[[list[Any]], Any]:
+    def call(children: list[Any]) -> Any:
+        out: list[Any] = []
+        for i, inline, nones in include:
+            if nones:
+                out += [None] * nones
+            if inline:
+                out += children[i].children
+            else:
+                out.append(children[i])
+        if append_none:
+            out += [None] * append_none
+        return node(out)
+    return call

@@ -1,0 +1,28 @@
+# Tutorial 2 in YAML: the same strategy as 02_sections.etr (equal IR), written by
+#   etrobo-dsl convert examples/02_sections.etr --to yaml
+strategy: oval_sections
+robot: nxtrike
+course: oval
+target: 20 s
+calibration:
+  black: sample
+  white: sample
+  threshold: 50 %
+profiles:
+  straight: advanced_pid(kp=0.6, ki=0, kd=0.05, max=100 %, high=100 %, low=84 %)
+  curve: advanced_pid(kp=1.2, ki=0, kd=0.1, max=80 %, high=80 %, low=32 %)
+plan:
+  - section: straight_1
+    do: line_trace(edge=left, profile=straight)
+    until: course_distance >= 900 mm
+  - section: curve_1
+    do: line_trace(edge=left, profile=curve)
+    until: course_distance >= 2900 mm
+    budget: 8 s
+  - section: straight_2
+    do: line_trace(edge=left, profile=straight)
+    until: course_distance >= 3900 mm
+  - section: curve_2
+    do: line_trace(edge=left, profile=curve)
+    until: course_distance >= 6100 mm
+    budget: 8 s
