@@ -138,10 +138,12 @@ def main() -> int:
         ratio = f"{secs / y:>12.2f}" if not name.startswith("process") else ""
         used = f"{cpu[name]:>10.4f}" if name in cpu else " " * 10
         print(f"{name:<24}{secs:>10.4f}{used}{ratio}")
-    ok_big = max(rows["lint_file etr"], rows["lint_file yaml"]) < 0.5
-    ok_small = rows["process small file"] < 0.3
-    print(f"target 2,000 states < 0.5 s: {'met' if ok_big else 'MISSED'}; "
-          f"small-file process < 0.3 s: {'met' if ok_small else 'MISSED'}")
+    big_wall = max(rows["lint_file etr"], rows["lint_file yaml"])
+    big_cpu = max(cpu["lint_file etr"], cpu["lint_file yaml"])
+    # on a shared machine wall time includes waiting for a core; CPU time does not
+    print(f"target 2,000 states < 0.5 s: wall {'met' if big_wall < 0.5 else 'MISSED'}, "
+          f"cpu {'met' if big_cpu < 0.5 else 'MISSED'}; small-file process < 0.3 s: "
+          f"{'met' if rows['process small file'] < 0.3 else 'MISSED'}")
     return 0
 
 

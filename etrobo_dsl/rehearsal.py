@@ -21,6 +21,7 @@ imports the simulator (lazily, when a rehearsal is built).
 from __future__ import annotations
 
 import shutil
+import weakref
 from typing import Any
 
 from etrobo_dsl.devices.config import device_config
@@ -52,6 +53,8 @@ class Rehearsal:
         self._pwm_max = float(st.get("pwm_max", 75))
         self._limit = float(self.profile.limits.get("steer_limit_deg", 80))
         self._dir = scratch_dir("etrobo-rehearsal-")
+        # the tree lives in RAM: remove it at exit even if nobody calls close()
+        self._cleanup = weakref.finalize(self, shutil.rmtree, self._dir, True)
         motors = {self.ports["left_motor"]: "lego-ev3-l-motor", self.ports["right_motor"]: "lego-ev3-l-motor",
                   self.ports["steer_motor"]: "lego-ev3-m-motor"}
         sensors = {self.ports[r]: d for r, d in _SENSOR_DRIVERS.items() if r in self.ports}
@@ -75,7 +78,7 @@ class Rehearsal:
     def close(self) -> None:
         self.sim.close()
         self.fake.close()  # keeps the motor log for inspection
-        shutil.rmtree(self._dir, ignore_errors=True)
+        self._cleanup()
 
     # -- the bridge: one simulator period per fake time step -------------------
     def _world(self, fake: FakeEV3Sysfs, dt: float) -> None:

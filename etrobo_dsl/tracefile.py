@@ -132,8 +132,9 @@ def load_trace(path: str | Path) -> Trace:
         with np.load(p, allow_pickle=False) as npz:
             meta = json.loads(str(npz["meta_json"]))
             cols = {k: npz[k] for k in npz.files if k != "meta_json"}
-    except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
-        raise UsageError(f"{p}: not an etrobo-dsl trace file ({exc})",
+    except (OSError, ValueError, KeyError, EOFError, json.JSONDecodeError) as exc:
+        why = "no meta_json entry" if isinstance(exc, KeyError) else "not a readable .npz archive"
+        raise UsageError(f"{p}: not an etrobo-dsl trace file ({why})",
                          hint="trace files are written by 'etrobo-dsl sim --trace FILE'") from None
     if meta.get("format") != "etrobo-dsl-trace":
         raise UsageError(f"{p}: not an etrobo-dsl trace file")

@@ -16,6 +16,11 @@ params:
     range: [10 deg, 80 deg]
     doc: line-return swing width
     req: [REQ01-04, REQ01-08]
+  park_depth:
+    value: 470 mm
+    range: [200 mm, 600 mm]
+    doc: right-angle parking back-up
+    req: [REQ01-21]
 calibration:
   black: sample
   white: sample
@@ -57,16 +62,16 @@ plan:
   - run: double_bridge(trace=bridge_trace)
     as: double_bridge
     req: [REQ01-01, REQ01-02, REQ01-03, REQ01-04]
-  - run: area_2()
+  - run: area_2
     as: area_2
     budget: 50 s
     req: [REQ02-07, REQ01-05, REQ01-06, REQ01-07, REQ01-08]
   - section: to_goal
-    do: line_trace(edge=left, profile=curve)
-    until: course_distance >= 9000 mm
+    do: line_trace(edge=right, profile=curve)
+    until: course_distance >= 10350 mm
     budget: 15 s
     req: [REQ02-08, REQ02-09]
-  - run: right_angle_parking()
+  - run: right_angle_parking(depth=park_depth)
     as: right_angle_parking
     req: [REQ01-20, REQ01-21]
 machines:
@@ -81,7 +86,11 @@ machines:
         transitions:
           - when: done
             goto: found
+        timeout:
+          after: 6 s
+          goto: lost
       found: final
+      lost: final
   double_bridge:
     params:
       trace: 750 mm
@@ -213,6 +222,7 @@ machines:
     initial: follow
     transitions:
       - when: wheel_stall(for=300 ms)
+        if: distance >= 20 mm
         goto: escape
         req: [REQ01-07]
     states:
@@ -227,39 +237,38 @@ machines:
         transitions:
           - when: done
             goto: finish
+        timeout:
+          after: 2 s
+          goto: finish
         req: [REQ01-07]
       finish: final
   right_angle_parking:
+    params:
+      depth: 470 mm
     req: [REQ01-20, REQ01-21]
     initial: approach
     states:
       approach:
-        do: line_trace(edge=left, profile=slow)
+        do: line_trace(edge=right, profile=slow)
         transitions:
-          - when: distance >= 400 mm
+          - when: course_distance >= 11840 mm
             goto: turn_in
             effect: [stop()]
         req: [REQ01-20]
       turn_in:
-        do: drive(steer=67 deg, left=60 %, right=13 %)
+        do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: left_encoder >= 455 deg and right_encoder >= 100 deg
+          - when: right_encoder >= 430 deg
             goto: back
         req: [REQ01-21]
       back:
-        do: straight(distance=-300 mm, speed=30 %)
+        do: straight(distance=-depth, speed=30 %)
         transitions:
           - when: done
-            goto: turn_out
-        req: [REQ01-21]
-      turn_out:
-        do: drive(steer=67 deg, left=60 %, right=13 %)
-        transitions:
-          - when: left_encoder >= 455 deg and right_encoder >= 100 deg
             goto: parked
         req: [REQ01-21]
       parked:
-        do: stop()
+        do: wait(time=1500 ms)
         transitions:
           - when: done
             goto: finish

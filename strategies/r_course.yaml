@@ -106,14 +106,32 @@ machines:
         do: line_trace(edge=right, profile=board)
         transitions:
           - when: wheel_stall(for=200 ms)
-            goto: climb
+            goto: square
         timeout:
           after: 10 s
-          goto: climb
+          goto: square
+        req: [REQ01-09]
+      square:
+        entry: [reanchor(course_distance=12730 mm)]
+        do: drive(steer=0 deg, left=0 %, right=0 %, time=300 ms)
+        transitions:
+          - when: done
+            goto: climb
         req: [REQ01-09]
       climb:
-        entry: [reanchor(course_distance=12730 mm)]
-        do: climb_step(climb=100 %, climb_time=400 ms)
+        do: climb_step()
+        transitions:
+          - when: done
+            goto: settle
+        req: [REQ01-09]
+      settle:
+        do: turn(angle=-9 deg, speed=20 %)
+        transitions:
+          - when: done
+            goto: centre
+        req: [REQ01-09]
+      centre:
+        do: drive(steer=0 deg, left=0 %, right=0 %, time=250 ms)
         transitions:
           - when: done
             goto: find_t

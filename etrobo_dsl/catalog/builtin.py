@@ -96,7 +96,9 @@ ACTIONS: tuple[Primitive, ...] = (
         "plan_route", Kind.ACTION,
         (P("layout", kind="value", required=True, doc="layout produced by read_barcode"),
          P("exit_side", kind="enum", choices=("left", "right"), default="right",
-           doc="side of the area where the exit line is")),
+           doc="side of the area where the exit line is"),
+         P("approach", Dim.LENGTH, 520.0, min=390.0,
+           doc="from the rear axle where follow_route starts to the area's entry side")),
         "Plan the path through the 4 x 4 grid: the sqrt(5) rule, first two columns "
         "trusted, column 1 corrected for an impossible layout; produces the route.",
         completes=True, produces="route", technology="route planning"),

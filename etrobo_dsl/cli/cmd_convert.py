@@ -24,13 +24,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.cli.cmd_fmt import print_findings, write_atomic
     from etrobo_dsl.diagnostics import has_errors
-    from etrobo_dsl.lang import load_file, to_etr, to_yaml
+    from etrobo_dsl.lang import check_same_meaning, load_file, to_etr, to_yaml
 
     result = load_file(args.file)
     if result.strategy is None or has_errors(result.diagnostics):
         print_findings(result.path, result.source, result.diagnostics)
         return 1
     text = to_yaml(result.strategy) if args.to == "yaml" else to_etr(result.strategy)
+    check_same_meaning(result.strategy, text, args.to, args.output or f"<{args.to}>")
     if args.output:
         if args.output == args.file:
             raise UsageError("refusing to overwrite the input file", hint="choose another -o path")

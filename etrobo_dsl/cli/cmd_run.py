@@ -140,10 +140,10 @@ def execute(strategy: Any, overrides: dict[str, Any], profile: RobotProfile, dev
     recorder = _recorder(meta) if trace_path else None
     if recorder is not None:
         log.listener = lambda e: recorder.mark(e.t_s, e.kind, f"{e.name} {e.detail}".strip(), e.where)
-    program = bind(strategy, overrides=overrides, robot=profile, check=False, log=log)
     safe = FailSafe(device, name=name)
     result, code = None, 0
     try:
+        program = bind(strategy, overrides=overrides, robot=profile, check=False, log=log)
         with safe:
             factory = _frontend_factory(recorder, log, confirm, device, origin)
             result = program.run(safe, time_limit_s=time_limit_s, frontend=factory)
@@ -152,16 +152,20 @@ def execute(strategy: Any, overrides: dict[str, Any], profile: RobotProfile, dev
     except KeyboardInterrupt:
         code = 130
     finally:
-        timing = safe.timing()
-        if recorder is not None:
-            recorder.meta.update({"timing": timing, "fault": safe.fault or "",
-                                  "end_reason": result.end_reason if result else "aborted"})
-            saved = recorder.save(trace_path)  # type: ignore[arg-type]
-            print(f"trace: {saved}", file=out)
-        print(format_timing(timing), file=out)
-        if safe.stop_error:
-            print(f"etrobo-dsl run: WARNING: {safe.stop_error}", file=sys.stderr)
-        device.close()
+        try:
+            timing = safe.timing()
+            if recorder is not None:
+                recorder.meta.update({"timing": timing, "fault": safe.fault or "",
+                                      "end_reason": result.end_reason if result else "aborted"})
+                try:
+                    print(f"trace: {recorder.save(trace_path)}", file=out)
+                except OSError as exc:
+                    print(f"etrobo-dsl run: could not write the trace {trace_path}: {exc}", file=sys.stderr)
+            print(format_timing(timing), file=out)
+            if safe.stop_error:
+                print(f"etrobo-dsl run: WARNING: {safe.stop_error}", file=sys.stderr)
+        finally:
+            device.close()
     if result is not None:
         print(f"{result.strategy}: {result.end_reason} after {result.t_end_s:.2f} s ({result.ticks} ticks)",
               file=out)

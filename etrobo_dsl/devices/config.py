@@ -27,6 +27,9 @@ from etrobo_dsl.robot import RobotProfile
 MOTOR_ROLES = ("left_motor", "right_motor", "steer_motor")
 SENSOR_ROLES = ("light", "sonar", "gyro", "touch")
 
+#: the battery changes slowly: adapters read it once a second, not every period
+BATTERY_EVERY_S = 1.0
+
 #: port sensor names the adapters always provide when the motors are there
 _ALWAYS = ("encoders", "steering", "battery")
 

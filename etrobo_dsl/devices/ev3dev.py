@@ -25,7 +25,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from etrobo_dsl.devices.calibrate import CalibrationPrompt, sample_light
-from etrobo_dsl.devices.config import DeviceConfig, device_config
+from etrobo_dsl.devices.config import BATTERY_EVERY_S, DeviceConfig, device_config
 from etrobo_dsl.devices.port import Reading, Surface
 from etrobo_dsl.devices.realtime import Clock, LoopTimer, Sleep
 from etrobo_dsl.devices.steering import SteeringRule
@@ -115,6 +115,7 @@ class EV3DevDevice:
         self._steer_now = 0.0  # last measured steering angle, for the position control
         self._running = False
         self._last_sonar = (float("-inf"), 255.0)
+        self._last_battery = (float("-inf"), 0.0)
         lib = _import_ev3dev2()
         root = sysfs_root or os.environ.get("ETROBO_EV3_SYSFS")
         self._m: dict[str, Any] = {}
@@ -187,8 +188,11 @@ class EV3DevDevice:
         if "sonar" in s and now - self._last_sonar[0] >= self.config.sonar_period_s:
             sonar = self._value(s["sonar"], "US-DIST-CM") * self._sonar_scale
             self._last_sonar = (now, float(min(255.0, max(0.0, round(sonar)))))
-        battery = (self._battery.measured_voltage / 1e6) if self._battery is not None else float(
-            self.profile.section("battery").get("new_v", 9.0))
+        if now - self._last_battery[0] >= BATTERY_EVERY_S:
+            volts = (self._battery.measured_voltage / 1e6) if self._battery is not None else float(
+                self.profile.section("battery").get("new_v", 9.0))
+            self._last_battery = (now, volts)
+        battery = self._last_battery[1]
         self._steer_now = steer
         return Reading(
             t_s=self.timer.elapsed_s(), light_raw=light, enc_left_deg=left, enc_right_deg=right,

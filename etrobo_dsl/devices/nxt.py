@@ -25,7 +25,7 @@ from collections.abc import Callable
 from typing import Any
 
 from etrobo_dsl.devices.calibrate import CalibrationPrompt, sample_light
-from etrobo_dsl.devices.config import DeviceConfig, device_config
+from etrobo_dsl.devices.config import BATTERY_EVERY_S, DeviceConfig, device_config
 from etrobo_dsl.devices.deadline import deadline
 from etrobo_dsl.devices.port import Reading, Surface
 from etrobo_dsl.devices.realtime import Clock, LoopTimer, Sleep
@@ -39,7 +39,6 @@ DEFAULT_PORTS = {
     "touch": "S1", "sonar": "S2", "light": "S3",
 }
 
-BATTERY_EVERY_S = 1.0  # the battery changes slowly; one round trip a second is plenty
 CONNECT_TIMEOUT_S = 10.0  # a Bluetooth connect takes a few seconds
 
 _MAC = re.compile(r"^[0-9A-Fa-f]{2}(:[0-9A-Fa-f]{2}){5}$")

@@ -24,7 +24,7 @@ from etrobo_dsl.lang.codes import SYNTAX_CODES, diag
 from etrobo_dsl.lang.limits import MAX_INPUT_BYTES
 
 __all__ = ["LoadResult", "LangSyntaxError", "SYNTAX_CODES", "load_file", "load_text", "parse_expr",
-           "parse_overrides", "to_etr", "to_yaml", "format_source", "syntax_of"]
+           "parse_overrides", "to_etr", "to_yaml", "format_source", "syntax_of", "check_same_meaning"]
 
 SUFFIXES = {".etr": "etr", ".yaml": "yaml", ".yml": "yaml"}
 
@@ -151,7 +151,19 @@ def format_source(text: str, path: str) -> str:
     result = load_text(text, path, "etr")
     if not result.ok:
         raise StrategyError(f"{path}: cannot format a file with errors", result.diagnostics)
-    return format_with_comments(result.strategy, text)  # type: ignore[arg-type]
+    formatted = format_with_comments(result.strategy, text)  # type: ignore[arg-type]
+    check_same_meaning(result.strategy, formatted, "etr", path)  # type: ignore[arg-type]
+    return formatted
+
+
+def check_same_meaning(strategy: Strategy, text: str, syntax: str, path: str) -> None:
+    """Refuse output that would not load back into the same IR (a writer bug must never
+    silently change a user's strategy). Raises :class:`EtroboError`."""
+    back = load_text(text, path, syntax)
+    if not back.ok or back.strategy != strategy:
+        raise EtroboError(f"{path}: the {syntax} writer produced text with a different meaning; "
+                          "nothing was written",
+                          hint="this is a bug in etrobo-dsl; please report it with the file")
 
 
 def _too_large(path: str, syntax: str, size: int) -> LoadResult:

@@ -92,7 +92,16 @@ class Lexer:
         self.line_start = 0
         self._keywords = keywords
         self._punct = punct
+        self._single = {p: c[0] for p, c in punct.items() if len(c) == 1}
         self._req_id = req_id
+
+    def _choose(self, sign: str, accepts: dict[str, Any]) -> str:
+        """The terminal for a sign several terminals share (``-``: NEG or ADD_OP)."""
+        candidates = self._punct[sign]
+        for c in candidates:
+            if c in accepts:
+                return c
+        return candidates[0] if candidates else sign
 
     def _skip(self) -> None:
         m = _SKIP.match(self.text, self.pos)
@@ -120,7 +129,7 @@ class Lexer:
             raise LexError(text[self.pos], self.line, col)
         kind: str = m.lastgroup  # type: ignore[assignment]
         begin = m.start(kind)
-        if begin != pos and text.count("\n", pos, begin):
+        if begin != pos and text.find("\n", pos, begin) >= 0:
             self._newlines(pos, begin)
         value = m.group(kind)
         col = begin - self.line_start + 1
@@ -128,10 +137,9 @@ class Lexer:
             if kind == "RATE":
                 value = _WORD.match(text, begin).group()  # type: ignore[union-attr]
             kw = self._keywords.get(value)
-            kind = kw if kw is not None and (kw in accepts or "NAME" not in accepts) else "NAME"
+            kind = "NAME" if kw is None or (kw not in accepts and "NAME" in accepts) else kw
         elif kind == "PUNCT":
-            candidates = self._punct[value]
-            kind = next((c for c in candidates if c in accepts), candidates[0] if candidates else value)
+            kind = self._single.get(value) or self._choose(value, accepts)
         elif kind == "RATE":
             kind = "RATE_UNIT"
         self.pos = begin + len(value)

@@ -200,7 +200,7 @@ def _plan(plan: tuple[ir.PlanItem, ...], s: ir.Strategy) -> Iterator[Line]:
                 yield Line("    " + reqs(item.reqs), None, _search("req", item))
             yield _close("  }", item)
         else:
-            text = f"  run {call(item.machine)}"
+            text = f"  run {call(item.machine) if item.machine.args else item.machine.func}"
             if item.name:
                 text += f" as {item.name}"
             if item.budget is not None:

@@ -59,8 +59,36 @@ def _actions(indent: str, key: str, refs: tuple[ir.ActionRef, ...]) -> Iterator[
         yield from _key(indent, key, _list([action(a) for a in refs], indent + "  "))
 
 
+def name_clashes(s: ir.Strategy) -> list[str]:
+    """Names given twice where YAML needs them as mapping keys (params, profiles,
+    machines, states, machine params): YAML cannot hold such a strategy."""
+    groups: list[tuple[str, list[str]]] = [
+        ("param", [p.name for p in s.params]), ("profile", [p.name for p in s.profiles]),
+        ("machine", [m.name for m in s.machines])]
+    for m in s.machines:
+        groups.append((f"state of machine '{m.name}'", [st.name for st in m.states]))
+        groups.append((f"param of machine '{m.name}'", [p.name for p in m.params]))
+    out = []
+    for kind, names in groups:
+        seen: set[str] = set()
+        for n in names:
+            if n in seen:
+                out.append(f"two of the {kind}s are named '{n}'" if "of" not in kind
+                           else f"'{n}' is the name of two of the {kind.split(' ', 1)[0]}s "
+                                f"{kind.split(' ', 1)[1]}")
+            seen.add(n)
+    return out
+
+
 def write_yaml(s: ir.Strategy) -> str:
-    """The canonical YAML text of ``s``."""
+    """The canonical YAML text of ``s``; refuses (:class:`StrategyError`) a strategy
+    with a name given twice, which YAML mapping keys cannot hold."""
+    clashes = name_clashes(s)
+    if clashes:
+        from etrobo_dsl.errors import StrategyError
+
+        raise StrategyError(f"cannot write YAML: {clashes[0]} (YAML keys must differ); "
+                            "rename one first ('etrobo-dsl lint' shows where)")
     return "\n".join(_strategy(s)) + "\n"
 
 
@@ -122,7 +150,7 @@ def _plan_item(item: ir.PlanItem) -> Iterator[str]:
         if item.until is not None:
             yield f"    until: {scalar(expr(item.until))}"
     else:
-        yield f"  - run: {scalar(call(item.machine))}"
+        yield f"  - run: {scalar(call(item.machine) if item.machine.args else item.machine.func)}"
         if item.name:
             yield f"    as: {scalar(item.name)}"
     if item.budget is not None:

@@ -54,12 +54,15 @@ class FrontEnd:
 
     __slots__ = ("robot", "normalise", "threshold", "_odo", "_prev_t", "_started",
                  "_factor", "_nominal_v", "_power_limit", "_steer_limit", "_period",
-                 "compensate_battery")
+                 "compensate_battery", "_black", "_scale", "_battery_seen")
 
     def __init__(self, robot: Mapping[str, float], black_raw: float, white_raw: float,
                  threshold: float = 0.5, *, compensate_battery: bool = True) -> None:
         self.robot = {**DEFAULTS, **robot}
         self.normalise = Normaliser(black_raw, white_raw)
+        self._black = self.normalise.black_raw
+        self._scale = 1.0 / (self.normalise.white_raw - self.normalise.black_raw)
+        self._battery_seen = False
         self.threshold = float(threshold)  # normalised 0..1 (REQ03-04)
         r = self.robot
         self._odo = OdometryEstimator(r["wheel_diameter_mm"], r["tread_mm"])
@@ -85,18 +88,23 @@ class FrontEnd:
             tick.threshold = self.threshold
         self._prev_t = t
         tick.t_s = t
-        tick.light_raw = reading.light_raw
-        tick.light = self.normalise(reading.light_raw)
-        tick.enc_left_deg = reading.enc_left_deg
-        tick.enc_right_deg = reading.enc_right_deg
+        raw = reading.light_raw
+        tick.light_raw = raw
+        tick.light = (raw - self._black) * self._scale  # REQ03-03, see Normaliser
+        el, er = reading.enc_left_deg, reading.enc_right_deg
+        tick.enc_left_deg = el
+        tick.enc_right_deg = er
         tick.steer_deg = reading.steer_deg
         tick.sonar_cm = reading.sonar_cm
         tick.gyro_dps = reading.gyro_dps
-        tick.battery_v = reading.battery_v
+        v = reading.battery_v
         tick.touch = reading.touch
-        self._odo.update(tick.odo, reading.enc_left_deg, reading.enc_right_deg, tick.dt_s)
-        if self.compensate_battery:
-            self._factor = compensation_factor(self._nominal_v, reading.battery_v)
+        self._odo.update(tick.odo, el, er, tick.dt_s)
+        if v != tick.battery_v or not self._battery_seen:  # the factor only when it changes
+            tick.battery_v = v
+            self._battery_seen = True
+            if self.compensate_battery:
+                self._factor = compensation_factor(self._nominal_v, v)
 
     def output(self, tick: Tick) -> tuple[float, float, float]:
         """(left_pct, right_pct, steer_deg): REQ03-05 battery compensation, then limits."""

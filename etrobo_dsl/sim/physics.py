@@ -19,6 +19,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from etrobo_dsl.sim.simulator import Simulator
 
 DEG = math.pi / 180.0
+NOISE_N = 65536  # length of the simulator's Gaussian noise table (a power of two)
+NOISE_MASK = NOISE_N - 1
 WHEELS = ("front", "rear-left", "rear-right")
 _cos, _sin, _tan = math.cos, math.sin, math.tan
 
@@ -137,8 +139,14 @@ def step(s: "Simulator") -> None:
         s._next_sonar = t + s.sonar_period - 1e-9
         s.world.place_train(t)
         sa = s.sonar_ahead
-        s.sonar = s.world.sonar_cm(s.x + sa * _cos(s.th), s.y + sa * _sin(s.th), s.th,
-                                   s.sonar_cone, s.sonar_max)
+        d = s.world.sonar_mm(s.x + sa * _cos(s.th), s.y + sa * _sin(s.th), s.th, s.sonar_cone,
+                             s.sonar_max * 10.0)
+        if d == math.inf:
+            s.sonar = 255.0
+        else:  # whole cm with a little jitter; 3 cm is the closest the sensor reports
+            s._ni = ni = (s._ni + 1) & NOISE_MASK
+            cm = int(round(d * 0.1 + s.sonar_noise * s._noise[ni]))
+            s.sonar = float(3 if cm < 3 else (254 if cm > 254 else cm))
     if t >= t_end:
         s._end("time_limit", f"time limit {s.course.time_limit_s:g} s", s.x, s.y)
 

@@ -73,7 +73,8 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
                 pax.axvline(ev.t_s, color=EVENT_COLOURS.get(ev.kind, "#bbbbbb"), lw=0.5, alpha=0.6)
         pax.legend(loc="upper right", fontsize=7)
         pax.grid(alpha=0.3)
-        pax.set_xlim(t[0] if len(t) else 0, t[-1] if len(t) else 1)
+        if len(t) > 1 and t[-1] > t[0]:
+            pax.set_xlim(t[0], t[-1])
     pax.set_xlabel("t [s]")
     path = Path(out)
     fig.savefig(path, dpi=dpi, bbox_inches="tight")

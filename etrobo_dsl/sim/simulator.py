@@ -3,14 +3,14 @@
 Model (numbers from the robot profile; assumptions documented there):
 
 - **Drive.** Each rear motor's target surface speed is ``v0 · PWM/100 · V/9 V · gain``
-  (v0 from 170 rpm and the 81.6 mm wheel ≈ 726 mm/s). The steered front wheel fixes the
-  turning centre on the rear axle line (no side slip), so the body has one degree of
-  freedom: rear-axle speed ``v`` with yaw rate ``v·tan(δ)/wheelbase``. The wheels must
-  turn at ``a_i·v`` (``a = 1 ± (tread/2)·tan δ / wheelbase``); ``v`` follows, first-order
-  with the motor time constant, the least-squares compromise of the two motors
-  (``Σ a_i w_i / Σ a_i²``), its change bounded by the traction limit. Encoders integrate
-  the wheels' rotation in whole degrees; a blocked robot does not move, so its encoders
-  stop changing.
+  (v0 from 170 rpm and the 81.6 mm wheel ≈ 726 mm/s). The body has two degrees of
+  freedom, rear-axle speed ``v`` and yaw rate ``ω`` (the rear axle does not slide
+  sideways). Each rear wheel pushes towards its target with the motor time constant,
+  bounded by traction; the front wheel rolls along its steering direction and resists
+  sideways sliding up to ``front_grip_mm_s2`` (an implicit impulse each step). Rear
+  powers that agree with the steering give the kinematic turn ``ω = v·tan δ / wheelbase``;
+  disagreeing ones make the light front wheel slide. Encoders count the wheels' rotation
+  in whole degrees; a blocked robot does not move and its encoders stop changing.
 - **Steering.** The organisers' P control: PWM = clamp(3 × error, 30..75) on the
   8-counts-per-degree steering encoder, slewing at ``max_rate_deg_s`` × PWM/75 × V/9,
   limited to ±80 deg.
@@ -24,16 +24,17 @@ Model (numbers from the robot profile; assumptions documented there):
 from __future__ import annotations
 
 import math
-import random
 from pathlib import Path
 from typing import Any, Iterable
+
+import numpy as np
 
 from etrobo_dsl.devices.port import Reading, Surface
 from etrobo_dsl.errors import CourseError, UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
 from etrobo_dsl.sim.course import Course, load_course
 from etrobo_dsl.sim.geometry import Pose, point_in_polygon
-from etrobo_dsl.sim.physics import constants, constants2, step
+from etrobo_dsl.sim.physics import NOISE_MASK, NOISE_N, constants, constants2, step
 from etrobo_dsl.sim.randomize import Conditions, draw, parse_keys
 from etrobo_dsl.sim.raster import raster_for
 from etrobo_dsl.sim.scoring import Scorer
@@ -58,7 +59,6 @@ class Simulator:
         base = load_course(course)
         self.seed = int(seed)
         self.randomize = parse_keys(randomize)
-        rd = self.robot.data
         geo, mot, st, lt, so, bat = (self.robot.section(k) for k in
                                      ("geometry", "motor", "steering", "light", "sonar", "battery"))
         sim = self.robot.section("sim")
@@ -103,6 +103,7 @@ class Simulator:
             ("rear_climb_pct", 60), ("rear_push_s", 0.1))}
         self.still_mm_s = float(sim.get("still_mm_s", 5))
         self.gyro_noise = float(sim.get("gyro_noise_dps", 0.5))
+        self.sonar_noise = float(sim.get("sonar_noise_cm", 0.5))
         foot = (float(sim.get("body_rear_mm", 60)), float(sim.get("body_front_mm", 250)),
                 float(sim.get("body_width_mm", 180)))
         self.footprint = foot
@@ -117,9 +118,9 @@ class Simulator:
                                t.phase_mm if c.train_phase_mm is None else c.train_phase_mm)
         self.world = World(self.course, foot, train)
         self.scorer = Scorer(self.course)
-        # noise table: deterministic per seed, cheap to read in the loop
-        rng = random.Random(self.seed * 7919 + 1)
-        self._noise = [rng.gauss(0.0, 1.0) for _ in range(4096)]
+        # noise table: deterministic per seed, cheap to read in the loop (65536 draws: the
+        # sequence repeats after ~2 min of simulated time, longer than a run)
+        self._noise = np.random.default_rng(self.seed * 7919 + 1).standard_normal(NOISE_N).tolist()
         self._ni = 0
         # state
         start = self.course.start.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
@@ -142,6 +143,7 @@ class Simulator:
         self.contacts: list[str] = []
         self.recorder: TraceRecorder | None = None
         self._samples: Any = None
+        self._touch_until = -1.0
         self._every = 1
         self._light = self.black
         self._k = constants(self)
@@ -159,8 +161,8 @@ class Simulator:
         iy = int((self.y + ahead * _sin(th)) * inv_px)
         refl = data[iy * width + ix] if 0 <= ix < width and 0 <= iy < height else 255
         tab = self._noise
-        ni = (self._ni + 1) & 4095
-        self._ni = (ni + 1) & 4095
+        ni = (self._ni + 1) & NOISE_MASK
+        self._ni = (ni + 1) & NOISE_MASK
         raw = black - scale * refl - offset + noise * tab[ni]
         if flicker:
             raw += flicker * _sin(628.3185307179587 * self.t)  # 100 Hz mains flicker
@@ -168,7 +170,7 @@ class Simulator:
         counts = self.steer_counts
         return Reading(self.t, light, float(_floor(self.enc_l)), float(_floor(self.enc_r)),
                        round(self.delta * counts) / counts, self.sonar,
-                       -self.om / DEG + gyro_noise * tab[self._ni], battery, False)
+                       -self.om / DEG + gyro_noise * tab[self._ni], battery, self.t < self._touch_until)
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
         """Motor powers in % (+ forward) and the steering target in deg (+ right)."""
@@ -187,9 +189,14 @@ class Simulator:
             raise UsageError(f"calibration surface must be 'black' or 'white', not {surface!r}")
         c = self.conditions
         refl = 0.0 if surface == "black" else 1.0
-        self._ni = (self._ni + 1) & 4095
+        self._ni = (self._ni + 1) & NOISE_MASK
         return float(round(self.black - (self.black - self.white) * c.contrast * refl - c.ambient_raw
                            + c.noise_raw * self._noise[self._ni]))
+
+    def press_touch(self, duration_s: float = 0.2) -> None:
+        """Hold the touch button for ``duration_s`` from now (a simulated run needs no start
+        press; this is for strategies and tests that wait for one)."""
+        self._touch_until = self.t + float(duration_s)
 
     def close(self) -> None:
         self.stop_all()

@@ -115,19 +115,17 @@ class World:
                     names.append(name)
         return names, train
 
-    def sonar_cm(self, x: float, y: float, heading_rad: float, cone_deg: float, max_cm: float) -> float:
-        """Nearest echo within the beam (three rays: centre and both cone edges), whole cm."""
-        reach = max_cm * 10.0
+    def sonar_mm(self, x: float, y: float, heading_rad: float, cone_deg: float, reach_mm: float) -> float:
+        """Distance to the nearest echo within the beam (three rays: centre and both cone
+        edges), ``inf`` when nothing is within ``reach_mm``."""
         best = math.inf
         for off in (0.0, -cone_deg, cone_deg):
             a = heading_rad + math.radians(off)
-            hit = self.space.segment_query_first((x, y), (x + reach * math.cos(a), y + reach * math.sin(a)),
+            hit = self.space.segment_query_first((x, y), (x + reach_mm * math.cos(a), y + reach_mm * math.sin(a)),
                                                  0.0, pymunk.ShapeFilter())
-            if hit is not None and hit.alpha * reach < best:
-                best = hit.alpha * reach
-        if best == math.inf:
-            return 255.0
-        return float(min(254, max(3, int(round(best / 10.0)))))
+            if hit is not None and hit.alpha * reach_mm < best:
+                best = hit.alpha * reach_mm
+        return best
 
     def step(self, dt: float) -> None:
         """The bare pymunk step (kinematic bodies only; kept for the benchmark and callbacks)."""

@@ -93,6 +93,17 @@ def _section(record: Mapping[str, Any], name: str, kind: str) -> Mapping[str, An
     return None
 
 
+def _budget_met(section: Mapping[str, Any], budget: float | None) -> bool:
+    """The simulator's verdict (``budget_met``); else the checkpoint time (REQ02: time
+    since the previous budgeted item) or the item's own time against the budget."""
+    if budget is None:
+        return False
+    if section.get("budget_met") is not None:
+        return bool(section["budget_met"])
+    t = section.get("checkpoint_s", section.get("time_s"))
+    return t is not None and float(t) <= float(budget)
+
+
 def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     """The summary object of ``trials --json``.
 
@@ -115,12 +126,12 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     for name in _sections_in_order(ok, "plan"):
         found = [s for s in (_section(r, name, "plan") for r in ok) if s is not None]
         budget = next((s.get("budget_s") for s in found if s.get("budget_s") is not None), None)
-        within = sum(1 for s in found if s.get("time_s") is not None and budget is not None
-                     and s["time_s"] <= budget)
+        within = sum(1 for s in found if _budget_met(s, budget))
         plan.append({"name": name, "reached": sum(1 for s in found if s.get("cleared")),
                      "n": n, "budget_s": budget,
                      "within_budget": within if budget is not None else None,
-                     "time_s": distribution(s.get("time_s") for s in found)})
+                     "time_s": distribution(s.get("time_s") for s in found),
+                     "checkpoint_s": distribution(s.get("checkpoint_s") for s in found)})
     failures: dict[tuple[str, str], list[int]] = {}
     for r in ok:
         f = r.get("failure")
@@ -178,6 +189,15 @@ def format_summary(summary: Mapping[str, Any], title: str = "") -> str:
         width = max(22, *(len(s["name"]) for s in summary["sections"]))
         for s in summary["sections"]:
             lines.append(f"  {s['name']:<{width}} {format_rate(s)}")
+    budgeted = [p for p in summary.get("plan_sections", ()) if p["budget_s"] is not None]
+    if budgeted:
+        lines.append("budgeted plan items (REQ02): reached, median checkpoint time, within budget:")
+        width = max(22, *(len(p["name"]) for p in budgeted))
+        for p in budgeted:
+            times = p["checkpoint_s"] if p["checkpoint_s"]["median"] is not None else p["time_s"]
+            lines.append(f"  {p['name']:<{width}} {p['reached']:>3}/{p['n']:<3} "
+                         f"median {_secs(times['median'])} s  "
+                         f"within {p['budget_s']:g} s: {p['within_budget']}/{p['n']}")
     for label, key in (("result time", "result_time_s"), ("run time", "run_time_s")):
         d = summary[key]
         lines.append(f"{label} s: median {_secs(d['median'])}  quartiles {_secs(d['p25'])}"

@@ -144,3 +144,27 @@ def test_mechanism_exception_mid_run_stops_motors_and_keeps_the_trace(monkeypatc
     t = load_trace(tmp_path / "t.npz")
     assert 195 <= len(t) <= 200
     assert "ZeroDivisionError" in t.meta["fault"]
+
+
+def test_start_is_confirmed_before_the_first_motor_command(tmp_path: Path) -> None:
+    from .conftest import Confirm
+
+    strategy, overrides = _checked(STRATEGY, [])
+    profile = load_robot("ev3")
+    rehearsal = Rehearsal("oval", profile)
+    device = rehearsal.device()
+    asked = Confirm()
+    seen: dict[str, int] = {}
+
+    original = asked.confirmed
+
+    def confirmed() -> bool:
+        seen["duties_before_start"] = len([e for e in rehearsal.fake.events() if e.attribute == "duty_cycle_sp"])
+        return original()
+
+    asked.confirmed = confirmed  # type: ignore[method-assign]
+    code = execute(strategy, overrides, profile, device, meta={}, trace_path=None, confirm=asked,
+                   time_limit_s=1.0, name="rehearsal")
+    assert code == 0
+    assert "motors will move" in asked.shown[0]
+    assert seen["duties_before_start"] == 0

@@ -142,3 +142,25 @@ def test_a_failing_sensor_read_raises(ev3: EV3DevDevice, ev3_fake: FakeEV3Sysfs)
     ev3_fake.break_sensor("in3")
     with pytest.raises(ValueError):  # the library's own error; FailSafe turns it into DeviceError
         ev3.read()
+
+
+def test_fake_tree_permission_bits_drive_the_library_open_mode(ev3: EV3DevDevice, ev3_fake: FakeEV3Sysfs) -> None:
+    import stat
+
+    motor = ev3_fake.motors["outB"].path
+    assert stat.S_IMODE((motor / "command").stat().st_mode) == 0o220  # write-only, like ev3dev
+    assert stat.S_IMODE((motor / "duty_cycle_sp").stat().st_mode) == 0o664
+    assert stat.S_IMODE((motor / "address").stat().st_mode) == 0o444
+    large = ev3._m["left_motor"]
+    with pytest.raises(OSError):  # python-ev3dev2 opened the read-only attribute for reading only
+        large.set_attr_string(None, "address", "outX")
+
+
+def test_shorter_value_after_a_longer_one_is_exact(ev3: EV3DevDevice, ev3_fake: FakeEV3Sysfs) -> None:
+    ev3.read()
+    ev3.write(100.0, -100.0, 0.0)
+    ev3.sync()
+    ev3.write(-5.0, 7.0, 0.0)  # the library writes "-5" at offset 0 of a file that held "100"
+    ev3.sync()
+    assert ev3_fake.motors["outB"].duty_sp == -5
+    assert ev3_fake.motors["outC"].duty_sp == 7

@@ -85,3 +85,17 @@ def test_convert_refuses_a_file_with_errors(tmp_path: Path, capsys: pytest.Captu
 def test_convert_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["convert", str(DATA / "full.yaml"), "--to", "etr"]) == 0
     assert capsys.readouterr().out.startswith("strategy full_demo\n")
+
+
+def test_output_with_another_meaning_is_never_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """A writer bug must not reach the user's file: fmt checks its output loads back equal."""
+    from etrobo_dsl.lang import writer_etr
+
+    f = tmp_path / "s.etr"
+    f.write_text(UGLY)
+    real = writer_etr.transition
+    monkeypatch.setattr(writer_etr, "transition", lambda t: real(t).replace("-> b", "-> a"))
+    assert main(["fmt", "--write", str(f)]) == 2
+    assert f.read_text() == UGLY
+    assert "different meaning" in capsys.readouterr().err

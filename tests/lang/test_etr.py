@@ -156,6 +156,11 @@ def test_two_syntax_errors_are_both_reported() -> None:
     assert r.strategy is None
 
 
+def test_a_skipped_block_does_not_close_its_parent() -> None:
+    r = etr("machine m {\n  stat b { do x() }\n  state c {}\n}\n")
+    assert [(d.code, d.span.line) for d in r.diagnostics] == [("E001", 3)]
+
+
 def test_first_error_is_exact() -> None:
     d = etr("machine m {\n  state a {\n    on done -> \n  }\n}\n").diagnostics[0]
     assert (d.span.line, d.span.column) == (5, 3)

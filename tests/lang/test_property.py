@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from etrobo_dsl.diagnostics import has_errors
 from etrobo_dsl.lang import LoadResult, load_text, to_etr, to_yaml
+from etrobo_dsl.lang.writer_yaml import name_clashes
 
 from .conftest import DATA
 
@@ -32,7 +33,8 @@ def check(result: LoadResult, text: str) -> None:
     if result.strategy is not None and not has_errors(result.diagnostics):
         s = result.strategy
         assert load_text(to_etr(s), "back.etr").strategy == s
-        assert load_text(to_yaml(s), "back.yaml").strategy == s
+        if not name_clashes(s):  # YAML keys cannot hold a name twice (to_yaml refuses)
+            assert load_text(to_yaml(s), "back.yaml").strategy == s
 
 
 @st.composite

@@ -115,3 +115,14 @@ def test_fmt_of_the_fixture_is_idempotent_and_keeps_comments(full_etr) -> None: 
 def test_fmt_does_not_mistake_a_hash_in_a_string() -> None:
     text = 'strategy t\nparam a = 1 "see #3"   # real\n'
     assert format_source(text, "t.etr") == 'strategy t\n\nparam a = 1 "see #3"  # real\n'
+
+
+def test_yaml_refuses_a_name_given_twice() -> None:
+    from etrobo_dsl.errors import StrategyError
+
+    s = load_text("strategy t\nparam a = 1\nparam a = 2\n", "d.etr").strategy
+    with pytest.raises(StrategyError, match="two of the params are named 'a'"):
+        to_yaml(s)
+    s = load_text("strategy t\nmachine m { final x final x }\n", "d.etr").strategy
+    with pytest.raises(StrategyError, match="'x' is the name of two of the states of machine 'm'"):
+        to_yaml(s)

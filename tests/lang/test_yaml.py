@@ -151,5 +151,7 @@ def test_all_findings_at_once() -> None:
                     goto: c
                     goto: d
         """)
-    assert sorted(codes(r)) == ["E003", "E004", "E005", "E009"]
+    assert sorted(codes(r)) == ["E003", "E004", "E005"]
     assert r.strategy is not None  # the rest is still built for the later checks
+    # `on:` is reported, then read as the `when:` it surely meant (no echo findings)
+    assert [t.target for t in r.strategy.machine("m").state("a").transitions] == ["b", "c"]

@@ -100,6 +100,17 @@ def test_most_layouts_are_passable_without_correction() -> None:
     assert corrected == [(0, 1, 2, 3), (3, 2, 1, 0)]
 
 
+@pytest.mark.parametrize("approach_mm", [390.0, 450.0, 700.0])
+def test_route_starts_the_given_approach_before_the_grid(approach_mm: float) -> None:
+    route = plan_route((1, 3, 0, 2), "right", OVERHANG_MM, approach_mm)
+    assert not route.corrected
+    pts = path_points(route.legs, -approach_mm, 2.0 * CELL_MM, 0.0)
+    assert pts[-1][0] >= (4 + EXIT_CELLS) * CELL_MM - 2.0
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        h = math.atan2(y1 - y0, x1 - x0)
+        assert not _body_hits(x1, y1, h, route.layout)
+
+
 def test_path_points_follow_the_legs() -> None:
     pts = path_points([Leg("straight", 100.0), Leg("arc", angle_deg=90.0, radius_mm=200.0)], 0, 0, 0)
     assert pts[-1][0] == pytest.approx(300.0, abs=0.5) and pts[-1][1] == pytest.approx(200.0, abs=0.5)

@@ -74,3 +74,14 @@ def test_unknown_randomize_key_is_refused() -> None:
 
     with pytest.raises(UsageError, match="unknown randomize key"):
         Simulator("straight", randomize=("weather",))
+
+
+def test_the_documented_example_course_loads_and_fits(tmp_path: Path) -> None:
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "courses.md").read_text(encoding="utf-8")
+    start = doc.index("```yaml\nname: my_step") + len("```yaml\n")
+    p = tmp_path / "my_step.yaml"
+    p.write_text(doc[start:doc.index("```", start)], encoding="utf-8")
+    c = load_course(str(p))
+    pts, _ = c.line.samples(10.0)
+    assert (pts[:, 1] < c.mat_mm[1] - 200).all()
+    assert [b.name for b in c.boards] == ["step"] and c.gate("goal").s_mm == 1900

@@ -140,3 +140,12 @@ def test_layout_change_repaints_only_the_barcode_but_exactly() -> None:
             R._fill_rect(img, (f.point(a, half), f.point(a, -half), f.point(b, -half), f.point(b, half)), 0)
     full = np.clip(np.rint(R._box_blur(img, 4)), 0, 255).astype(np.uint8)
     assert np.array_equal(fast, full)
+
+
+def test_touch_button_can_be_pressed() -> None:
+    sim = Simulator("straight")
+    assert sim.read().touch is False
+    sim.press_touch(0.1)
+    assert sim.read().touch is True
+    drive(sim, 0, 0, 0, 0.12)
+    assert sim.read().touch is False

@@ -48,3 +48,11 @@ def test_trace_round_trip_and_plot(tmp_path: Path) -> None:
 def test_plot_of_a_missing_trace_is_a_clean_error(tmp_path: Path, capsys) -> None:
     assert main(["plot", str(tmp_path / "none.npz")]) == 2
     assert "not found" in capsys.readouterr().err
+
+
+def test_plot_of_a_file_that_is_not_a_trace_is_a_clean_error(tmp_path: Path, capsys) -> None:
+    bad = tmp_path / "bad.npz"
+    bad.write_text("not a trace", encoding="utf-8")
+    assert main(["plot", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "not an etrobo-dsl trace file" in err and "Traceback" not in err

@@ -42,8 +42,10 @@ def test_r_course_clears_every_section_within_45_s(r_run: dict[str, Any]) -> Non
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "area II on L.yaml: the barcode board ends 150 mm before the grid, but plan_route "
-    "starts its sideways S-bends 2 cells (520 mm) before the grid entry, i.e. on the "
-    "300 mm wide board, so the robot falls off its side (reported to the lead)"))
+    "area II on L.yaml: for the default layout [1, 3, 0, 2] the route must be half a "
+    "cell (130 mm) right of the line by the time the front reaches column 0's obstacle "
+    "(rear axle at s ~7424), but the barcode board (300 mm wide) runs to s 7434 and "
+    "the rear wheels (tread 150 mm) fall off it beyond 75 mm of offset (reported to "
+    "the lead)"))
 def test_l_course_clears_every_section_within_80_s() -> None:
     _check(simulate(STRATEGIES / "l_course.etr", seed=0), 80.0)

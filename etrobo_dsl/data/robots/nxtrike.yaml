@@ -55,12 +55,14 @@ sim:                         # simulator model (etrobo_dsl/sim); every value her
   rear_climb_pct: 60         # a rear wheel climbs when its own power is >= 60 % while it has been
   rear_push_s: 0.1           #   pushed against the edge for 0.1 s; below that it stalls (encoders stop)
   gyro_noise_dps: 0.5        # yaw-rate noise (std-dev)
+  sonar_noise_cm: 0.5        # sonar jitter (std-dev) before rounding to whole cm
   still_mm_s: 5              # below this speed the robot counts as stopped (parking)
 devices:
   nxt:
     # Host-driven over nxt-python: every direct command is a USB/Bluetooth round trip
     # (~30 ms each over Bluetooth, FACTS), so the loop runs far slower than nxtOSEK's
-    # 4 ms. assumption: 50 ms suits USB; use 150 ms or more over Bluetooth.
+    # 4 ms. A tick takes ~8 direct commands (3 encoders, light, touch, sonar I2C);
+    # assumption: 50 ms suits USB; over Bluetooth plan on ~250 ms (--period 250).
     period_ms: 50
     ports:                   # assumption: the usual NXTrike wiring; match yours
       steer_motor: A

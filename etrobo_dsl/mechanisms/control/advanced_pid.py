@@ -52,8 +52,9 @@ class AdvancedPID(PID):
         if speed is not None and top > 0.0:
             scale = speed / top
             top, high, low = speed, high * scale, low * scale
-        outer = quadratic_power(top, high, ratio)
-        inner = quadratic_power(top, low, ratio)
+        r2 = 1.0 if ratio >= 1.0 else ratio * ratio  # quadratic_power, inlined: hot loop
+        outer = top - (top - high) * r2
+        inner = top - (top - low) * r2
         if -edge_sign * u >= 0.0:  # turning right: the left wheel is the outer one
             return outer, inner
         return inner, outer

@@ -47,6 +47,10 @@ class OdometryEstimator:
         self._prev_l = enc_left_deg
         self._prev_r = enc_right_deg
         ds = 0.5 * (dl + dr)
+        if dl == 0.0 and dr == 0.0:  # standing still (or between encoder counts)
+            if dt_s > 0.0:
+                odo.speed_mm_s -= dt_s / (self._alpha_tau + dt_s) * odo.speed_mm_s
+            return
         h0 = odo.heading_deg
         h1 = h0 + (dl - dr) * _RAD / self._tread
         hm = 0.5 * (h0 + h1) / _RAD  # mid-point heading: exact for arcs to 2nd order

@@ -6,8 +6,8 @@ leftmost, seen travelling in); one obstacle per column at the centre of cell
 (column j, row layout[j]). Planning is in cell units: x along the travel direction
 (0 = the entry side), y across from the left edge (row r's lane centre is r + 0.5);
 the robot arrives on the line at the middle of the entry side (y = size / 2) and its
-route starts ``APPROACH_CELLS`` before the entry side, so there is room to move
-sideways before column 0. Distances here are the rear axle's; the body reaches
+route starts ``approach`` before the entry side (default ``APPROACH_CELLS``; any
+distance from 1.5 cells on leaves room to move sideways before column 0). Distances here are the rear axle's; the body reaches
 ``overhang`` ahead of it and ``REAR_CELLS`` behind.
 
 The seed's rules [interpreted, DIGEST.md "Area II"]:
@@ -38,7 +38,7 @@ import math
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-from etrobo_dsl.mechanisms.args import MechanismError, robot_value, value_arg
+from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_arg
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.running.common import finish
 
@@ -58,6 +58,9 @@ REAR_CELLS = 0.25
 #: S-bend shape: arc radius (cells) and largest arc angle (deg)
 BEND_RADIUS_CELLS = 0.45
 BEND_ANGLE_DEG = 60.0
+#: lateral positions the planner chooses from, across the grid (cells; 65 mm): finer
+#: than the rows, so the robot can pass an obstacle with only the side-step it needs
+LANE_STEP_CELLS = 0.25
 #: resolution of the planner's placement and clearance checks (cells; 13 mm)
 STEP_CELLS = 0.05
 #: the route runs this far past the last column before it ends
@@ -78,10 +81,11 @@ class Leg:
 
 @dataclass(frozen=True, slots=True)
 class Route:
-    """A planned route: the legs, the lane per column, the layout planned for."""
+    """A planned route: the legs, the lateral position (cells from the left edge) while
+    passing each column, the layout planned for."""
 
     legs: tuple[Leg, ...]
-    lanes: tuple[int, ...]
+    lanes: tuple[float, ...]
     layout: tuple[int, ...]
     corrected: bool = False
     cell_mm: float = CELL_MM
@@ -121,8 +125,10 @@ class _Plan:
     the lane, as soon as the body is past the one before.
     """
 
-    def __init__(self, layout: Sequence[int], overhang: float) -> None:
+    def __init__(self, layout: Sequence[int], overhang: float,
+                 approach: float = APPROACH_CELLS) -> None:
         self.layout = tuple(layout)
+        self.approach = approach
         self.n = len(self.layout)
         self.front = overhang
         self.hw = HALF_WIDTH_MM / CELL_MM
@@ -132,7 +138,9 @@ class _Plan:
         self.reach = (body + clear) ** 2
         self._bends: dict[float, list[tuple[float, float, float]]] = {}
         self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
-        self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[int, ...],
+        self.lateral = tuple(0.5 + LANE_STEP_CELLS * i
+                             for i in range(int((self.n - 1) / LANE_STEP_CELLS) + 1))
+        self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[float, ...],
                                                          tuple[tuple[float, float, float], ...]] | None] = {}
 
     def hits(self, x: float, y: float, h: float) -> bool:
@@ -171,10 +179,20 @@ class _Plan:
             self._bends[key] = poses
         return poses
 
-    def bend_clear(self, x0: float, y0: float, y1: float, until: float) -> bool:
-        """The S-bend from (x0, y0) to lateral y1 is clear, and so are the straight up
-        to it and the straight after it in y1 up to x = ``until``."""
-        if self.hits(x0, y0, 0.0):
+    def straight_clear(self, x0: float, x1: float, y: float) -> bool:
+        """The body driving straight along lateral ``y`` from x0 to x1 touches nothing."""
+        x = x0
+        while True:
+            if self.hits(x, y, 0.0):
+                return False
+            if x >= x1:
+                return True
+            x = min(x + STEP_CELLS, x1)
+
+    def bend_clear(self, earliest: float, x0: float, y0: float, y1: float, until: float) -> bool:
+        """The straight along y0 from ``earliest`` to x0, the S-bend from there to
+        lateral y1, and the straight after it along y1 up to x = ``until`` are clear."""
+        if not self.straight_clear(earliest, x0, y0):
             return False
         for dx, dy, h in self.bend_poses(y1 - y0):
             if self.hits(x0 + dx, y0 + dy, h):
@@ -190,27 +208,29 @@ class _Plan:
         """The earliest clear start for a bend y0 -> y1 at or after ``earliest``."""
         x = earliest
         while x <= limit:
-            if self.bend_clear(x, y0, y1, limit):
+            if self.bend_clear(earliest, x, y0, y1, limit):
                 return x
             x += STEP_CELLS
         return None
 
     def best(self, k: int, y: float, earliest: float, exit_y: float
-             ) -> tuple[tuple[float, float], tuple[int, ...], tuple[tuple[float, float, float], ...]] | None:
-        """Cheapest (cost, lanes, bends) from transition ``k`` on, or None."""
+             ) -> tuple[tuple[float, float], tuple[float, ...], tuple[tuple[float, float, float], ...]] | None:
+        """Cheapest (cost, lateral positions, bends) from transition ``k`` on, or None."""
         key = (k, y, round(earliest, 6))
         if key in self._memo:
             return self._memo[key]
         n = self.n
         result = None
-        targets = [(r, r + 0.5) for r in range(n) if r != self.layout[k]] if k < n else [(-1, exit_y)]
-        for lane, y1 in targets:
+        targets = self.lateral if k < n else (exit_y,)
+        for y1 in targets:
             if 1 <= k < n and y1 != y:
                 a, b = self.centres[k - 1], self.centres[k]
                 if (y - a[1]) * (y1 - b[1]) < 0 and not passable(a, b):
                     continue  # would pass between two obstacles closer than sqrt(5)
             if y1 == y:
-                start, nxt, bend = None, earliest, ()
+                if k < n and not self.straight_clear(earliest, k + 0.5, y):
+                    continue  # the column's obstacle is in the way
+                nxt, bend = earliest, ()
             else:
                 start = self.place(earliest, y, y1, k + 0.5 if k < n else n + 1.0)
                 if start is None:
@@ -224,7 +244,7 @@ class _Plan:
                 if tail is None:
                     continue
                 cost = (tail[0][0] + len(bend), tail[0][1] + abs(y1 - y))
-                cand = (cost, (lane,) + tail[1], bend + tail[2])
+                cand = (cost, (y1,) + tail[1], bend + tail[2])
             else:
                 if self.hits(n + EXIT_CELLS, y1, 0.0):
                     continue
@@ -236,7 +256,7 @@ class _Plan:
 
     def legs(self, bends: Sequence[tuple[float, float, float]], cell_mm: float) -> tuple[Leg, ...]:
         legs: list[Leg] = []
-        x = -APPROACH_CELLS
+        x = -self.approach
         for start, y0, y1 in bends:
             if start > x + 1e-9:
                 legs.append(Leg("straight", (start - x) * cell_mm))
@@ -254,9 +274,9 @@ class _Plan:
         return tuple(legs)
 
 
-def _best(layout: Sequence[int], exit_y: float, overhang: float) -> Route | None:
-    plan = _Plan(layout, overhang)
-    found = plan.best(0, plan.n / 2.0, -APPROACH_CELLS, exit_y)
+def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float) -> Route | None:
+    plan = _Plan(layout, overhang, approach)
+    found = plan.best(0, plan.n / 2.0, -approach, exit_y)
     if found is None:
         return None
     return Route(plan.legs(found[2], CELL_MM), found[1], tuple(layout))
@@ -274,32 +294,35 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
     return out
 
 
-def plan_route(layout: Sequence[int], exit_side: str = "right",
-               overhang_mm: float = 250.0) -> Route:
-    """The route through the grid for ``layout`` (a row per column)."""
+def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
+               approach_mm: float = APPROACH_CELLS * CELL_MM) -> Route:
+    """The route through the grid for ``layout`` (a row per column), starting
+    ``approach_mm`` before the entry side."""
     lay = tuple(int(v) for v in layout)
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
     overhang = overhang_mm / CELL_MM
-    route = _best(lay, exit_y, overhang)
+    approach = approach_mm / CELL_MM
+    route = _best(lay, exit_y, overhang, approach)
     if route is not None:
         return route
     for alt in _corrections(lay):
-        route = _best(alt, exit_y, overhang)
+        route = _best(alt, exit_y, overhang, approach)
         if route is not None:
             return Route(route.legs, route.lanes, alt, corrected=True)
     # nothing passes: go straight along the middle and let the contact escape act
-    return Route((Leg("straight", (APPROACH_CELLS + n + EXIT_CELLS) * CELL_MM),), (), lay, True)
+    return Route((Leg("straight", (approach + n + EXIT_CELLS) * CELL_MM),), (), lay, True)
 
 
 class PlanRoute(Action):
-    """``plan_route(layout, exit_side) -> route``; completes at once."""
+    """``plan_route(layout, exit_side, approach) -> route``; completes at once."""
 
-    __slots__ = ("args", "exit_side", "overhang_mm")
+    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.args = args  # the layout is produced by an earlier state: read it at start
         self.exit_side = str(args.get("exit_side") or "right")
+        self.approach_mm = num(args, "approach", APPROACH_CELLS * CELL_MM)
         # the body's front: light sensor ahead of the front axle, plus a bumper margin
         self.overhang_mm = (robot_value(robot, "wheelbase_mm", 170.0)
                             + robot_value(robot, "sensor_offset_mm", 60.0) + 20.0)
@@ -309,7 +332,7 @@ class PlanRoute(Action):
         if not isinstance(layout, (tuple, list)):
             raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
                                  hint="read the barcode first: read_barcode() -> layout")
-        self.result = plan_route(layout, self.exit_side, self.overhang_mm)
+        self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm)
         finish(self, tick)
 
     def step(self, tick: Tick) -> None:

@@ -41,10 +41,16 @@ def test_grey_marker_seen_only_on_the_marker(tmp_path: Path, with_marker: bool) 
         {"kp": 1.0, "kd": 0.1, "max": 80, "high": 80, "low": 32})}, loop.robot)
     loop.run([Phase(trace, until=lambda t: t.odo.distance_mm >= 300.0, timeout_s=5.0)])
     marker = GreyMarker({"length": 20.0, "low": 40.0, "high": 65.0})
-    res = loop.run([Phase(trace, until=marker, timeout_s=15.0)])[0]
+    seen: list[float] = []
+
+    def until(tick):  # type: ignore[no-untyped-def]
+        if not seen and marker.update(tick):
+            seen.append(loop.sim.pose_of("sensor")[0])
+        return tick.odo.distance_mm >= 2800.0  # past the marker, before the line ends
+
+    res = loop.run([Phase(trace, until=until, timeout_s=8.0)])[0]
+    assert res.ended_by == "until" and loop.sim.truth.failure is None
     if with_marker:
-        assert res.ended_by == "until"
-        sx, _ = loop.sim.pose_of("sensor")
-        assert MARKER_X[0] <= sx <= MARKER_X[1] + 20.0
+        assert len(seen) == 1 and MARKER_X[0] <= seen[0] <= MARKER_X[1] + 20.0
     else:
-        assert res.ended_by == "timeout" and loop.sim.truth.failure is None
+        assert seen == []
