@@ -42,6 +42,9 @@ profiles:
   board:
     controller: pid(kp=1, ki=0, kd=0.2, speed=25 %)
     req: [REQ03-06]
+  gentle:
+    controller: pid(kp=0.6, ki=0, kd=0.05, speed=15 %)
+    req: [REQ03-06]
   slow:
     controller: pid(kp=1.2, ki=0, kd=0.03, speed=35 %)
     req: [REQ03-06]
@@ -52,7 +55,7 @@ plan:
     req: [REQ02-06, REQ02-09]
   - section: curve_1
     do: line_trace(edge=left, profile=curve)
-    until: course_distance >= 4765 mm
+    until: course_distance >= 4500 mm
     req: [REQ02-06, REQ02-09]
   - section: to_bridge
     do: line_trace(edge=left, profile=sharp)
@@ -66,8 +69,12 @@ plan:
     as: area_2
     budget: 50 s
     req: [REQ02-07, REQ01-05, REQ01-06, REQ01-07, REQ01-08]
+  - section: rejoin
+    do: line_trace(edge=left, profile=gentle)
+    until: distance >= 500 mm
+    req: [REQ02-08, REQ02-09]
   - section: to_goal
-    do: line_trace(edge=right, profile=curve)
+    do: line_trace(edge=left, profile=curve)
     until: course_distance >= 10350 mm
     budget: 15 s
     req: [REQ02-08, REQ02-09]
@@ -191,6 +198,9 @@ machines:
         transitions:
           - when: done
             goto: read
+        timeout:
+          after: 2 s
+          goto: read
         req: [REQ01-05]
       read:
         do: read_barcode(lead=30 mm) -> layout
@@ -249,9 +259,16 @@ machines:
     initial: approach
     states:
       approach:
-        do: line_trace(edge=right, profile=slow)
+        do: line_trace(edge=left, profile=slow)
         transitions:
-          - when: course_distance >= 11840 mm
+          - when: heading <= -85 deg
+            goto: to_space
+            effect: [reanchor(course_distance=11690 mm)]
+        req: [REQ01-20]
+      to_space:
+        do: line_trace(edge=left, profile=slow)
+        transitions:
+          - when: course_distance >= 11960 mm
             goto: turn_in
             effect: [stop()]
         req: [REQ01-20]

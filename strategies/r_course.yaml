@@ -129,6 +129,9 @@ machines:
         transitions:
           - when: done
             goto: centre
+        timeout:
+          after: 2 s
+          goto: centre
         req: [REQ01-09]
       centre:
         do: drive(steer=0 deg, left=0 %, right=0 %, time=250 ms)

@@ -68,7 +68,10 @@ def load_file(path: str | os.PathLike[str]) -> LoadResult:
         size = p.stat().st_size
         if size > MAX_INPUT_BYTES:  # refused before reading, so memory stays bounded
             return _too_large(str(path), syntax, size)
-        data = p.read_bytes()
+        with p.open("rb") as fh:  # capped: a device or a growing file cannot flood memory
+            data = fh.read(MAX_INPUT_BYTES + 1)
+        if len(data) > MAX_INPUT_BYTES:
+            return _too_large(str(path), syntax, None)
     except FileNotFoundError:
         raise UsageError(f"{p}: no such file") from None
     except IsADirectoryError:
@@ -89,7 +92,7 @@ def load_text(text: str, path: str = "<string>", syntax: str | None = None) -> L
     """Load strategy text; ``syntax`` from the suffix of ``path`` when ``None``."""
     syntax = syntax or syntax_of(path) or "etr"
     if len(text) > MAX_INPUT_BYTES:
-        return _too_large(path, syntax, len(text.encode("utf-8", "replace")))
+        return _too_large(path, syntax, len(text))
     if syntax == "yaml":
         from etrobo_dsl.lang.yaml_loader import build_strategy
         from etrobo_dsl.lang.yaml_reader import read_yaml
@@ -166,8 +169,10 @@ def check_same_meaning(strategy: Strategy, text: str, syntax: str, path: str) ->
                           hint="this is a bug in etrobo-dsl; please report it with the file")
 
 
-def _too_large(path: str, syntax: str, size: int) -> LoadResult:
-    d = diag("E008", f"the file is {size / 1e6:.1f} MB; strategies are limited to "
+def _too_large(path: str, syntax: str, size: int | None) -> LoadResult:
+    """E008; ``size`` None when reading stopped at the limit (a device, a growing file)."""
+    amount = f"{size / 1e6:.1f} MB" if size is not None else f"over {MAX_INPUT_BYTES / 1e6:.0f} MB"
+    d = diag("E008", f"the file is {amount}; strategies are limited to "
                      f"{MAX_INPUT_BYTES / 1e6:.0f} MB", Span(path, 1, 1, 1, 1),
              "is this the right file? a strategy is a few hundred lines")
     return LoadResult(None, (d,), "", path, syntax)

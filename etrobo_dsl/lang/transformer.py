@@ -24,10 +24,6 @@ from etrobo_dsl.lang.items import ExprTooDeep, Item, unescape
 from etrobo_dsl.lang.lexer import Tok
 from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH
 
-#: token types that carry meaning; every other token is a keyword or punctuation
-_VALUE_TOKENS = frozenset({"NAME", "NUMBER", "STRING", "REQ_ID", "COMP_OP", "ADD_OP",
-                           "NEG", "MUL_OP"})
-
 CALIBRATION_KEYS = ("black", "white", "threshold")
 
 #: token classes: ours, plus lark's when a test runs lark's own parser
@@ -208,6 +204,7 @@ class IRBuilder:
     section_do = state_do = _keyword_item("do")
     section_until = _keyword_item("until")
     section_budget = run_budget = _keyword_item("budget")
+    del _keyword_item
 
     def state_entry(self, c: list[Any]) -> Item:
         self.statements += 1

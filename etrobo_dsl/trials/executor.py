@@ -17,7 +17,7 @@ from abc import ABC, abstractmethod
 from typing import Any, Iterable, Iterator
 
 from etrobo_dsl.errors import EtroboError, UsageError
-from etrobo_dsl.trials.spec import Trial, TrialFn, execute
+from etrobo_dsl.trials.spec import Trial, TrialFn, error_record, execute
 
 #: seconds to wait for a Dask scheduler before saying it is unreachable
 DASK_CONNECT_TIMEOUT_S = 3.0
@@ -111,8 +111,6 @@ class LocalExecutor(Executor):
                 try:
                     yield future.result()
                 except Exception as exc:  # noqa: BLE001 - a worker died (BrokenProcessPool)
-                    from etrobo_dsl.trials.spec import error_record
-
                     yield error_record(futures[future], exc)
         finally:
             self.close()
@@ -199,8 +197,6 @@ class DaskExecutor(Executor):
                 try:
                     yield future.result()
                 except Exception as exc:  # noqa: BLE001 - a worker was lost
-                    from etrobo_dsl.trials.spec import error_record
-
                     yield error_record(owner[future.key], exc)
         finally:
             self._client.cancel(futures)

@@ -72,3 +72,10 @@ def test_not_utf8_is_a_diagnostic(tmp_path) -> None:  # type: ignore[no-untyped-
 def test_many_syntax_errors_are_capped() -> None:
     r = load_text("strategy t\n" + "state x {}\n" * 200, "many.etr")
     assert 1 <= len(r.diagnostics) <= 20
+
+
+def test_a_device_behind_a_strategy_name_is_read_only_up_to_the_limit(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    link = tmp_path / "zero.etr"
+    link.symlink_to("/dev/zero")
+    r = load_file(link)
+    assert [d.code for d in r.diagnostics] == ["E008"] and "over 5 MB" in r.diagnostics[0].message

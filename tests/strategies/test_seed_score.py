@@ -1,8 +1,7 @@
 """The seed's goal on the simulator, default seed, nominal conditions (issue 5 item 3).
 
-One simulated run per course. R: all three difficult sections cleared, run time at
-most 45 s, every REQ02 budget met. L: blocked on this course model (see the xfail
-reason), kept so that it turns red -- strict xfail -- the day it passes.
+One simulated run per course: all three difficult sections cleared, run time at most
+45 s (R) and 80 s (L), every REQ02 budget met, and L + R at most -30 s.
 """
 
 from __future__ import annotations
@@ -41,11 +40,16 @@ def test_r_course_clears_every_section_within_45_s(r_run: dict[str, Any]) -> Non
     assert r_run["result_time_s"] < -20.0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "area II on L.yaml: for the default layout [1, 3, 0, 2] the route must be half a "
-    "cell (130 mm) right of the line by the time the front reaches column 0's obstacle "
-    "(rear axle at s ~7424), but the barcode board (300 mm wide) runs to s 7434 and "
-    "the rear wheels (tread 150 mm) fall off it beyond 75 mm of offset (reported to "
-    "the lead)"))
-def test_l_course_clears_every_section_within_80_s() -> None:
-    _check(simulate(STRATEGIES / "l_course.etr", seed=0), 80.0)
+@pytest.fixture(scope="module")
+def l_run() -> dict[str, Any]:
+    return simulate(STRATEGIES / "l_course.etr", seed=0)
+
+
+def test_l_course_clears_every_section_within_80_s(l_run: dict[str, Any]) -> None:
+    _check(l_run, 80.0)
+    assert l_run["bonus_s"] == pytest.approx(105.0)
+
+
+def test_total_result_meets_the_seed_goal(l_run: dict[str, Any], r_run: dict[str, Any]) -> None:
+    """The seed's goal: result time (L + R) at most -30 s."""
+    assert l_run["result_time_s"] + r_run["result_time_s"] <= -30.0
