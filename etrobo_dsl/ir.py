@@ -33,7 +33,7 @@ class Span:
 
 
 def _span() -> Span | None:
-    return field(default=None, compare=False, hash=False, repr=False)  # type: ignore[return-value]
+    return field(default=None, compare=False, hash=False, repr=False)
 
 
 # --------------------------------------------------------------------------- expressions

@@ -71,7 +71,8 @@ class Requirements:
         return frozenset([r.id for r in self.requirements] + [s.id for s in self.specs])
 
     def get(self, req_id: str) -> Requirement | RequirementSpec | None:
-        for item in (*self.requirements, *self.specs):
+        items: tuple[Requirement | RequirementSpec, ...] = (*self.requirements, *self.specs)
+        for item in items:
             if item.id == req_id:
                 return item
         return None

@@ -15,10 +15,15 @@ from __future__ import annotations
 
 import os
 import time
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
 from etrobo_dsl.robot import load_robot
+
+if TYPE_CHECKING:
+    from etrobo_dsl.lint import LintReport
+    from etrobo_dsl.runtime import Event, RunResult
+    from etrobo_dsl.tracefile import TraceRecorder
 
 
 def _randomize(randomize: Sequence[str] | str) -> tuple[str, ...]:
@@ -30,14 +35,18 @@ def _randomize(randomize: Sequence[str] | str) -> tuple[str, ...]:
     return tuple(out)
 
 
-def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()) -> Any:
+def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()) -> LintReport:
     """Lint ``strategy`` with ``overrides``; the lint report, or :class:`StrategyError`
     carrying every error-level finding (``sim`` prints them as ``lint`` does)."""
     from etrobo_dsl.lint import lint_file
 
     path = os.fspath(strategy)
+    if os.path.isdir(path):
+        raise UsageError(f"cannot read strategy {path}: it is a directory",
+                         hint="give a strategy file (.etr, .yaml or .yml)")
     if not os.path.isfile(path):
-        raise UsageError(f"cannot read strategy {path}: no such file")
+        raise UsageError(f"cannot read strategy {path}: no such file",
+                         hint="give a strategy file (.etr, .yaml or .yml)")
     report = lint_file(path, overrides=list(overrides))
     errors = tuple(d for d in report.diagnostics if d.is_error)
     if errors or report.strategy is None:
@@ -59,11 +68,16 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     """
     wall0 = time.perf_counter()
     path = os.fspath(strategy)
+    if trace_path:  # a trace that cannot be written is refused before the run, not after it
+        from etrobo_dsl.tracefile import check_output_path
+
+        check_output_path(trace_path, "trace")
     report = load_checked(path, overrides)
     from etrobo_dsl.runtime import EventLog, bind
     from etrobo_dsl.sim import Simulator
 
     ir_strategy = report.strategy
+    assert ir_strategy is not None  # load_checked refuses a report without a strategy
     course_name = course or ir_strategy.course
     if not course_name:
         raise UsageError(f"{path}: no course to run on",
@@ -85,10 +99,10 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         sim.close()
     score = sim.score()
     saved = None
-    if recorder is not None:
+    if recorder is not None and trace_path:  # a recorder exactly when there is a trace path
         recorder.meta.update({"strategy": ir_strategy.name, "strategy_path": path,
                               "overrides": list(overrides)})
-        saved = str(recorder.save(trace_path))  # type: ignore[arg-type]
+        saved = str(recorder.save(trace_path))
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
                    overrides=overrides, randomize=rand, events=events)
     out["wall_time_s"] = time.perf_counter() - wall0
@@ -101,10 +115,10 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
 TRACE_KINDS = {"state_enter": "state", "item_start": "section"}
 
 
-def _trace_listener(recorder: Any) -> Any:
+def _trace_listener(recorder: TraceRecorder) -> Callable[[Event], None]:
     """Copy runtime events into the trace, and label its rows with the active state."""
 
-    def listen(event: Any) -> None:
+    def listen(event: Event) -> None:
         kind = TRACE_KINDS.get(event.kind, event.kind)
         recorder.mark(event.t_s, kind, f"{event.name} {event.detail}".strip(), event.where)
         if event.kind in ("state_enter", "item_start"):
@@ -113,7 +127,7 @@ def _trace_listener(recorder: Any) -> Any:
     return listen
 
 
-def assemble(result: Any, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,
+def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,
              overrides: Sequence[str], randomize: Sequence[str], events: bool) -> dict[str, Any]:
     """Merge the runtime's view (plan items, events, stuck state) with the simulator's
     score (run time, bonus, difficult sections, fall/course-out)."""
@@ -153,7 +167,7 @@ def assemble(result: Any, score: Mapping[str, Any], *, strategy_path: str, cours
     }
 
 
-def _failure(result: Any, score: Mapping[str, Any]) -> dict[str, Any] | None:
+def _failure(result: RunResult, score: Mapping[str, Any]) -> dict[str, Any] | None:
     """The simulator's failure (fall, course-out, train contact), or the watchdog's."""
     sim_failure = score.get("failure")
     if sim_failure:
@@ -167,7 +181,7 @@ def _failure(result: Any, score: Mapping[str, Any]) -> dict[str, Any] | None:
     return None
 
 
-def _active(result: Any) -> str:
+def _active(result: RunResult) -> str:
     """The plan item that was running when the run ended ("" once the plan completed)."""
     for item in result.items:
         if item.start_s is not None and item.end_s is None:

@@ -13,11 +13,16 @@ degrees); steering + = right; powers in % (+ = forward).
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
+import tempfile
+import zipfile
+import zlib
 from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 
@@ -117,29 +122,88 @@ class Trace:
         meta = {"format": "etrobo-dsl-trace", "version": FORMAT_VERSION, "meta": self.meta,
                 "labels": self.labels,
                 "events": [[e.t_s, e.kind, e.text, e.source] for e in self.events]}
-        with p.open("wb") as fh:
-            np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)),
-                                **{k: np.asarray(v, dtype=np.float64) for k, v in self.columns.items()})
+        with atomic_output(p, "trace") as tmp:
+            with open(tmp, "wb") as fh:
+                np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)),
+                                    **{k: np.asarray(v, dtype=np.float64) for k, v in self.columns.items()})
         return p
+
+
+def check_output_path(path: str | Path, what: str) -> Path:
+    """Refuse, before any work, an output path whose folder is missing or that is a folder.
+
+    ``sim --trace``/``--plot`` call it before simulating, so a typo in the path costs
+    no run. Whatever this cannot see (a read-only file system) fails in
+    :func:`atomic_output` with the same kind of message.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise UsageError(f"{p}: cannot write the {what}: it is a directory",
+                         hint=f"give a file name for the {what}, e.g. {p / ('run.png' if what == 'plot' else 'run.npz')}")
+    parent = p.parent
+    if not parent.is_dir():
+        why = "is a file, not a folder" if parent.exists() else "does not exist"
+        raise UsageError(f"{p}: cannot write the {what}: the folder {parent} {why}",
+                         hint="create the folder first, or choose another path")
+    return p
+
+
+@contextlib.contextmanager
+def atomic_output(path: str | Path, what: str) -> Iterator[str]:
+    """Yield a temporary file name beside ``path``; on success it replaces ``path``.
+
+    A failure or Ctrl-C while writing removes the temporary file, so ``path`` is
+    either the old file (or absent) or the complete new one, never half-written.
+    The temporary name keeps ``path``'s suffix (matplotlib picks the format from it).
+    An :class:`OSError` becomes a :class:`UsageError` naming the path (exit 2).
+    """
+    p = check_output_path(path, what)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=f".tmp{p.suffix}", dir=p.parent)
+    except OSError as exc:
+        raise UsageError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
+                         hint="choose a path in a folder you can write to") from None
+    os.close(fd)
+    umask = os.umask(0)  # mkstemp makes the file 0600; give it the mode open() would
+    os.umask(umask)
+    try:
+        os.chmod(tmp, 0o666 & ~umask)
+        yield tmp
+        os.replace(tmp, p)
+    except OSError as exc:
+        raise UsageError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
+                         hint="choose a path in a folder you can write to") from None
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
 
 
 def load_trace(path: str | Path) -> Trace:
     """Read a trace written by :meth:`TraceRecorder.save`."""
     p = Path(path)
+    if p.is_dir():
+        raise UsageError(f"{p}: is a directory, not a trace file",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
     if not p.is_file():
-        raise UsageError(f"trace file {str(p)!r} not found")
+        raise UsageError(f"trace file {str(p)!r} not found",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
     try:
         with np.load(p, allow_pickle=False) as npz:
             meta = json.loads(str(npz["meta_json"]))
             cols = {k: npz[k] for k in npz.files if k != "meta_json"}
-    except (OSError, ValueError, KeyError, EOFError, json.JSONDecodeError) as exc:
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
         why = "no meta_json entry" if isinstance(exc, KeyError) else "not a readable .npz archive"
         raise UsageError(f"{p}: not an etrobo-dsl trace file ({why})",
                          hint="trace files are written by 'etrobo-dsl sim --trace FILE'") from None
-    if meta.get("format") != "etrobo-dsl-trace":
-        raise UsageError(f"{p}: not an etrobo-dsl trace file")
+    if not isinstance(meta, dict) or meta.get("format") != "etrobo-dsl-trace":
+        raise UsageError(f"{p}: not an etrobo-dsl trace file (its meta_json is not a trace's)",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
     missing = [c for c in COLUMNS if c not in cols]
     if missing:
         raise UsageError(f"{p}: trace lacks columns {', '.join(missing)}")
-    events = [Event(float(e[0]), str(e[1]), str(e[2]), str(e[3])) for e in meta.get("events", [])]
-    return Trace(cols, events, list(meta.get("labels", [""])), dict(meta.get("meta", {})))
+    try:
+        events = [Event(float(e[0]), str(e[1]), str(e[2]), str(e[3])) for e in meta.get("events", [])]
+        return Trace(cols, events, list(meta.get("labels", [""])), dict(meta.get("meta", {})))
+    except (TypeError, ValueError, IndexError):
+        raise UsageError(f"{p}: damaged trace file (its events or labels cannot be read)",
+                         hint="write it again with 'etrobo-dsl sim --trace FILE'") from None

@@ -100,7 +100,7 @@ machines:
       lost: final
   double_bridge:
     params:
-      trace: 750 mm
+      trace: 600 mm
     req: [REQ01-01, REQ01-02, REQ01-03, REQ01-04]
     initial: approach
     states:

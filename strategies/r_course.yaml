@@ -11,16 +11,16 @@ params:
     range: [0 mm, 30 mm]
     doc: Figure L back-up before the turn (REQ01-11)
     req: [REQ01-11]
-  park_back:
-    value: 10 mm
-    range: [0 mm, 60 mm]
-    doc: parallel parking back-up between the turns
-    req: [REQ01-21]
   train_wait:
     value: 1 s
     range: [0 s, 3 s]
     doc: stand still after the train has passed (REQ01-18)
     req: [REQ01-18]
+  park_back:
+    value: 10 mm
+    range: [0 mm, 60 mm]
+    doc: parallel parking back-up between the turns
+    req: [REQ01-21]
 calibration:
   black: sample
   white: sample
@@ -73,7 +73,7 @@ plan:
     until: line_found and distance >= 400 mm
     req: [REQ02-02]
   - section: settle
-    do: line_trace(edge=right, profile=board)
+    do: line_trace(edge=right, profile=on_board)
     until: course_distance >= 10100 mm
     req: [REQ02-03, REQ02-05]
   - section: to_goal
@@ -140,7 +140,7 @@ machines:
             goto: find_t
         req: [REQ01-09]
       find_t:
-        do: line_trace(edge=right, profile=on_board)
+        do: line_trace(edge=left, profile=on_board)
         transitions:
           - when: t_junction(length=10 mm)
             if: distance >= 150 mm

@@ -10,7 +10,7 @@ in :data:`USER_IMPLEMENTATIONS` for the runtime to pick up.
 from __future__ import annotations
 
 from importlib.metadata import entry_points
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 from etrobo_dsl.catalog.builtin import BUILTIN
 from etrobo_dsl.catalog.spec import Kind, ParamSpec, Primitive, RobotLimit
@@ -39,7 +39,7 @@ class Catalog:
     def __contains__(self, name: object) -> bool:
         return name in self._by_name
 
-    def __iter__(self):  # type: ignore[no-untyped-def]
+    def __iter__(self) -> Iterator[Primitive]:
         return iter(self._by_name.values())
 
     def names(self, kind: Kind | None = None) -> list[str]:

@@ -27,7 +27,7 @@ def add_common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
     parser.add_argument("--randomize", action="append", default=[], metavar="WHAT",
-                        help="randomize battery,light,noise,pose,train,layout or all (comma list)")
+                        help="randomize battery,light,noise,motor,pose,train,layout or all (comma list)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategies", nargs="+", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
     parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
     add_common(parser)
-    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to FILE")
+    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to FILE (.npz, for 'etrobo-dsl plot')")
     parser.add_argument("--plot", metavar="FILE.png",
                         help="draw the run (course, path, signals) to FILE.png")
     parser.add_argument("--events", action="store_true",
@@ -55,6 +55,18 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
     """Run each strategy; lint errors print like ``lint`` and raise :class:`Refused`."""
     from etrobo_dsl.simulate import simulate
 
+    from etrobo_dsl.sim.plot import check_image_path
+    from etrobo_dsl.tracefile import check_output_path
+
+    # every output path is checked before the first run: a typo costs no simulation
+    for i, path in enumerate(paths):
+        name = Path(path).stem
+        trace_i = per_run_path(trace, i, len(paths), name)
+        plot_i = per_run_path(plot, i, len(paths), name)
+        if trace_i:
+            check_output_path(trace_i, "trace")
+        if plot_i:
+            check_image_path(plot_i)
     runs = []
     with tempfile.TemporaryDirectory(prefix="etrobo-dsl-") as scratch:
         for i, path in enumerate(paths):

@@ -121,6 +121,10 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
                 raise
     for bad in report.bad_lines:
         print(f"etrobo-dsl: warning: {bad}", file=sys.stderr)
+    errored = sum(1 for r in report.records if r.get("status") == "error")
+    if errored:
+        print(f"etrobo-dsl: warning: {errored} trials raised an error (recorded with their "
+              "cause; left out of the rates)", file=sys.stderr)
     if report.skipped:
         print(f"etrobo-dsl: resumed: {report.skipped} trials already in {args.out}, "
               f"{report.ran} run now", file=sys.stderr)

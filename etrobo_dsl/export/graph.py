@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from etrobo_dsl.errors import UsageError
-from etrobo_dsl.ir import ActionRef, Machine, Strategy, Transition
+from etrobo_dsl.ir import ActionRef, Expr, Machine, Strategy, Transition
 
 
 @dataclass(frozen=True)
@@ -21,10 +21,10 @@ class Edge:
     machine_level: bool = False
 
 
-def _expr(e: object) -> str:
+def _expr(e: Expr) -> str:
     from etrobo_dsl.lang.writer_etr import expr  # the canonical printer of the language
 
-    return expr(e)  # type: ignore[arg-type]
+    return expr(e)
 
 
 def _action(a: ActionRef) -> str:

@@ -19,7 +19,7 @@ import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Iterable, Mapping, Sequence
 
 from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.ir import Expr, Strategy
@@ -28,6 +28,9 @@ from etrobo_dsl.lint.engine import (all_rules, config_findings, finish, get_rule
                                     run_project_rules, run_rules)
 from etrobo_dsl.lint.output import FORMATS, format_diagnostics
 from etrobo_dsl.requirements import Requirements, is_requirements_file, load_requirements
+
+if TYPE_CHECKING:
+    from etrobo_dsl.lint.context import LintContext
 
 __all__ = ["FORMATS", "LintConfig", "LintReport", "all_rules", "check_strategy",
            "discover", "format_diagnostics", "get_rule", "lint_file", "lint_paths",
@@ -74,7 +77,7 @@ class _Run:
         self.overrides, self.override_diags = _overrides(overrides)
         self.config = config
         self.req_cache: dict[str, Requirements] = {}
-        self.contexts: list[tuple[int, object]] = []
+        self.contexts: list[tuple[int, LintContext]] = []
         self.reports: list[LintReport] = []
 
     def config_for(self, path: str) -> LintConfig:
@@ -98,7 +101,7 @@ class _Run:
         if self.contexts:
             config = self.config_for(self.reports[self.contexts[0][0]].path)
             contexts = [ctx for _i, ctx in self.contexts]
-            extra = run_project_rules(contexts, config)  # type: ignore[arg-type]
+            extra = run_project_rules(contexts, config)
             by_file: dict[str, list[Diagnostic]] = {}
             for d in extra:
                 by_file.setdefault(d.span.file if d.span else "", []).append(d)

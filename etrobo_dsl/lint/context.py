@@ -15,6 +15,8 @@ from etrobo_dsl.ir import (ActionRef, Call, Expr, Machine, Param, Profile, Secti
 from etrobo_dsl.robot import RobotProfile, load_robot
 
 if TYPE_CHECKING:
+    from importlib.resources.abc import Traversable
+
     from etrobo_dsl.lint.flow import Flow
     from etrobo_dsl.lint.values import Analysis
     from etrobo_dsl.requirements import Requirements
@@ -332,7 +334,7 @@ class LintContext:
                     yield s.timeout.after, m
 
 
-def _courses_root():  # type: ignore[no-untyped-def]
+def _courses_root() -> Traversable:
     return resources.files("etrobo_dsl") / "data" / "courses"
 
 

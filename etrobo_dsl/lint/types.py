@@ -17,7 +17,7 @@ from etrobo_dsl.ir import (ARITHMETIC, COMPARISONS, LOGIC, Binary, Call, Expr, M
 from etrobo_dsl.units import CANONICAL, UNITS, Dim, to_canonical, units_of
 
 if TYPE_CHECKING:
-    from etrobo_dsl.lint.context import LintContext
+    from etrobo_dsl.lint.context import LintContext, Signature
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,7 +54,7 @@ def expected_text(dim: Dim | None) -> str:
     if dim in (None, Dim.NUMBER):
         return "a plain number"
     article = "an" if dim in (Dim.ANGLE, Dim.ANGULAR_SPEED) else "a"
-    return f"{article} {dim_text(dim)} ({', '.join(units_of(dim))})"  # type: ignore[arg-type]
+    return f"{article} {dim_text(dim)} ({', '.join(units_of(dim))})"
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,8 +98,8 @@ class Typer:
             for p in machine.params:
                 if p.name == name:
                     return p, machine
-        p = self.ctx.params.get(name)
-        return (p, None) if p is not None else None
+        found = self.ctx.params.get(name)
+        return (found, None) if found is not None else None
 
     def param_ty(self, param: Param, owner: Machine | None) -> Ty:
         """Type of a declared param: the type of its default (defaults see globals only)."""
@@ -201,7 +201,7 @@ class Typer:
         if not self.in_condition:
             self._outside_condition(call.func, call)
             return UNKNOWN
-        self.check_args(call, self.ctx.signature(call.func), machine)  # type: ignore[arg-type]
+        self.check_args(call, self.ctx.signature(call.func), machine)
         return condition_ty(prim.value)
 
     def _is_condition(self, name: str, machine: Machine | None) -> bool:
@@ -217,7 +217,7 @@ class Typer:
                     "arguments, params, budgets and timeouts take values known before the "
                     "run: literals, params or machine parameters")
 
-    def check_args(self, call: Call, sig: object, machine: Machine | None) -> None:
+    def check_args(self, call: Call, sig: Signature | None, machine: Machine | None) -> None:
         """Hook: the full analysis checks a condition call's arguments here."""
 
     def want_bool(self, ty: Ty, expr: Expr, why: str) -> None:
@@ -277,7 +277,8 @@ class Typer:
             bare_side, other = (expr.left, right) if left.bare else (expr.right, left)
             self.report("missing-unit", f"'{_text(bare_side)}' has no unit; the other side is "
                         f"{expected_text(other.dim)}", bare_side.span,
-                        f"write it with a unit, e.g. {_text(bare_side)} {CANONICAL[other.dim]}")  # type: ignore[index]
+                        f"write it with a unit, e.g. {_text(bare_side)} "
+                        f"{CANONICAL[other.dim or Dim.NUMBER]}")  # no dimension: a plain number
             return Ty("quantity", other.dim)
         self.report("wrong-dimension", f"'{_text(expr)}' {verb} {left.describe()} and "
                     f"{right.describe()}", expr.span,

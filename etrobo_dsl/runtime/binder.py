@@ -59,6 +59,15 @@ def default_implementations(catalog: Catalog | None = None) -> Implementations:
     return impls
 
 
+# Closures made here bind the runner of this plan item, not the loop variable's last value.
+def _returns(runner: MachineRunner) -> Callable[[], MachineRunner]:
+    return lambda: runner
+
+
+def _runner_done(runner: MachineRunner) -> Callable[[], bool]:
+    return lambda: runner.done
+
+
 def robot_constants(profile: RobotProfile) -> dict[str, float]:
     from etrobo_dsl.mechanisms.sensing import robot_constants as flatten
 
@@ -143,9 +152,9 @@ class _Binder:
                                          self._budget(item.budget), item.reqs))
             else:
                 runner = self._machine_call(item.machine, self.root, item.label, 0)
-                spec = ActionSpec(item.machine.func, item.machine.span, None, lambda r=runner: r)
+                spec = ActionSpec(item.machine.func, item.machine.span, None, _returns(runner))
                 entries.append(PlanEntry("run", item.label, item.span, spec, (),
-                                         lambda r=runner: r.done, self._budget(item.budget),
+                                         _runner_done(runner), self._budget(item.budget),
                                          item.reqs))
         program = Program(s.name, entries, self.ctx, self._calibration(), self.robot,
                           self.profile.period_s)

@@ -202,7 +202,7 @@ FrontEndFactory = Callable[[dict[str, float], float, float, float], Any]
 def _default_frontend() -> FrontEndFactory:
     from etrobo_dsl.mechanisms.sensing import FrontEnd
 
-    return FrontEnd  # type: ignore[no-any-return]
+    return FrontEnd
 
 
 class Program:

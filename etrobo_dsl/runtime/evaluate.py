@@ -60,7 +60,7 @@ class Compiled:
         return Compiled(lambda: value, True, value)
 
 
-class ValueStore(dict):  # type: ignore[type-arg]
+class ValueStore(dict[str, Any]):
     """Values produced by actions during the run (``read_barcode() -> layout``)."""
 
 

@@ -8,7 +8,7 @@ bites), never per tick, so logging costs nothing on the per-tick path.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Iterator
 
 from etrobo_dsl.ir import Span
 
@@ -78,5 +78,5 @@ class EventLog:
     def __len__(self) -> int:
         return len(self.events)
 
-    def __iter__(self):  # type: ignore[no-untyped-def]
+    def __iter__(self) -> Iterator[Event]:
         return iter(self.events)

@@ -206,9 +206,20 @@ def load_course(name_or_path: "str | Path | Course") -> Course:
         return name_or_path
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml"):
+        if path.is_dir():
+            raise CourseError(f"{path}: is a directory, not a course file",
+                              hint="give a .yaml course file or a shipped course name (etrobo-dsl courses)")
         if not path.is_file():
-            raise CourseError(f"course file {str(path)!r} not found")
-        return _cached(str(path), path.read_text(encoding="utf-8"))
+            raise CourseError(f"course file {str(path)!r} not found",
+                              hint="give a .yaml course file or a shipped course name (etrobo-dsl courses)")
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise CourseError(f"{path}: the course file is not UTF-8 text",
+                              hint="save the file as UTF-8") from None
+        except OSError as exc:
+            raise CourseError(f"{path}: cannot read the course file: {exc.strerror or exc}") from None
+        return _cached(str(path), text)
     res = resources.files("etrobo_dsl") / "data" / "courses" / f"{name_or_path}.yaml"
     if not res.is_file():
         import difflib

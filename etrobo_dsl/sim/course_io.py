@@ -37,6 +37,16 @@ def parse_yaml(text: str, source: str) -> dict[str, Any]:
         data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
     except CourseError as exc:
         raise CourseError(f"{source}: {exc.message}", hint=exc.hint) from None
+    except yaml.MarkedYAMLError as exc:
+        # the file:line:col form of every other message, not PyYAML's "<unicode string>"
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark is not None else source
+        what = " ".join(str(x) for x in (exc.context, exc.problem) if x)
+        ctx = exc.context_mark
+        if ctx is not None and mark is not None and ctx.line != mark.line:
+            what += f" (the construct started at line {ctx.line + 1}, column {ctx.column + 1})"
+        raise CourseError(f"{where}: not valid YAML: {what}",
+                          hint="check the indentation and the brackets on that line") from None
     except yaml.YAMLError as exc:
         raise CourseError(f"{source}: not valid YAML: {exc}") from None
     if not isinstance(data, dict):

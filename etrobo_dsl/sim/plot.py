@@ -7,17 +7,41 @@ from typing import Any
 
 import numpy as np
 
+from etrobo_dsl.errors import UsageError
 from etrobo_dsl.sim.course import Course
 from etrobo_dsl.sim.draw import draw_course
-from etrobo_dsl.tracefile import Trace
+from etrobo_dsl.tracefile import Trace, atomic_output, check_output_path
 
 EVENT_COLOURS = {"fall": "#c0392b", "course_out": "#c0392b", "time_limit": "#c0392b",
                  "contact": "#e74c3c", "gate": "#e67e22", "wheel": "#8e44ad"}
 
 
+#: image formats a picture is written in, chosen by the output's suffix
+IMAGE_FORMATS = ("png", "svg", "pdf", "jpg", "jpeg", "webp", "tif", "tiff", "eps", "ps")
+
+
+def check_image_path(out: str | Path, dpi: int = 110) -> str:
+    """The image format of ``out`` (from its suffix); :class:`UsageError` before any
+    drawing when the suffix, the folder or ``dpi`` cannot work."""
+    path = check_output_path(out, "plot")
+    fmt = path.suffix[1:].lower()
+    if fmt not in IMAGE_FORMATS:
+        raise UsageError(f"{path}: cannot draw a {fmt or 'suffix-less'} file",
+                         hint=f"end the file name in .png (or {', '.join('.' + f for f in IMAGE_FORMATS[1:])})")
+    if dpi <= 0:
+        raise UsageError(f"--dpi must be a positive number of dots per inch, got {dpi}",
+                         hint="the default is 110; 200 gives a sharper picture")
+    return fmt
+
+
 def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str = "",
              dpi: int = 110) -> Path:
-    """Draw ``trace`` (on ``course`` when given) into the image file ``out`` (headless)."""
+    """Draw ``trace`` (on ``course`` when given) into the image file ``out`` (headless).
+
+    The image is written through a temporary file, so a failure leaves no half-written
+    picture; a bad suffix, folder or ``dpi`` is a :class:`UsageError` (exit 2).
+    """
+    fmt = check_image_path(out, dpi)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -77,8 +101,11 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
             pax.set_xlim(t[0], t[-1])
     pax.set_xlabel("t [s]")
     path = Path(out)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    try:
+        with atomic_output(path, "plot") as tmp:
+            fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=fmt)
+    finally:
+        plt.close(fig)
     return path
 
 

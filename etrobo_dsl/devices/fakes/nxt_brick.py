@@ -20,6 +20,7 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Any, Iterator
 
 # direct-command opcodes (LEGO MINDSTORMS NXT Direct Commands, appendix 2)
 SET_OUT, SET_IN, GET_OUT, GET_IN, RESET_POS = 0x04, 0x05, 0x06, 0x07, 0x0A
@@ -242,7 +243,7 @@ class FakeNXTBackend:
         self.brick = brick
         self.socks: list[FakeNXTSock] = []
 
-    def find(self, **kwargs: object):  # noqa: ANN201 - nxt-python's backend protocol
+    def find(self, **kwargs: object) -> Iterator[Any]:  # nxt.brick.Brick (nxt-python is untyped)
         import nxt.brick
 
         if self.brick is None or self.brick.gone:

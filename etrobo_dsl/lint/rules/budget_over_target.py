@@ -60,7 +60,9 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         return
     total = 0.0
     for item in st.plan:
-        budget = ctx.analysis.time_of(item.budget) if item.budget is not None else None
+        if item.budget is None:
+            continue
+        budget = ctx.analysis.time_of(item.budget)
         if budget is None:
             continue
         total += budget
@@ -68,6 +70,6 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
             yield Diagnostic(CODE, NAME, SEVERITY,
                              f"the budgets up to here add up to {format_quantity(total, 's')}, "
                              f"more than the target {format_quantity(target, 's')}",
-                             item.budget.span,  # type: ignore[union-attr]
+                             item.budget.span,
                              "shorten the budgets or raise the target (REQ02)")
             return

@@ -73,8 +73,10 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         budget = ctx.analysis.time_of(item.budget) if item.budget is not None else None
         total += budget or 0.0
         if total > limit:
+            # an item without a budget crosses only a limit of zero or less (a course file's)
+            span = item.budget.span if item.budget is not None else item.span
             yield Diagnostic(CODE, NAME, SEVERITY, f"the budgets up to here add up to "
                              f"{format_quantity(total, 's')}, longer than the time limit "
-                             f"{shown} of {source}", item.budget.span,  # type: ignore[union-attr]
+                             f"{shown} of {source}", span,
                              "shorten the budgets, or set a `target` for the course")
             return

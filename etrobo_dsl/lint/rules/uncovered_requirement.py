@@ -12,11 +12,14 @@ tagging only `req REQ01-11`, REQ01-12 is reported; tag the state that realises i
 
 from __future__ import annotations
 
-from typing import Iterator, Sequence
+from typing import TYPE_CHECKING, Iterator, Sequence
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.rules.unknown_requirement import tagged
+
+if TYPE_CHECKING:
+    from etrobo_dsl.requirements import Requirements
 
 CODE = "W602"
 NAME = "uncovered-requirement"
@@ -24,14 +27,14 @@ SEVERITY = Severity.WARNING
 
 
 def check_project(contexts: Sequence[LintContext]) -> Iterator[Diagnostic]:
-    by_file: dict[str, tuple[object, set[str]]] = {}
+    by_file: dict[str, tuple[Requirements, set[str]]] = {}
     for ctx in contexts:
         if ctx.requirements is None:
             continue
         _reqs, covered = by_file.setdefault(ctx.requirements.path, (ctx.requirements, set()))
         covered.update(rid for rid, _span in tagged(ctx))
     for reqs, covered in by_file.values():
-        for spec in reqs.specs:  # type: ignore[attr-defined]
+        for spec in reqs.specs:
             if spec.id not in covered:
                 yield Diagnostic(CODE, NAME, SEVERITY, f"requirement spec {spec.id} is not "
                                  "realised by any element of the linted strategies", spec.span,

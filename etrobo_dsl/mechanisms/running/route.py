@@ -180,14 +180,21 @@ class _Plan:
         return poses
 
     def straight_clear(self, x0: float, x1: float, y: float) -> bool:
-        """The body driving straight along lateral ``y`` from x0 to x1 touches nothing."""
-        x = x0
-        while True:
-            if self.hits(x, y, 0.0):
+        """The body driving straight along lateral ``y`` from x0 to x1 touches nothing.
+
+        Exact for the swept rectangle: an obstacle circle at lateral excess e beyond
+        the body's side reaches m = sqrt(clear^2 - e^2) past its ends.
+        """
+        hw, c2 = self.hw, self.clear2
+        for ox, oy in self.centres:
+            e = abs(oy - y) - hw
+            e = e if e > 0.0 else 0.0
+            if e * e >= c2:
+                continue
+            m = math.sqrt(c2 - e * e)
+            if x0 - REAR_CELLS - m < ox < x1 + self.front + m:
                 return False
-            if x >= x1:
-                return True
-            x = min(x + STEP_CELLS, x1)
+        return True
 
     def bend_clear(self, earliest: float, x0: float, y0: float, y1: float, until: float) -> bool:
         """The straight along y0 from ``earliest`` to x0, the S-bend from there to
@@ -197,17 +204,15 @@ class _Plan:
         for dx, dy, h in self.bend_poses(y1 - y0):
             if self.hits(x0 + dx, y0 + dy, h):
                 return False
-        x = x0 + bend_shape(y1 - y0)[2]
-        while x < until:
-            x += STEP_CELLS
-            if self.hits(x, y1, 0.0):
-                return False
-        return True
+        end = x0 + bend_shape(y1 - y0)[2]
+        return end >= until or self.straight_clear(end, until, y1)
 
     def place(self, earliest: float, y0: float, y1: float, limit: float) -> float | None:
         """The earliest clear start for a bend y0 -> y1 at or after ``earliest``."""
         x = earliest
         while x <= limit:
+            if not self.straight_clear(earliest, x, y0):
+                return None  # blocked before the bend: starting later cannot help
             if self.bend_clear(earliest, x, y0, y1, limit):
                 return x
             x += STEP_CELLS
