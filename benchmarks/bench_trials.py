@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any, Callable
@@ -58,7 +60,15 @@ def main() -> int:
     ap.add_argument("--no-dask", action="store_true", help="skip the Dask engine")
     args = ap.parse_args()
 
-    trials = [t for s in args.strategies for t in make_trials(s, args.n, randomize=["all"])]
+    # snapshot the strategy files: the records of every configuration must come from
+    # the same text even if someone edits the files while the benchmark runs
+    snap = Path(tempfile.mkdtemp(prefix="bench-trials-"))
+    paths = []
+    for s in args.strategies:
+        copy = snap / Path(s).name
+        shutil.copyfile(s, copy)
+        paths.append(copy)
+    trials = [t for p in paths for t in make_trials(p, args.n, randomize=["all"])]
     n = len(trials)
     print(f"{n} randomized trials: {args.n} each of " + ", ".join(Path(s).name for s in args.strategies))
     # warm up this process (imports, course files) so every configuration starts alike

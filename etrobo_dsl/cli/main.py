@@ -40,6 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="etrobo-dsl",
         description="Strategy language, linter, simulator and runtime for line-tracing robots.",
+        epilog="Run 'etrobo-dsl COMMAND --help' for a command's options; docs/cli.md lists them all. "
+               "Exit codes: 0 ok, 1 findings or a refused strategy, 2 usage error or unreadable "
+               "input, 3 internal error (please report it), 130 interrupted.",
     )
     parser.add_argument("--version", action="version", version=f"etrobo-dsl {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

@@ -14,9 +14,12 @@ import re
 import textwrap
 from dataclasses import dataclass
 from types import ModuleType
-from typing import Any, Callable, Iterable
+from typing import TYPE_CHECKING, Callable, Iterable, Sequence
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
+
+if TYPE_CHECKING:
+    from etrobo_dsl.lint.context import LintContext
 
 _EXAMPLE = re.compile(r"^(Failing|Passing) example \((etr|yaml)\):\s*$", re.M)
 
@@ -27,8 +30,8 @@ class Rule:
     name: str
     severity: Severity
     doc: str  # the full documentation text (dedented docstring)
-    check: Callable[[Any], Iterable[Diagnostic]] | None = None
-    check_project: Callable[[Any], Iterable[Diagnostic]] | None = None
+    check: Callable[[LintContext], Iterable[Diagnostic]] | None = None
+    check_project: Callable[[Sequence[LintContext]], Iterable[Diagnostic]] | None = None
     origin: str = ""  # "loader" for the E0xx codes the loader emits
 
     @property

@@ -10,6 +10,7 @@ from etrobo_dsl.lint.ruledoc import rule_markdown
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint import LintReport
+    from etrobo_dsl.lint.registry import Rule
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 LEVEL = {"error": "error", "warning": "warning", "info": "note"}
@@ -59,7 +60,7 @@ def to_sarif(reports: Sequence[LintReport]) -> dict[str, Any]:
     }
 
 
-def _rule(rule: Any) -> dict[str, Any]:
+def _rule(rule: Rule) -> dict[str, Any]:
     return {
         "id": rule.code,
         "name": rule.name,

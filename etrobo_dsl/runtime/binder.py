@@ -18,6 +18,7 @@ from typing import Any, Callable, Mapping
 
 from etrobo_dsl import ir
 from etrobo_dsl.catalog import USER_IMPLEMENTATIONS, Catalog, Kind, Primitive, default_catalog
+from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.errors import StrategyError
 from etrobo_dsl.mechanisms.base import Tick
 from etrobo_dsl.robot import RobotProfile, load_robot
@@ -74,12 +75,13 @@ def robot_constants(profile: RobotProfile) -> dict[str, float]:
     return flatten(profile.data)
 
 
-def lint_errors(strategy: ir.Strategy, overrides: Mapping[str, ir.Expr] | None) -> list[Any]:
+def lint_errors(strategy: ir.Strategy, overrides: Mapping[str, ir.Expr] | None
+                ) -> list[Diagnostic]:
     """The linter's error-level findings for ``strategy`` with ``overrides``."""
     from etrobo_dsl.lint import check_strategy
 
     diags = check_strategy(strategy, overrides=dict(overrides or {}))
-    return [d for d in diags if getattr(d, "is_error", False)]
+    return [d for d in diags if d.is_error]
 
 
 def bind(strategy: ir.Strategy, *, overrides: Mapping[str, ir.Expr] | None = None,

@@ -16,13 +16,16 @@ sees the course time limit; every motor is stopped in each case.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from etrobo_dsl.ir import Span
 from etrobo_dsl.mechanisms.base import Tick
 from etrobo_dsl.runtime.engine import ActionSpec, RunContext, store_result
 from etrobo_dsl.runtime.evaluate import Slot
 from etrobo_dsl.runtime.events import EventLog
+
+if TYPE_CHECKING:
+    from etrobo_dsl.devices.port import Device
 
 #: FACTS.md: 120 s per run (2015 rules); the watchdog's default
 COURSE_TIME_LIMIT_S = 120.0
@@ -218,14 +221,14 @@ class Program:
         self.period_s = period_s
         self._ran = False
 
-    def calibrate(self, device: Any) -> tuple[float, float]:
+    def calibrate(self, device: Device) -> tuple[float, float]:
         """REQ03-01/02: black and white raw values, sampled on the device or fixed."""
         c = self.calibration
         black = c.black if c.black is not None else float(device.calibration_sample("black"))
         white = c.white if c.white is not None else float(device.calibration_sample("white"))
         return black, white
 
-    def run(self, device: Any, *, time_limit_s: float = COURSE_TIME_LIMIT_S,
+    def run(self, device: Device, *, time_limit_s: float = COURSE_TIME_LIMIT_S,
             frontend: FrontEndFactory | None = None) -> RunResult:
         """Run the plan on ``device`` until it completes, the device ends it or the
         watchdog fires. The device's motors are stopped in every case."""

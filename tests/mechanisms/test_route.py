@@ -69,7 +69,8 @@ def test_planned_routes_keep_the_body_clear(layout: tuple[int, ...]) -> None:
     x_end, y_end, _ = path[-1]
     assert x_end >= (4 + EXIT_CELLS) * CELL_MM - 2.0  # at least EXIT_CELLS past the grid
     assert y_end == pytest.approx(3.0 * CELL_MM, abs=2.0)  # the exit line, 1 cell right of the middle
-    assert all(lane != row for lane, row in zip(route.lanes, route.layout))
+    # passing each column, the body's centre is clear of that column's obstacle row
+    assert all(abs(y - (row + 0.5)) > 0.5 for y, row in zip(route.lanes, route.layout))
 
 
 def test_exit_side_left() -> None:
@@ -81,7 +82,9 @@ def test_exit_side_left() -> None:
 def test_default_layout_needs_no_correction() -> None:
     route = plan_route((1, 3, 0, 2), "right", OVERHANG_MM)
     assert not route.corrected and route.layout == (1, 3, 0, 2)
-    assert route.lanes == (2, 2, 2, 3)  # straight through the middle, sideways before column 3
+    # a quarter cell right of the middle past columns 0..1, then past column 3's obstacle
+    # (row 2) on its right
+    assert route.lanes == (2.25, 2.25, 3.25, 3.25)
     assert all(isinstance(leg, Leg) for leg in route.legs)
 
 

@@ -61,8 +61,13 @@ BEND_ANGLE_DEG = 60.0
 #: lateral positions the planner chooses from, across the grid (cells; 65 mm): finer
 #: than the rows, so the robot can pass an obstacle with only the side-step it needs
 LANE_STEP_CELLS = 0.25
-#: resolution of the planner's placement and clearance checks (cells; 13 mm)
-STEP_CELLS = 0.05
+#: spacing of the poses checked along a bend (cells; 26 mm: the 20 mm margin covers
+#: what the body sweeps between two of them)
+POSE_STEP_CELLS = 0.1
+#: the largest sideways move between two columns (cells)
+MAX_SIDESTEP_CELLS = 1.5
+#: resolution of the planner's bend placement (cells; 26 mm)
+STEP_CELLS = 0.1
 #: the route runs this far past the last column before it ends
 EXIT_CELLS = 1.5
 #: the exit line leaves the far side one cell to the side of its middle (L course)
@@ -136,6 +141,7 @@ class _Plan:
         self.clear2 = clear * clear
         body = math.hypot(max(overhang, REAR_CELLS), self.hw)
         self.reach = (body + clear) ** 2
+        self.side = self.hw + clear  # closest lateral distance that passes an obstacle
         self._bends: dict[float, list[tuple[float, float, float]]] = {}
         self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
         self.lateral = tuple(0.5 + LANE_STEP_CELLS * i
@@ -169,7 +175,7 @@ class _Plan:
             x = y = hd = 0.0
             poses = []
             for length, k in ((r * a, sign / r), (straight, 0.0), (r * a, -sign / r)):
-                m = max(1, int(length / STEP_CELLS))
+                m = max(1, int(length / POSE_STEP_CELLS))
                 ds = length / m
                 for _ in range(m):
                     x += ds * math.cos(hd + k * ds / 2.0)
@@ -226,7 +232,12 @@ class _Plan:
             return self._memo[key]
         n = self.n
         result = None
-        targets = self.lateral if k < n else (exit_y,)
+        if k < n:  # positions that can pass column k's obstacle at all, within reach
+            oy = self.centres[k][1]
+            targets = tuple(v for v in self.lateral if abs(v - oy) >= self.side
+                            and abs(v - y) <= MAX_SIDESTEP_CELLS)
+        else:
+            targets = (exit_y,)
         for y1 in targets:
             if 1 <= k < n and y1 != y:
                 a, b = self.centres[k - 1], self.centres[k]
