@@ -15,26 +15,26 @@ def draw_course(ax: Any, course: Course, *, labels: bool = True) -> None:
 
     w, h = course.mat_mm
     ax.add_patch(Rectangle((0, 0), w, h, facecolor="#fbfbf7", edgecolor="#999999", lw=1, zorder=0))
-    for b in course.boards:
-        ax.add_patch(Polygon(b.polygon, closed=True, facecolor="#d9c7a3", edgecolor="#8a6d3b",
+    for board in course.boards:
+        ax.add_patch(Polygon(board.polygon, closed=True, facecolor="#d9c7a3", edgecolor="#8a6d3b",
                              lw=1, alpha=0.8, zorder=1))
-        n = len(b.polygon)
+        n = len(board.polygon)
         for i in range(n):
-            (x1, y1), (x2, y2) = b.polygon[i], b.polygon[(i + 1) % n]
-            if i in b.climb:
+            (x1, y1), (x2, y2) = board.polygon[i], board.polygon[(i + 1) % n]
+            if i in board.climb:
                 ax.plot([x1, x2], [y1, y2], color="#2a9d2a", lw=2.5, zorder=2)
-            elif i in b.descent:
+            elif i in board.descent:
                 ax.plot([x1, x2], [y1, y2], color="#2a6fdb", lw=2.5, zorder=2)
         if labels:
-            cx = sum(p[0] for p in b.polygon) / n
-            cy = sum(p[1] for p in b.polygon) / n
-            ax.annotate(b.name, (cx, cy), fontsize=6, ha="center", color="#6b4f1d", zorder=6)
+            cx = sum(p[0] for p in board.polygon) / n
+            cy = sum(p[1] for p in board.polygon) / n
+            ax.annotate(board.name, (cx, cy), fontsize=6, ha="center", color="#6b4f1d", zorder=6)
     for name, poly in course.parking.items():
         ax.add_patch(Polygon(poly, closed=True, fill=False, edgecolor="#7b3fa0", lw=1.2, ls="--", zorder=2))
         if labels:
             ax.annotate(name, poly[0], fontsize=6, color="#7b3fa0", zorder=6)
-    for g in course.grids:
-        ax.add_patch(Polygon(g.outline(), closed=True, fill=False, edgecolor="#888888", lw=0.8, zorder=2))
+    for grid in course.grids:
+        ax.add_patch(Polygon(grid.outline(), closed=True, fill=False, edgecolor="#888888", lw=0.8, zorder=2))
     for path in (course.line, *course.marks):
         pts, ss = path.samples(5.0)
         if len(pts):

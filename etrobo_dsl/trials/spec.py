@@ -1,9 +1,11 @@
 """What one trial is, how its seed is chosen, and the record it produces.
 
 A trial is (strategy, parameter overrides, seed, course, randomization) → one result
-record: the ``sim --json`` object plus ``trial`` (index), ``seed``, ``overrides`` and
-``key``.  Seeds are derived from the base seed and the trial index by a hash, so the
-records do not depend on which engine or how many workers ran them.
+record: the ``sim --json`` object plus ``key``, ``trial`` (index), ``seed``,
+``base_seed``, ``overrides`` (a name → value text mapping), ``randomize``, ``path`` and
+``status`` (``ok``, or ``error`` with ``error: {type, message, where}`` instead of the
+simulator's fields).  Seeds are derived from the base seed and the trial index by a
+hash, so the records do not depend on which engine or how many workers ran them.
 """
 
 from __future__ import annotations

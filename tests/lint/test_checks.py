@@ -48,6 +48,9 @@ SECTION_CASES = [
      dict(do="drive(left=30 %, right=30 %, distance=p)", until="done", params={"p": "10 mm / 2"})),
     ("no-until", dict(do="line_trace(edge=left)", until=None), "E502",
      dict(do="line_trace(edge=left)")),
+    # without `until` a section ends when its action completes (docs/runtime.md)
+    ("no-until-completing", dict(do="line_trace(edge=left)", until=None), "E502",
+     dict(do="straight(distance=100 mm)", until=None)),
 ]
 
 

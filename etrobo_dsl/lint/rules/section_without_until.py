@@ -1,7 +1,9 @@
-"""A plan section has no `until` condition, so it never ends.
+"""A plan section has no `until` condition and its action never completes, so it never ends.
 
-A section runs its action until its `until` condition holds; the next section's
-gains never take over without one.
+A section runs its action until its `until` condition holds. Without one it ends when
+its action completes (`straight(distance=...)`, a machine reaching a final state); an
+action that never completes by itself (`line_trace`) would run for ever and the next
+section's gains would never take over.
 
 Failing example (etr):
 
@@ -46,9 +48,17 @@ NAME = "section-without-until"
 SEVERITY = Severity.ERROR
 
 
+def _completes(ctx: LintContext, func: str) -> bool:
+    if func in ctx.machines:
+        return True
+    prim = ctx.catalog.get(func)
+    # an unknown primitive is E101's finding, not this rule's
+    return prim is None or prim.completes
+
+
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for item in ctx.strategy.plan:
-        if isinstance(item, Section) and item.until is None:
+        if isinstance(item, Section) and item.until is None and not _completes(ctx, item.do.call.func):
             yield Diagnostic(CODE, NAME, SEVERITY, f"section '{item.name}' has no `until` "
-                             "condition and never ends", item.span,
+                             f"condition and '{item.do.call.func}' never completes, so it never ends", item.span,
                              "add e.g. `until course_distance >= 3900 mm`")
