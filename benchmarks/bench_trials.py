@@ -15,7 +15,9 @@ It includes starting the workers, so it shrinks as n grows.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
+import resource
 import shutil
 import sys
 import tempfile
@@ -36,11 +38,31 @@ def noop_trial(trial: Trial) -> dict[str, Any]:
     return {"completed": True, "sections": [], "result_time_s": 0.0}
 
 
+def cpu_s() -> float:
+    """CPU seconds of this process and of every finished descendant (pool workers,
+    Dask nannies and their workers), user + system."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def reap_children(timeout_s: float = 20.0) -> None:
+    """Wait until the workers have exited, so their CPU time is counted."""
+    deadline = time.monotonic() + timeout_s
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.05)
+
+
+CPU: dict[str, float] = {}
+
+
 def timed(label: str, fn: Callable[[], list[dict[str, Any]]]) -> tuple[float, list[dict[str, Any]]]:
+    cpu0 = cpu_s()
     start = time.perf_counter()
     records = fn()
     wall = time.perf_counter() - start
-    print(f"  {label:<34} {wall:7.2f} s", flush=True)
+    reap_children()
+    CPU[label] = cpu_s() - cpu0
+    print(f"  {label:<34} {wall:7.2f} s wall {CPU[label]:7.2f} s CPU", flush=True)
     return wall, records
 
 
@@ -76,9 +98,8 @@ def main() -> int:
 
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(the machine is shared: wall times include other users' work)")
-    cpu0 = time.process_time()
     bare, ref = timed("bare loop (no engine)", lambda: [execute(simulate_trial, t) for t in trials])
-    bare_cpu = time.process_time() - cpu0
+    bare_cpu = CPU["bare loop (no engine)"]
     w1, rec1 = timed("local, 1 worker (in-process)", on(lambda: LocalExecutor(1), trials))
     p1, _ = timed("local pool, 1 worker process", on(lambda: LocalExecutor(1, pool=True), trials))
     w2, rec2 = timed("local pool, 2 workers", on(lambda: LocalExecutor(2), trials))
@@ -98,13 +119,20 @@ def main() -> int:
     print(f"scaling 1 -> 2 workers (local): speed-up {w1 / w2:.2f}x, efficiency {100 * eff:.0f} % "
           f"(target >= 85 %)")
     print(f"all {n} trials with 2 workers: {w2:.2f} s (target < 20 s for 60)")
-    print("per-trial overhead against the bare loop ((workers x wall - bare) / trials):")
+    cpu1, cpu2 = CPU["local, 1 worker (in-process)"], CPU["local pool, 2 workers"]
+    print(f"  the same from CPU time (what 2 free cores would give): efficiency ~{100 * cpu1 / cpu2:.0f} %, "
+          f"2-worker wall ~{cpu2 / 2:.1f} s")
+    print("per-trial overhead against the bare loop, wall ((workers x wall - bare) / trials) and CPU:")
+    labels = {"local1": "local, 1 worker (in-process)", "pool1": "local pool, 1 worker process",
+              "local2": "local pool, 2 workers", "dask1": "dask LocalCluster, 1 worker",
+              "dask2": "dask LocalCluster, 2 workers"}
     for key, label, workers in (("local1", "local in-process", 1), ("pool1", "local pool, 1 proc", 1),
                                 ("local2", "local pool, 2 procs", 2), ("dask1", "dask, 1 worker", 1),
                                 ("dask2", "dask, 2 workers", 2)):
         if key in results:
             over = (workers * results[key] - bare) / n
-            print(f"  {label:<22} {over * 1000:8.1f} ms")
+            over_cpu = (CPU[labels[key]] - bare_cpu) / n
+            print(f"  {label:<22} {over * 1000:8.1f} ms wall  {over_cpu * 1000:8.1f} ms CPU")
     print("dispatch cost of a trial that does nothing (200 trials):")
     noop = make_trials(args.strategies[0], 200)
     for label, factory in (("local pool, 2 procs", lambda: LocalExecutor(2)),

@@ -129,6 +129,12 @@ class Trace:
         return p
 
 
+class OutputError(UsageError, OSError):
+    """An output file cannot be written: a usage error (exit 2, with a hint) that is also
+    an :class:`OSError`, so code that already catches ``OSError`` around a save (a robot
+    run reports the failure and still prints its result) keeps working."""
+
+
 def check_output_path(path: str | Path, what: str) -> Path:
     """Refuse, before any work, an output path whose folder is missing or that is a folder.
 
@@ -138,12 +144,12 @@ def check_output_path(path: str | Path, what: str) -> Path:
     """
     p = Path(path)
     if p.is_dir():
-        raise UsageError(f"{p}: cannot write the {what}: it is a directory",
+        raise OutputError(f"{p}: cannot write the {what}: it is a directory",
                          hint=f"give a file name for the {what}, e.g. {p / ('run.png' if what == 'plot' else 'run.npz')}")
     parent = p.parent
     if not parent.is_dir():
         why = "is a file, not a folder" if parent.exists() else "does not exist"
-        raise UsageError(f"{p}: cannot write the {what}: the folder {parent} {why}",
+        raise OutputError(f"{p}: cannot write the {what}: the folder {parent} {why}",
                          hint="create the folder first, or choose another path")
     return p
 
@@ -155,14 +161,14 @@ def atomic_output(path: str | Path, what: str) -> Iterator[str]:
     A failure or Ctrl-C while writing removes the temporary file, so ``path`` is
     either the old file (or absent) or the complete new one, never half-written.
     The temporary name keeps ``path``'s suffix (matplotlib picks the format from it).
-    An :class:`OSError` becomes a :class:`UsageError` naming the path (exit 2).
+    An :class:`OSError` becomes an :class:`OutputError` naming the path (exit 2).
     """
     p = check_output_path(path, what)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=f".tmp{p.suffix}", dir=p.parent)
     except OSError as exc:
-        raise UsageError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
-                         hint="choose a path in a folder you can write to") from None
+        raise OutputError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
+                          hint="choose a path in a folder you can write to") from None
     os.close(fd)
     umask = os.umask(0)  # mkstemp makes the file 0600; give it the mode open() would
     os.umask(umask)
@@ -170,9 +176,11 @@ def atomic_output(path: str | Path, what: str) -> Iterator[str]:
         os.chmod(tmp, 0o666 & ~umask)
         yield tmp
         os.replace(tmp, p)
+    except OutputError:
+        raise
     except OSError as exc:
-        raise UsageError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
-                         hint="choose a path in a folder you can write to") from None
+        raise OutputError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
+                          hint="choose a path in a folder you can write to") from None
     finally:
         with contextlib.suppress(OSError):
             os.unlink(tmp)

@@ -27,7 +27,7 @@ CORE = [
     "etrobo_dsl/ir.py", "etrobo_dsl/units.py", "etrobo_dsl/diagnostics.py",
     "etrobo_dsl/errors.py", "etrobo_dsl/robot.py", "etrobo_dsl/requirements.py",
     "etrobo_dsl/catalog", "etrobo_dsl/lint", "etrobo_dsl/export", "etrobo_dsl/devices",
-    "etrobo_dsl/runtime", "etrobo_dsl/simulate.py",
+    "etrobo_dsl/runtime", "etrobo_dsl/sim", "etrobo_dsl/simulate.py",
 ]
 
 

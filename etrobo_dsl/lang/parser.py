@@ -23,7 +23,7 @@ from etrobo_dsl import ir
 from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lang.codes import diag
-from etrobo_dsl.lang import tables
+from etrobo_dsl.lang import fastnew, tables
 from etrobo_dsl.lang.lexer import Lexer, LexError
 from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH, MAX_SYNTAX_ERRORS
 from etrobo_dsl.lang.syntax_errors import Problem, to_diagnostic
@@ -106,20 +106,20 @@ def _simple(text: str, start: str, path: str, line: int, column: int) -> Any:
     ``None`` when the text is not one of them."""
     if start == "start" or "\n" in text:
         return None
-    end = Span(path, line, column, line, column + len(text))
+    end = fastnew.span(path, line, column, line, column + len(text))
     if start == "expr_start":
         if _SIMPLE_NAME.match(text):
-            return None if text == "not" else ir.Name(text, end)
+            return None if text == "not" else fastnew.name(text, end)
         m = _SIMPLE_NUMBER.match(text)
         if m is None:
             return None
         value = float(m.group(2))
-        return ir.Number(-value if m.group(1) else value, m.group(3), end)
+        return fastnew.number(-value if m.group(1) else value, m.group(3), end)
     m = _SIMPLE_NAME.match(text) or _SIMPLE_CALL.match(text)
     if m is None:
         return None
     name = m.group(1) if m.re is _SIMPLE_CALL else text
-    return ir.ActionRef(ir.Call(name, (), end), None, end)
+    return fastnew.action_ref(fastnew.call(name, (), end), None, end)
 
 
 def parse(text: str, start: str, path: str, line: int = 1, column: int = 1,
@@ -155,29 +155,32 @@ _memo: dict[tuple[str, str], Any] = {}
 def shift(node: Any, path: str, lines: int, columns: int) -> Any:
     """A copy of a one-line IR node parsed at (1, 1), placed ``lines``/``columns`` later."""
     sp = node.span
-    span = Span(path, sp.line + lines, sp.column + columns, sp.end_line + lines, sp.end_column + columns)
+    # a one-line template: every span is on line 1, so all move by the same amount
+    span = _span(path, sp.line + lines, sp.column + columns, sp.end_line + lines, sp.end_column + columns)
     cls = node.__class__
     if cls is ir.Name:
-        return ir.Name(node.id, span)
+        return fastnew.name(node.id, span)
     if cls is ir.Number:
-        return ir.Number(node.value, node.unit, span)
-    if cls is ir.String:
-        return ir.String(node.value, span)
+        return fastnew.number(node.value, node.unit, span)
     if cls is ir.Call:
-        return ir.Call(node.func, tuple(ir.Arg(a.name, shift(a.value, path, lines, columns),
-                                               _moved(a.span, path, lines, columns)) for a in node.args), span)
-    if cls is ir.Binary:
-        return ir.Binary(node.op, shift(node.left, path, lines, columns),
-                         shift(node.right, path, lines, columns), span)
-    if cls is ir.Unary:
-        return ir.Unary(node.op, shift(node.operand, path, lines, columns), span)
+        return fastnew.call(node.func, tuple([
+            fastnew.arg(a.name, shift(a.value, path, lines, columns),
+                        _span(path, a.span.line + lines, a.span.column + columns,
+                              a.span.end_line + lines, a.span.end_column + columns))
+            for a in node.args]), span)
     if cls is ir.ActionRef:
-        return ir.ActionRef(shift(node.call, path, lines, columns), node.bind, span)
+        return fastnew.action_ref(shift(node.call, path, lines, columns), node.bind, span)
+    if cls is ir.Binary:
+        return fastnew.binary(node.op, shift(node.left, path, lines, columns),
+                              shift(node.right, path, lines, columns), span)
+    if cls is ir.Unary:
+        return fastnew.unary(node.op, shift(node.operand, path, lines, columns), span)
+    if cls is ir.String:
+        return fastnew.string(node.value, span)
     raise TypeError(f"cannot move {cls.__name__}")
 
 
-def _moved(sp: Span, path: str, lines: int, columns: int) -> Span:
-    return Span(path, sp.line + lines, sp.column + columns, sp.end_line + lines, sp.end_column + columns)
+_span = fastnew.span
 
 
 def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,

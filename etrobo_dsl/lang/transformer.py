@@ -19,6 +19,7 @@ from typing import Any
 
 from etrobo_dsl import ir
 from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.lang import fastnew
 from etrobo_dsl.lang.codes import diag, did_you_mean
 from etrobo_dsl.lang.items import ExprTooDeep, Item, unescape
 from etrobo_dsl.lang.lexer import Tok
@@ -58,12 +59,13 @@ class IRBuilder:
     def span_at(self, line: int, column: int, end_line: int, end_column: int) -> ir.Span:
         a, b = self._pos(line, column)
         c, d = self._pos(end_line, end_column)
-        return ir.Span(self.path, a, b, c, d)
+        return fastnew.span(self.path, a, b, c, d)
 
     def tok_span(self, tok: Tok) -> ir.Span:
-        line, col = self._pos(tok.line or 1, tok.column or 1)
-        end_line, end_col = self._pos(tok.end_line or 1, tok.end_column or 1)
-        return ir.Span(self.path, line, col, end_line, end_col)
+        line, col, end_line, end_col = tok.line or 1, tok.column or 1, tok.end_line or 1, tok.end_column or 1
+        lo, co = self.line_offset, self.col_offset
+        return fastnew.span(self.path, line + lo, col + (co if line == 1 else 0),
+                            end_line + lo, end_col + (co if end_line == 1 else 0))
 
     def _span(self, children: list[Any]) -> ir.Span:
         """From the start of the first child to the end of the last (tokens or nodes).
@@ -89,7 +91,7 @@ class IRBuilder:
             else:
                 end_line, end_col = x.span.end_line, x.span.end_column
             break
-        return ir.Span(self.path, line, col, end_line, end_col)
+        return fastnew.span(self.path, line, col, end_line, end_col)
 
     # ------------------------------------------------------------------ expressions
     def _nest(self, node: Any, span: ir.Span, *parts: Any) -> Any:
@@ -113,16 +115,16 @@ class IRBuilder:
                                          "write it with a larger unit or a smaller value"))
             value = 0.0
         unit = c[1].value if c[1] is not None else None
-        return ir.Number(value, unit, span)
+        return fastnew.number(value, unit, span)
 
     def unit(self, c: list[Any]) -> Tok:
         return c[0]
 
     def name(self, c: list[Any]) -> ir.Name:
-        return ir.Name(c[0].value, self.tok_span(c[0]))
+        return fastnew.name(c[0].value, self.tok_span(c[0]))
 
     def string(self, c: list[Any]) -> ir.String:
-        return ir.String(unescape(c[0].value), self.tok_span(c[0]))
+        return fastnew.string(unescape(c[0].value), self.tok_span(c[0]))
 
     def atom(self, c: list[Any]) -> Any:  # "(" expr ")"
         return self._nest(c[1], self._span(c), c[1])
@@ -139,14 +141,14 @@ class IRBuilder:
 
     def compare(self, c: list[Any]) -> ir.Binary:
         span = self._span(c)
-        return self._nest(ir.Binary(c[1].value, c[0], c[2], span), span, c[0], c[2])
+        return self._nest(fastnew.binary(c[1].value, c[0], c[2], span), span, c[0], c[2])
 
     def _fold(self, c: list[Any]) -> ir.Binary:
         left = c[0]
         for i in range(1, len(c), 2):
             right = c[i + 1]
             span = self._span([left, right])
-            left = self._nest(ir.Binary(str(c[i].value), left, right, span), span, left, right)
+            left = self._nest(fastnew.binary(str(c[i].value), left, right, span), span, left, right)
         return left
 
     or_expr = and_expr = sum = term = _fold
@@ -154,14 +156,14 @@ class IRBuilder:
     def call(self, c: list[Any]) -> ir.Call:
         args = tuple(x for x in c[2:] if isinstance(x, ir.Arg))
         span = self._span(c)
-        return self._nest(ir.Call(c[0].value, args, span), span, *(a.value for a in args))
+        return self._nest(fastnew.call(c[0].value, args, span), span, *(a.value for a in args))
 
     # an argument leaves its value's depth in self._depth for the enclosing call
     def named_arg(self, c: list[Any]) -> ir.Arg:
-        return ir.Arg(c[0].value, c[2], self._span(c))
+        return fastnew.arg(c[0].value, c[2], self._span(c))
 
     def positional_arg(self, c: list[Any]) -> ir.Arg:
-        return ir.Arg(None, c[0], self._span(c))
+        return fastnew.arg(None, c[0], self._span(c))
 
     def expr_start(self, c: list[Any]) -> ir.Expr:
         return c[0]
@@ -172,9 +174,9 @@ class IRBuilder:
     # ------------------------------------------------------------------ small pieces
     def action_ref(self, c: list[Any]) -> ir.ActionRef:
         head = c[0]
-        call = head if isinstance(head, ir.Call) else ir.Call(head.value, (), self.tok_span(head))
+        call = head if isinstance(head, ir.Call) else fastnew.call(head.value, (), self.tok_span(head))
         bind = c[1].value if c[1] is not None else None
-        return ir.ActionRef(call, bind, self._span(c))
+        return fastnew.action_ref(call, bind, self._span(c))
 
     def bind(self, c: list[Any]) -> Item:
         return Item("bind", c[1].value, self._span(c))
@@ -300,7 +302,7 @@ class IRBuilder:
     def run_item(self, c: list[Any]) -> ir.RunMachine:
         self.statements += 1
         head = c[1]
-        machine = head if isinstance(head, ir.Call) else ir.Call(head.value, (), self.tok_span(head))
+        machine = head if isinstance(head, ir.Call) else fastnew.call(head.value, (), self.tok_span(head))
         name = c[3].value if is_token(c[3]) else None
         budget = next((x.value for x in c if isinstance(x, Item) and x.kind == "budget"), None)
         return ir.RunMachine(machine, name, budget, self._reqs_of(c), self._span(c))

@@ -24,6 +24,7 @@ import yaml
 from etrobo_dsl.diagnostics import Diagnostic
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lang.codes import diag
+from etrobo_dsl.lang.fastnew import span as fast_span
 from etrobo_dsl.lang.limits import MAX_YAML_DEPTH, MAX_YAML_NODES
 
 _Loader: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -53,8 +54,8 @@ class YNode:
 
     def span(self, path: str) -> Span:
         if self.end_line < self.line:  # a container the reader gave up inside
-            return Span(path, self.line, self.column, self.line, self.column + 1)
-        return Span(path, self.line, self.column, self.end_line, self.end_column)
+            return fast_span(path, self.line, self.column, self.line, self.column + 1)
+        return fast_span(path, self.line, self.column, self.end_line, self.end_column)
 
 
 class _Stop(Exception):
@@ -114,6 +115,7 @@ def _compose(loader: Any, path: str, diags: list[Diagnostic]) -> YNode | None:
     root: YNode | None = None
     documents = 0
     total = 0
+    resolved: dict[tuple[str, Any], str] = {}
 
     def attach(node: YNode, weight: int) -> None:
         """Hang ``node`` under the open container; ``weight``: nodes it adds."""
@@ -146,8 +148,14 @@ def _compose(loader: Any, path: str, diags: list[Diagnostic]) -> YNode | None:
         cls = type(event)
         if cls is yaml.ScalarEvent:
             mark, end = event.start_mark, event.end_mark
-            tag = _check_tag(event.tag, mark, path, diags) or loader.resolve(
-                yaml.ScalarNode, event.value, event.implicit)
+            tag = _check_tag(event.tag, mark, path, diags)
+            if tag is None:
+                # the safe resolver's answer depends only on the text and whether it was
+                # plain or quoted (no path resolvers), and strategies repeat their words
+                key = (event.value, event.implicit)
+                tag = resolved.get(key)
+                if tag is None:
+                    tag = resolved[key] = loader.resolve(yaml.ScalarNode, event.value, event.implicit)
             node = YNode("scalar", event.value, tag, mark.line + 1, mark.column + 1,
                          end.line + 1, end.column + 1, event.style or None)
             attach(node, 1)

@@ -179,8 +179,8 @@ class YamlBuilder:
     def expr(self, node: YNode, what: str) -> ir.Expr | None:
         if not self._shape(node, "scalar", what):
             return None
-        span = node.span(self.path)
         if node.tag in (INT, FLOAT):
+            span = node.span(self.path)
             method = "construct_yaml_int" if node.tag == INT else "construct_yaml_float"
             number = float(getattr(yaml.constructor.SafeConstructor(), method)(
                 yaml.ScalarNode(node.tag, node.value)))
@@ -189,6 +189,7 @@ class YamlBuilder:
                 return None
             return ir.Number(number, None, span)
         if node.tag == BOOL:
+            span = node.span(self.path)
             return ir.Name("true" if node.value.lower() in ("true", "yes", "on", "y") else "false", span)
         if node.tag == NULL:
             self._err("E006", f"{what} needs a value, found nothing", node)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import difflib
-from typing import Any
+from typing import Any, NoReturn
 
 import yaml
 
@@ -14,7 +14,8 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     """Safe loader that rejects duplicate keys and non-string keys (``on:`` → True)."""
 
 
-def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False
+                       ) -> dict[Any, Any]:
     mapping: dict[Any, Any] = {}
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=deep)
@@ -64,7 +65,7 @@ class Node:
             self.fail(f"expected a mapping, found {type(data).__name__}")
         self.data: dict[str, Any] = data
 
-    def fail(self, message: str, key: str | None = None, hint: str | None = None) -> None:
+    def fail(self, message: str, key: str | None = None, hint: str | None = None) -> NoReturn:
         at = f"{self.where}.{key}" if key and self.where else (key or self.where or "top level")
         raise CourseError(f"{self.source}: {at}: {message}", hint=hint)
 
@@ -83,7 +84,7 @@ class Node:
         if key not in self.data:
             if default is None:
                 self.fail("missing (a number is required)", key)
-            return float(default)  # type: ignore[arg-type]
+            return float(default)
         value = self.data[key]
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.fail(f"expected a number, found {value!r}", key)

@@ -212,5 +212,5 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
                     s.push_since[i] = -1.0
         s.levels = levels
         if levels[0] >= 0 or levels[1] >= 0 or levels[2] >= 0:
-            s.scorer.wheels(tuple(ter.names[v] if v >= 0 else "" for v in levels))  # type: ignore[arg-type]
+            s.scorer.wheels(ter.wheel_boards(levels))
     return blocked

@@ -218,7 +218,7 @@ class Simulator:
     # -- ground truth, score, trace -------------------------------------------------
     @property
     def truth(self) -> Truth:
-        names = tuple(self.terrain.names[i] if i >= 0 else "" for i in self.levels)
+        names = self.terrain.wheel_boards(self.levels)
         return Truth(self.t, self.x, self.y, self.th / DEG, self.v, self.delta, names,
                      tuple(self.contacts), self.ended, self.failure,
                      tuple(g.name for g in self.course.gates if g.name in self.scorer.gate_t))

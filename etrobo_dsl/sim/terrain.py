@@ -9,6 +9,8 @@ descent edge freely; off any other edge: a fall.
 
 from __future__ import annotations
 
+from typing import Sequence
+
 from etrobo_dsl.sim.course import Course
 from etrobo_dsl.sim.geometry import (bbox, crossed_edge, nearest_edge, offset_polygon,
                                      point_in_polygon)
@@ -30,6 +32,12 @@ class Terrain:
             if x0 <= x <= x1 and y0 <= y <= y1 and point_in_polygon(x, y, self.grown[i]):
                 return i
         return -1
+
+    def wheel_boards(self, levels: Sequence[int]) -> tuple[str, str, str]:
+        """Names of the boards under the front, rear-left and rear-right wheel, given their
+        :meth:`board_at` indices ("" = the mat)."""
+        front, left, right = (self.names[i] if i >= 0 else "" for i in levels)
+        return front, left, right
 
     def edge(self, i: int, ax: float, ay: float, bx: float, by: float) -> int:
         """The edge of board ``i`` the move A→B crosses (nearest edge to B as a fallback)."""
@@ -54,9 +62,9 @@ class Zones:
         for g in course.gates:
             self._mark(bbox((g.a, g.b), 60.0), Z_GATE)
         for s in course.sections:
-            for g in (s.entry, s.exit):
-                if g is not None:
-                    self._mark(bbox((g.a, g.b), 60.0), Z_GATE)
+            for gate in (s.entry, s.exit):
+                if gate is not None:
+                    self._mark(bbox((gate.a, gate.b), 60.0), Z_GATE)
         for poly in course.parking.values():
             self._mark(bbox(poly, 60.0), Z_SPACE)
 

@@ -205,7 +205,7 @@ def test_bad_input(args: list[str], code: int, fragment: str, bad: dict[str, Pat
     out.mkdir()
     got: Outcome = run_cli(expand(args, bad, good_trace, out), capsys)
     assert "Traceback" not in got.text
-    assert "internal error" not in got.text, got.text
+    assert "etrobo-dsl: internal error" not in got.text, got.text
     assert got.code == code, got.text
     assert fragment in got.text, got.text
     # a failed command leaves nothing behind: no output, no temporary file

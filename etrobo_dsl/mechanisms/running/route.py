@@ -6,24 +6,23 @@ leftmost, seen travelling in); one obstacle per column at the centre of cell
 (column j, row layout[j]). Planning is in cell units: x along the travel direction
 (0 = the entry side), y across from the left edge (row r's lane centre is r + 0.5);
 the robot arrives on the line at the middle of the entry side (y = size / 2) and its
-route starts ``approach`` before the entry side (default ``APPROACH_CELLS``; any
-distance from 1.5 cells on leaves room to move sideways before column 0). Distances here are the rear axle's; the body reaches
-``overhang`` ahead of it and ``REAR_CELLS`` behind.
+route starts ``approach`` before the entry side (default ``APPROACH_CELLS``; from 1.5
+cells on there is room to move sideways before column 0). Positions are the rear
+axle's; the body reaches ``overhang`` ahead of it and ``REAR_CELLS`` behind.
 
 The seed's rules [interpreted, DIGEST.md "Area II"]:
 
 * two obstacles in neighbouring columns at grid distance >= sqrt(5) can be passed
   between (:func:`passable`); closer ones cannot;
-* a lane is chosen per column (never the obstacle's row); the robot "moves sideways
-  just before" the obstacle that blocks its lane: each lane change is an S-bend (two
-  steady-circle arcs joined by a straight) that ends as the robot's front reaches that
-  obstacle, and whose swept lanes must be clear of every obstacle over the body's
-  length while it is made;
+* a lateral position is chosen per column, in quarter cells (finer than the rows, so
+  the robot side-steps only as far as the obstacle needs); the robot "moves sideways"
+  before the obstacle that blocks its way: each change is an S-bend (two steady-circle
+  arcs joined by a straight) placed as early as the body allows, and every pose of
+  the body along the route must clear every obstacle;
 * the exit line leaves the far side ``EXIT_OFFSET_CELLS`` to ``exit_side`` of its
   middle (as the L course lays it out): the route ends on it, at most ``EXIT_CELLS``
-  past the last column; among the feasible lane choices the one with the fewest
-  and smallest lane changes wins (the entry column is then the one whose obstacle lies
-  on the exit-line side, so the robot passes it on the exit side);
+  past the last column; among the feasible routes the one with the fewest and then
+  the smallest sideways moves wins;
 * the first two columns are trusted (read first, least odometry drift); when no route
   exists the layout is taken as misread and column 1 is corrected first (the seed), by
   the fewest bit flips, then columns 3 and 2; ``Route.corrected`` says so.
