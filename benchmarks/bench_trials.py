@@ -3,13 +3,18 @@
     python benchmarks/bench_trials.py [--n 30] [--no-dask] [--strategies R.etr L.etr]
 
 Runs ``n`` randomized trials of each seed strategy (R and L) as a bare loop (no
-engine), on the local pool with 1 and 2 workers, and on a Dask LocalCluster with 2
-workers; prints wall times, the 1 → 2 worker scaling efficiency (target ≥ 85 %), each
-engine's per-trial overhead against the bare loop, and the dispatch cost of a trial
-that does nothing.  Target (issue 6): all 2·n trials in under 20 s with 2 workers.
+engine), on the local engine in-process, with a 1-process pool and with 2 workers,
+and on a Dask LocalCluster with 1 and 2 workers; prints wall and CPU times, the
+1 → 2 worker scaling efficiency (target ≥ 85 %), each engine's per-trial overhead
+against the bare loop, the dispatch cost of a trial that does nothing, and whether
+every configuration gave the same records.  Target (issue 6): all 2·n trials in under
+20 s with 2 workers.
 
-Overhead is "extra worker-seconds per trial": (workers × wall − bare loop) / trials.
-It includes starting the workers, so it shrinks as n grows.
+Overhead is "extra worker-seconds per trial": (workers × wall − bare loop) / trials,
+and the same in CPU seconds (this process and every reaped worker).  It includes
+starting the workers, so it shrinks as n grows.  On a shared machine the wall times
+include everyone else's work; the CPU times much less so.  The strategy files are
+copied first, so that edits during the run cannot change the records.
 """
 
 from __future__ import annotations
@@ -93,8 +98,10 @@ def main() -> int:
     trials = [t for p in paths for t in make_trials(p, args.n, randomize=["all"])]
     n = len(trials)
     print(f"{n} randomized trials: {args.n} each of " + ", ".join(Path(s).name for s in args.strategies))
-    # warm up this process (imports, course files) so every configuration starts alike
-    execute(simulate_trial, trials[0])
+    # warm up this process (imports, parser tables, each course's raster) so that every
+    # configuration starts alike
+    for first in range(0, n, args.n):
+        execute(simulate_trial, trials[first])
 
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(the machine is shared: wall times include other users' work)")
@@ -120,8 +127,10 @@ def main() -> int:
           f"(target >= 85 %)")
     print(f"all {n} trials with 2 workers: {w2:.2f} s (target < 20 s for 60)")
     cpu1, cpu2 = CPU["local, 1 worker (in-process)"], CPU["local pool, 2 workers"]
-    print(f"  the same from CPU time (what 2 free cores would give): efficiency ~{100 * cpu1 / cpu2:.0f} %, "
-          f"2-worker wall ~{cpu2 / 2:.1f} s")
+    # on a loaded machine the wall times measure the other users too; CPU time does not
+    # (much): the extra work of running in parallel, and the wall time on 2 free cores
+    print(f"  CPU time 1 worker / 2 workers: {cpu1 / cpu2:.2f} (1.00 = parallelism costs no extra "
+          f"work); on 2 free cores the 2-worker run would take ~{cpu2 / 2:.1f} s")
     print("per-trial overhead against the bare loop, wall ((workers x wall - bare) / trials) and CPU:")
     labels = {"local1": "local, 1 worker (in-process)", "pool1": "local pool, 1 worker process",
               "local2": "local pool, 2 workers", "dask1": "dask LocalCluster, 1 worker",

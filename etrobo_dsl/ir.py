@@ -245,6 +245,8 @@ class Section:
     budget: Expr | None = None
     reqs: tuple[str, ...] = ()
     span: Span | None = _span()
+    #: this item passes the goal gate: REQ02's ``target`` counts the budgets up to here
+    goal: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -256,6 +258,8 @@ class RunMachine:
     budget: Expr | None = None
     reqs: tuple[str, ...] = ()
     span: Span | None = _span()
+    #: this item passes the goal gate (see :class:`Section`)
+    goal: bool = False
 
     @property
     def label(self) -> str:

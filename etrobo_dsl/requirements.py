@@ -21,7 +21,6 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import yaml
 
@@ -112,22 +111,22 @@ class _Reader:
         self.text = text
         self.seen: dict[str, int] = {}
 
-    def fail(self, node: Any, message: str, hint: str | None = None) -> RequirementsError:
+    def fail(self, node: yaml.Node | None, message: str, hint: str | None = None) -> RequirementsError:
         line = node.start_mark.line + 1 if node is not None else 1
         col = node.start_mark.column + 1 if node is not None else 1
         return RequirementsError(f"{self.path}:{line}:{col}: {message}", None, hint)
 
-    def span(self, node: Any) -> Span:
+    def span(self, node: yaml.Node) -> Span:
         s, e = node.start_mark, node.end_mark
         return Span(self.path, s.line + 1, s.column + 1, e.line + 1, e.column + 1)
 
-    def mapping(self, node: Any, allowed: set[str], what: str) -> dict[str, Any]:
+    def mapping(self, node: yaml.Node, allowed: set[str], what: str) -> dict[str, yaml.Node]:
         if not isinstance(node, yaml.MappingNode):
             raise self.fail(node, f"{what} must be a mapping")
-        out: dict[str, Any] = {}
+        out: dict[str, yaml.Node] = {}
         for key, value in node.value:
-            k = key.value if isinstance(key, yaml.ScalarNode) else None
-            if k not in allowed:
+            k: str | None = key.value if isinstance(key, yaml.ScalarNode) else None
+            if k is None or k not in allowed:
                 import difflib
 
                 close = difflib.get_close_matches(str(k), sorted(allowed), n=1)
@@ -139,12 +138,12 @@ class _Reader:
             out[k] = value
         return out
 
-    def sequence(self, node: Any, what: str) -> list[Any]:
+    def sequence(self, node: yaml.Node, what: str) -> list[yaml.Node]:
         if not isinstance(node, yaml.SequenceNode):
             raise self.fail(node, f"{what} must be a list")
         return list(node.value)
 
-    def scalar(self, fields: dict[str, Any], key: str, owner: Any, what: str,
+    def scalar(self, fields: dict[str, yaml.Node], key: str, owner: yaml.Node, what: str,
                required: bool = True) -> str:
         node = fields.get(key)
         if node is None:
@@ -155,7 +154,7 @@ class _Reader:
             raise self.fail(node, f"'{key}' of {what} must be non-empty text")
         return str(node.value)
 
-    def ident(self, fields: dict[str, Any], owner: Any, what: str) -> str:
+    def ident(self, fields: dict[str, yaml.Node], owner: yaml.Node, what: str) -> str:
         value = self.scalar(fields, "id", owner, what)
         if value in self.seen:
             raise self.fail(fields["id"], f"duplicate id '{value}' (first at line "
@@ -163,7 +162,7 @@ class _Reader:
         self.seen[value] = fields["id"].start_mark.line + 1
         return value
 
-    def read(self, root: Any) -> Requirements:
+    def read(self, root: yaml.Node | None) -> Requirements:
         if root is None:
             raise RequirementsError(f"{self.path}:1:1: empty requirements file",
                                     hint="start with `requirements:`")
@@ -192,7 +191,7 @@ class _Reader:
                 tuple(groups), self.span(fields["id"])))
         return Requirements(self.path, tuple(reqs), tuple(specs), self.text)
 
-    def _spec(self, node: Any, parent: str, group: str | None) -> RequirementSpec:
+    def _spec(self, node: yaml.Node, parent: str, group: str | None) -> RequirementSpec:
         fields = self.mapping(node, _SPEC, "a requirement spec")
         sid = self.ident(fields, node, "a requirement spec")
         return RequirementSpec(sid, self.scalar(fields, "text", node, f"spec {sid}"), parent,

@@ -68,6 +68,8 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     """
     wall0 = time.perf_counter()
     path = os.fspath(strategy)
+    if int(seed) < 0:  # numpy's generator refuses it deep inside the simulator otherwise
+        raise UsageError(f"seed must be 0 or more, got {seed}")
     if trace_path:  # a trace that cannot be written is refused before the run, not after it
         from etrobo_dsl.tracefile import check_output_path
 

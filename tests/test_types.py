@@ -3,7 +3,7 @@ mode for the core").
 
 The checked files and the strictness live in ``[tool.mypy]`` of pyproject.toml, so
 ``mypy`` on the command line and this test agree. The incremental cache sits in the
-system temp directory: a warm run takes a few seconds, a cold one about twenty.
+system temp directory: a warm run takes a few seconds, a cold one under thirty.
 """
 
 from __future__ import annotations

@@ -154,7 +154,7 @@ CONDITIONS: tuple[Primitive, ...] = (
         value="bool", sensor_event=True, sensors=("encoders",), technology="rear-wheel stop detection"),
     Primitive(
         "t_junction", Kind.CONDITION,
-        (P("length", Dim.LENGTH, 30.0, min=0.0, doc="black seen over at least this much travel"),),
+        (P("length", Dim.LENGTH, 15.0, min=0.0, doc="black seen over at least this much travel (a 20 mm line crossed gives 15-20 mm)"),),
         "T-junction: the sensor stays on black longer than crossing the line takes.",
         value="bool", sensor_event=True, sensors=("light",), technology="T-junction detection"),
     Primitive(

@@ -240,13 +240,14 @@ class _RecordingFrontEnd:
 
 
 def _checked(path: str, overrides: list[str]) -> tuple[Any, dict[str, Any]]:
+    from etrobo_dsl.cli.cmd_sim import print_refusal
     from etrobo_dsl.lang import parse_overrides
     from etrobo_dsl.simulate import load_checked
 
     try:
         report = load_checked(path, overrides)
     except StrategyError as err:
-        _print_refusal(path, err)
+        print_refusal(path, err)
         raise StrategyError(f"{path}: not run (fix the errors above)") from None
     parsed, _diags = parse_overrides(list(overrides))
     return report.strategy, parsed
@@ -254,6 +255,7 @@ def _checked(path: str, overrides: list[str]) -> tuple[Any, dict[str, Any]]:
 
 def _check_device_sensors(path: str, strategy: Any, profile: RobotProfile, backend: str) -> None:
     """E108 (missing-sensor) against the sensors this robot really has on ``backend``."""
+    from etrobo_dsl.cli.cmd_sim import print_refusal
     from etrobo_dsl.devices.config import device_config
     from etrobo_dsl.lint import check_strategy
 
@@ -269,16 +271,5 @@ def _check_device_sensors(path: str, strategy: Any, profile: RobotProfile, backe
         diags = check_strategy(dataclasses.replace(strategy, robot=str(fake_profile)))
     missing = tuple(d for d in diags if d.code == "E108")
     if missing:
-        _print_refusal(path, StrategyError("", diagnostics=missing))
+        print_refusal(path, StrategyError("", diagnostics=missing))
         raise StrategyError(f"{path}: needs sensors robot {profile.name!r} does not have on {backend}; not run")
-
-
-def _print_refusal(path: str, err: StrategyError) -> None:
-    from etrobo_dsl.lint import LintReport, format_diagnostics
-
-    try:
-        source = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        source = ""
-    report = LintReport(path, source, tuple(err.diagnostics))  # type: ignore[arg-type]
-    print(format_diagnostics([report], "text"))

@@ -21,9 +21,21 @@ from etrobo_dsl.errors import StrategyError
 HELP = "simulate a strategy and print its score"
 
 
+def seed_value(text: str) -> int:
+    """``--seed``: a whole number 0 or more (the simulator's random generator takes no other)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
+    return value
+
+
 def add_common(parser: argparse.ArgumentParser) -> None:
     """Options ``sim`` and ``score`` share."""
-    parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
+                        help="simulator seed, 0 or more (default 0)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
     parser.add_argument("--randomize", action="append", default=[], metavar="WHAT",
@@ -59,6 +71,7 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
     from etrobo_dsl.tracefile import check_output_path
 
     # every output path is checked before the first run: a typo costs no simulation
+    seen: dict[str, str] = {}
     for i, path in enumerate(paths):
         name = Path(path).stem
         trace_i = per_run_path(trace, i, len(paths), name)
@@ -67,6 +80,14 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             check_output_path(trace_i, "trace")
         if plot_i:
             check_image_path(plot_i)
+        for out in (trace_i, plot_i):
+            if out and out in seen:  # a/x.etr and b/x.etr: the second run would overwrite the first's
+                from etrobo_dsl.errors import UsageError
+
+                raise UsageError(f"{seen[out]} and {path} would both write {out}",
+                                 hint="simulate them one at a time, or rename one of the files")
+            if out:
+                seen[out] = path
     runs = []
     with tempfile.TemporaryDirectory(prefix="etrobo-dsl-") as scratch:
         for i, path in enumerate(paths):
@@ -147,10 +168,26 @@ def _s(value: Any, signed: bool = False) -> str:
     return f"{float(value):+.2f} s" if signed else f"{float(value):.2f} s"
 
 
+class _PipeConsole(Console):
+    """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
+    the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
+
+    def on_broken_pipe(self) -> None:
+        import os
+        import sys
+
+        self.quiet = True
+        try:  # nothing more reaches the closed pipe, not even the flush at exit
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):  # stdout is not a file descriptor (captured)
+            pass
+        raise BrokenPipeError
+
+
 def _console() -> Console:
-    con = Console(highlight=False)
+    con = _PipeConsole(highlight=False)
     if not con.is_terminal:  # piped or captured: wide enough for the tables, no wrapping
-        con = Console(highlight=False, width=120)
+        con = _PipeConsole(highlight=False, width=120)
     return con
 
 

@@ -24,11 +24,11 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from etrobo_dsl.devices.calibrate import CalibrationPrompt, sample_light
-from etrobo_dsl.devices.config import BATTERY_EVERY_S, DeviceConfig, device_config
+from etrobo_dsl.devices.calibrate import CalibrationPrompt
+from etrobo_dsl.devices.config import BATTERY_EVERY_S
+from etrobo_dsl.devices.hardware import PacedAdapter, motor_power
 from etrobo_dsl.devices.port import Reading, Surface
-from etrobo_dsl.devices.realtime import Clock, LoopTimer, Sleep
-from etrobo_dsl.devices.steering import SteeringRule
+from etrobo_dsl.devices.realtime import Clock, Sleep
 from etrobo_dsl.errors import DeviceError
 from etrobo_dsl.robot import RobotProfile
 
@@ -81,7 +81,7 @@ def _device_root(root: str | None) -> Iterator[None]:
         ev3dev2.Device.DEVICE_ROOT_PATH = previous
 
 
-class EV3DevDevice:
+class EV3DevDevice(PacedAdapter):
     """The :class:`~etrobo_dsl.devices.port.Device` port on python-ev3dev2.
 
     ``sysfs_root`` points the library at another device tree (the fake one in tests
@@ -102,15 +102,7 @@ class EV3DevDevice:
         prompt: CalibrationPrompt | None = None,
         period_s: float | None = None,
     ) -> None:
-        import time
-
-        self.profile = profile
-        self.config: DeviceConfig = device_config(profile, self.backend, DEFAULT_PORTS)
-        self.period_s = period_s or self.config.period_s
-        self.steering = SteeringRule.from_profile(self.config.steering, profile.limits.get("steer_limit_deg"))
-        self.clock = clock or time.monotonic
-        self.timer = LoopTimer(self.period_s, self.clock, sleep or time.sleep)
-        self.prompt = prompt
+        self._init_pacing(profile, DEFAULT_PORTS, clock=clock, sleep=sleep, prompt=prompt, period_s=period_s)
         self._steer_target = 0.0
         self._steer_now = 0.0  # last measured steering angle, for the position control
         self._running = False
@@ -212,17 +204,13 @@ class EV3DevDevice:
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
         self._steer_target = steer_deg
         m = self._m
-        m["left_motor"].duty_cycle_sp = _duty(left_pct)
-        m["right_motor"].duty_cycle_sp = _duty(right_pct)
-        m["steer_motor"].duty_cycle_sp = _duty(self.steering.pwm(steer_deg, self._steer_now))
+        m["left_motor"].duty_cycle_sp = motor_power(left_pct)
+        m["right_motor"].duty_cycle_sp = motor_power(right_pct)
+        m["steer_motor"].duty_cycle_sp = motor_power(self.steering.pwm(steer_deg, self._steer_now))
         if not self._running:
             for motor in m.values():
                 motor.command = "run-direct"
             self._running = True
-
-    def sync(self) -> bool:
-        self.timer.wait()
-        return True
 
     def stop_all(self) -> None:
         errors = []
@@ -237,19 +225,11 @@ class EV3DevDevice:
 
     def calibration_sample(self, surface: Surface) -> float:
         touch = self._s.get("touch")
-        value = sample_light(
+        return self._calibrate(
             surface,
             read_light=lambda: float(self._value(self._s["light"], "COL-REFLECT")) if "light" in self._s else 0.0,
             touch=(lambda: bool(self._value(touch, "TOUCH"))) if touch is not None else None,
-            prompt=self.prompt,
-            sleep=self.timer.sleep,
-            period_s=self.period_s,
         )
-        self.timer.start()  # the run's clock and schedule begin after the user is done
-        return value
-
-    def timing(self) -> dict[str, float | int]:
-        return self.timer.timing()
 
     def close(self) -> None:
         self._close_quietly()
@@ -260,7 +240,3 @@ class EV3DevDevice:
                 motor.command = "stop"
             except Exception:  # noqa: BLE001 - best effort on the way out
                 pass
-
-
-def _duty(pct: float) -> int:
-    return int(round(max(-100.0, min(100.0, pct))))

@@ -24,12 +24,12 @@ import re
 from collections.abc import Callable
 from typing import Any
 
-from etrobo_dsl.devices.calibrate import CalibrationPrompt, sample_light
-from etrobo_dsl.devices.config import BATTERY_EVERY_S, DeviceConfig, device_config
+from etrobo_dsl.devices.calibrate import CalibrationPrompt
+from etrobo_dsl.devices.config import BATTERY_EVERY_S
 from etrobo_dsl.devices.deadline import deadline
+from etrobo_dsl.devices.hardware import PacedAdapter, motor_power
 from etrobo_dsl.devices.port import Reading, Surface
-from etrobo_dsl.devices.realtime import Clock, LoopTimer, Sleep
-from etrobo_dsl.devices.steering import SteeringRule
+from etrobo_dsl.devices.realtime import Clock, Sleep
 from etrobo_dsl.errors import DeviceError
 from etrobo_dsl.robot import RobotProfile
 
@@ -77,7 +77,7 @@ def locator_kwargs(address: str | None) -> dict[str, Any]:
     return {"name": address}
 
 
-class NXTDevice:
+class NXTDevice(PacedAdapter):
     """The :class:`~etrobo_dsl.devices.port.Device` port on nxt-python.
 
     Give either ``brick`` (an :class:`nxt.brick.Brick`, already connected) or
@@ -100,16 +100,8 @@ class NXTDevice:
         period_s: float | None = None,
         connect_timeout_s: float = CONNECT_TIMEOUT_S,
     ) -> None:
-        import time
-
         self.lib = _import_nxt()
-        self.profile = profile
-        self.config: DeviceConfig = device_config(profile, self.backend, DEFAULT_PORTS)
-        self.period_s = period_s or self.config.period_s
-        self.steering = SteeringRule.from_profile(self.config.steering, profile.limits.get("steer_limit_deg"))
-        self.clock = clock or time.monotonic
-        self.timer = LoopTimer(self.period_s, self.clock, sleep or time.sleep)
-        self.prompt = prompt
+        self._init_pacing(profile, DEFAULT_PORTS, clock=clock, sleep=sleep, prompt=prompt, period_s=period_s)
         self.address = address or "any address (USB, then Bluetooth)"
         self._connect = connect or (None if brick is not None else self._locate(address))
         self._powers: dict[str, int | None] = {r: None for r in ("left_motor", "right_motor", "steer_motor")}
@@ -189,17 +181,13 @@ class NXTDevice:
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
         wanted = {
-            "left_motor": _power(left_pct), "right_motor": _power(right_pct),
-            "steer_motor": _power(self.steering.pwm(steer_deg, self._steer_now)),
+            "left_motor": motor_power(left_pct), "right_motor": motor_power(right_pct),
+            "steer_motor": motor_power(self.steering.pwm(steer_deg, self._steer_now)),
         }
         for role, power in wanted.items():
             if power != self._powers[role]:  # each command costs link time: send changes only
                 self._m[role].run(power)
                 self._powers[role] = power
-
-    def sync(self) -> bool:
-        self.timer.wait()
-        return True
 
     def stop_all(self) -> None:
         try:
@@ -233,19 +221,11 @@ class NXTDevice:
     def calibration_sample(self, surface: Surface) -> float:
         touch = self._s.get("touch")
         light = self._s.get("light")
-        value = sample_light(
+        return self._calibrate(
             surface,
             read_light=lambda: float(light.get_input_values().raw_value) if light is not None else 0.0,
             touch=(lambda: bool(touch.get_input_values().scaled_value)) if touch is not None else None,
-            prompt=self.prompt,
-            sleep=self.timer.sleep,
-            period_s=self.period_s,
         )
-        self.timer.start()  # the run's clock and schedule begin after the user is done
-        return value
-
-    def timing(self) -> dict[str, float | int]:
-        return self.timer.timing()
 
     def close(self) -> None:
         try:
@@ -280,7 +260,3 @@ class _BackendLog(logging.Handler):
 
     def text(self) -> str:
         return f" ({'; '.join(self.lines)})" if self.lines else ""
-
-
-def _power(pct: float) -> int:
-    return int(round(max(-100.0, min(100.0, pct))))

@@ -12,6 +12,8 @@ from typing import Any
 from etrobo_dsl.catalog import Catalog, Kind, Primitive, default_catalog
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
+GOAL_DOC = ("this item passes the goal gate: the target counts the budgets up to and "
+            "including it")
 IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
 REQ_ID = r"^[A-Za-z][A-Za-z0-9_-]*$"
 #: `name(args)` with an optional `-> value` binding (the expression grammar checks the rest)
@@ -110,6 +112,7 @@ def json_schema(catalog: Catalog | None = None) -> dict[str, Any]:
                            "until": {"$ref": "#/$defs/condition"},
                            "budget": {"$ref": "#/$defs/quantity",
                                       "description": "REQ02 checkpoint time"},
+                           "goal": {"type": "boolean", "description": GOAL_DOC},
                            "req": {"$ref": "#/$defs/reqs"}}},
         "run": {
             "type": "object", "additionalProperties": False, "required": ["run"],
@@ -117,6 +120,7 @@ def json_schema(catalog: Catalog | None = None) -> dict[str, Any]:
                                    "description": "a machine of this file, with arguments"},
                            "as": {"type": "string", "pattern": IDENT},
                            "budget": {"$ref": "#/$defs/quantity"},
+                           "goal": {"type": "boolean", "description": GOAL_DOC},
                            "req": {"$ref": "#/$defs/reqs"}}},
     }
     return {

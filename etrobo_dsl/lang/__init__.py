@@ -13,6 +13,7 @@ values (the E0xx codes of :data:`SYNTAX_CODES`). Only an unreadable file raises
 
 from __future__ import annotations
 
+import gc
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -90,6 +91,21 @@ def load_file(path: str | os.PathLike[str]) -> LoadResult:
 
 def load_text(text: str, path: str = "<string>", syntax: str | None = None) -> LoadResult:
     """Load strategy text; ``syntax`` from the suffix of ``path`` when ``None``."""
+    # Loading allocates ~100,000 small objects for a 2,000-state file and makes no
+    # reference cycles, yet each allocation burst triggers the cyclic collector, which
+    # then walks the whole growing heap: pausing it cuts the load by 10-25 %
+    # (benchmarks/bench_lint.py). Refcounting still frees everything as usual.
+    paused = gc.isenabled()
+    if paused:
+        gc.disable()
+    try:
+        return _load_text(text, path, syntax)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _load_text(text: str, path: str, syntax: str | None) -> LoadResult:
     syntax = syntax or syntax_of(path) or "etr"
     if len(text) > MAX_INPUT_BYTES:
         return _too_large(path, syntax, len(text))

@@ -208,6 +208,12 @@ class IRBuilder:
     section_budget = run_budget = _keyword_item("budget")
     del _keyword_item
 
+    def section_goal(self, c: list[Any]) -> Item:
+        self.statements += 1
+        return Item("goal", True, self._span(c))
+
+    run_goal = section_goal
+
     def state_entry(self, c: list[Any]) -> Item:
         self.statements += 1
         return Item("entry", tuple(x for x in c if isinstance(x, ir.ActionRef)), self._span(c))
@@ -292,12 +298,14 @@ class IRBuilder:
         where = f"section '{c[1].value}'"
         do, until = self._single(items, "do", where), self._single(items, "until", where)
         budget = self._single(items, "budget", where)
+        goal = self._single(items, "goal", where)
         if do is None:
             self.diagnostics.append(diag("E009", f"{where} has no 'do' action", span,
                                          "add e.g. 'do line_trace(edge=left, profile=straight)'"))
         action = do.value if do else ir.ActionRef(ir.Call("stop", (), span), None, span)
         return ir.Section(c[1].value, action, until.value if until else None,
-                          budget.value if budget else None, self._reqs_of(c), span)
+                          budget.value if budget else None, self._reqs_of(c), span,
+                          goal=goal is not None)
 
     def run_item(self, c: list[Any]) -> ir.RunMachine:
         self.statements += 1
@@ -305,7 +313,8 @@ class IRBuilder:
         machine = head if isinstance(head, ir.Call) else fastnew.call(head.value, (), self.tok_span(head))
         name = c[3].value if is_token(c[3]) else None
         budget = next((x.value for x in c if isinstance(x, Item) and x.kind == "budget"), None)
-        return ir.RunMachine(machine, name, budget, self._reqs_of(c), self._span(c))
+        goal = any(isinstance(x, Item) and x.kind == "goal" for x in c)
+        return ir.RunMachine(machine, name, budget, self._reqs_of(c), self._span(c), goal=goal)
 
     def plan(self, c: list[Any]) -> Item:
         self.statements += 1

@@ -196,6 +196,8 @@ def _plan(plan: tuple[ir.PlanItem, ...], s: ir.Strategy) -> Iterator[Line]:
                 yield _at(f"    until {expr(item.until)}", item.until)
             if item.budget is not None:
                 yield _at(f"    budget {expr(item.budget)}", item.budget)
+            if item.goal:
+                yield Line("    goal", None, _search("goal", item))
             if item.reqs:
                 yield Line("    " + reqs(item.reqs), None, _search("req", item))
             yield _close("  }", item)
@@ -205,6 +207,8 @@ def _plan(plan: tuple[ir.PlanItem, ...], s: ir.Strategy) -> Iterator[Line]:
                 text += f" as {item.name}"
             if item.budget is not None:
                 text += f" budget {expr(item.budget)}"
+            if item.goal:
+                text += " goal"
             yield _at(_with_reqs(text, item.reqs), item)
     last = _end(plan[-1])
     yield Line("}", None, ("}", last + 1, _EOF) if last else None)

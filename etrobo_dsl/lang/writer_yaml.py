@@ -155,6 +155,8 @@ def _plan_item(item: ir.PlanItem) -> Iterator[str]:
             yield f"    as: {scalar(item.name)}"
     if item.budget is not None:
         yield f"    budget: {scalar(expr(item.budget))}"
+    if item.goal:
+        yield "    goal: true"
     yield from _reqs("    ", item.reqs)
 
 

@@ -119,9 +119,10 @@ class StrategyBuilder(YamlBuilder):
         do = self.action(do_node, f"'do' of {what}") if do_node else None
         until = self._opt(e, "until", f"'until' of {what}")
         budget = self._opt(e, "budget", f"'budget' of {what}")
+        goal = "goal" in e and self._flag(e["goal"][1], "goal", what)
         if name is None or do is None:
             return None
-        return ir.Section(name, do, until, budget, self.reqs(e), node.span(self.path))
+        return ir.Section(name, do, until, budget, self.reqs(e), node.span(self.path), goal=goal)
 
     def run_item(self, node: YNode) -> ir.RunMachine | None:
         e = self.mapping(node, "a plan 'run' item", RUN_KEYS)
@@ -130,9 +131,10 @@ class StrategyBuilder(YamlBuilder):
         machine = self.call(e["run"][1], "'run'", bare_name=True)
         label = self.name(e["as"][1], "'as'") if "as" in e else None
         budget = self._opt(e, "budget", "'budget' of the run")
+        goal = "goal" in e and self._flag(e["goal"][1], "goal", "the run")
         if machine is None:
             return None
-        return ir.RunMachine(machine, label, budget, self.reqs(e), node.span(self.path))
+        return ir.RunMachine(machine, label, budget, self.reqs(e), node.span(self.path), goal=goal)
 
     # ------------------------------------------------------------------ machines
     def machines(self, node: YNode) -> Iterator[ir.Machine]:
@@ -187,9 +189,13 @@ class StrategyBuilder(YamlBuilder):
             yield ir.State(name, do, entry, exit_, transitions, timeout, False, self.reqs(e), span)
 
     def _final(self, node: YNode, what: str) -> bool:
+        return self._flag(node, "final", what)
+
+    def _flag(self, node: YNode, key: str, what: str) -> bool:
+        """A ``true``/``false`` value (``final:``, ``goal:``); anything else is E006."""
         if node.kind == "scalar" and node.tag == "tag:yaml.org,2002:bool":
             return node.value.lower() in ("true", "yes", "on", "y")
-        self._err("E006", f"'final' of {what} must be true or false", node)
+        self._err("E006", f"'{key}' of {what} must be true or false", node)
         return False
 
     def transitions(self, node: YNode, owner: str) -> Iterator[ir.Transition]:

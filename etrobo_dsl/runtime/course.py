@@ -16,11 +16,11 @@ sees the course time limit; every motor is stopped in each case.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, TypedDict
 
 from etrobo_dsl.ir import Span
 from etrobo_dsl.mechanisms.base import Tick
-from etrobo_dsl.runtime.engine import ActionSpec, RunContext, store_result
+from etrobo_dsl.runtime.engine import ActionSpec, RunContext, Running, store_result
 from etrobo_dsl.runtime.evaluate import Slot
 from etrobo_dsl.runtime.events import EventLog
 
@@ -82,6 +82,15 @@ class CalibrationSpec:
     span: Span | None = None
 
 
+class Stuck(TypedDict):
+    """The watchdog's report: where the run was when the course time limit passed."""
+
+    t_s: float
+    state: str  # the active label (``section`` or ``machine/state``)
+    where: str  # its ``file:line:col``, or ""
+    section: str  # the plan item that was running ("" once the plan was over)
+
+
 @dataclass
 class RunResult:
     """The outcome of one run, as the runtime saw it (scoring is the simulator's)."""
@@ -92,7 +101,7 @@ class RunResult:
     ticks: int
     items: list[ItemResult]
     events: EventLog
-    stuck: dict[str, object] | None = None  # the watchdog's report
+    stuck: Stuck | None = None  # the watchdog's report
     values: dict[str, Any] = field(default_factory=dict)
     calibration: dict[str, float] = field(default_factory=dict)
 
@@ -107,7 +116,7 @@ class PlanRunner:
                         for e in entries]
         self.index = -1
         self.item: PlanEntry | None = None
-        self.action: Any = None
+        self.action: Running | None = None
         self.checkpoint_from_s = 0.0
         self._slots: tuple[Slot, ...] = ()
         self._until: Callable[[], Any] = self._finished
@@ -174,10 +183,10 @@ class PlanRunner:
         return True
 
     def _end(self, tick: Tick) -> None:
-        item = self.item
-        if item is None:  # stepped after the plan ended (or was aborted)
+        item, action = self.item, self.action
+        if item is None or action is None:  # stepped after the plan ended (or was aborted)
             return
-        action, self.action = self.action, None
+        self.action = None
         action.stop(tick)
         store_result(item.do, action, self.ctx)
         record = self.results[self.index]
@@ -243,7 +252,8 @@ class Program:
         tick.threshold = self.calibration.threshold
         read, write, sync = device.read, device.write, device.sync
         update, output, step = fe.update, fe.output, plan.step
-        reason, stuck, ticks = "plan_complete", None, 0
+        reason, ticks = "plan_complete", 0
+        stuck: Stuck | None = None
         try:
             update(read(), tick)
             log.add(tick.t_s, "calibration", "light",

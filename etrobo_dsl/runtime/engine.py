@@ -18,12 +18,25 @@ machine runs that machine's runner as its action.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
 
 from etrobo_dsl.ir import Span
 from etrobo_dsl.mechanisms.base import Tick
 from etrobo_dsl.runtime.evaluate import Slot, ValueStore
 from etrobo_dsl.runtime.events import EventLog
+
+
+class Running(Protocol):
+    """The action shape the engine drives: a mechanism :class:`~etrobo_dsl.mechanisms.base.Action`
+    (or a user primitive's, which need not subclass it) or a :class:`MachineRunner`."""
+
+    done: bool
+
+    def start(self, tick: Tick) -> None: ...
+
+    def step(self, tick: Tick) -> None: ...
+
+    def stop(self, tick: Tick) -> None: ...
 
 
 def _nothing(tick: Tick) -> None:
@@ -47,14 +60,14 @@ class ActionSpec:
     __slots__ = ("name", "span", "bind", "make")
 
     def __init__(self, name: str, span: Span | None, bind: str | None,
-                 make: Callable[[], Any]) -> None:
+                 make: Callable[[], Running]) -> None:
         self.name = name
         self.span = span
         self.bind = bind
         self.make = make
 
 
-def store_result(spec: ActionSpec, action: Any, ctx: RunContext) -> None:
+def store_result(spec: ActionSpec, action: Running, ctx: RunContext) -> None:
     """Keep the value an action produced under its ``-> name``."""
     if spec.bind is not None:
         result = getattr(action, "result", None)
@@ -121,7 +134,7 @@ class MachineRunner:
         self.states: dict[str, StateNode] = {}
         self.initial: StateNode | None = None
         self.current: StateNode | None = None
-        self.action: Any = None
+        self.action: Running | None = None
         self.entered_s = 0.0
         self.done = False
         self.result: Any = None  # the action shape; a machine produces no value

@@ -90,6 +90,8 @@ def _write_bad_inputs(root: Path) -> dict[str, Path]:
     other = root / "other.npz"
     np.savez(other, a=np.arange(3))  # a real .npz that is not a trace
     files["other.npz"] = other
+    (root / "copy").mkdir()
+    files["copy/short.etr"] = put("copy/short.etr", SHORT.read_text(encoding="utf-8"))
     (root / "adir").mkdir()
     files["adir"] = root / "adir"
     files["missing.etr"] = root / "missing.etr"

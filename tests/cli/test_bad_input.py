@@ -113,6 +113,9 @@ CASES = [
     row("sim-set-wrong-unit", ["sim", "{short}", "--set", "back_up=3s"], 1, "--set:1:9: E304"),
     row("sim-set-no-equals", ["sim", "{short}", "--set", "nope"], 1, "E010"),
     row("sim-seed-abc", ["sim", "{short}", "--seed", "abc"], 2, "invalid int value: 'abc'"),
+    row("sim-seed-negative", ["sim", "{short}", "--seed", "-1"], 2, "--seed: must be 0 or more"),
+    row("sim-same-stem-traces", ["sim", "{short}", "{copy/short.etr}", "--trace", "{out}/t.npz"], 2,
+        "would both write"),
     row("sim-randomize-unknown", ["sim", "{short}", "--randomize", "bogus"], 2, "unknown randomize"),
     row("sim-trace-under-file", ["sim", "{short}", "--trace", "{afile}/t.npz"], 2,
         "cannot write the trace"),
@@ -124,6 +127,7 @@ CASES = [
     # --------------------------------------------------------------------- score
     row("score-missing", ["score", "{missing.etr}"], 2, "no such file"),
     row("score-yaml-list", ["score", "{list.yaml}", "{short}"], 1, "list.yaml:1:1: E006"),
+    row("score-seed-negative", ["score", "{short}", "--seed", "-1"], 2, "must be 0 or more"),
     row("score-seed-abc", ["score", "{short}", "--seed", "x"], 2, "invalid int value"),
     # ---------------------------------------------------------------------- plot
     row("plot-missing", ["plot", "{missing.npz}"], 2, "not found"),
@@ -154,6 +158,10 @@ CASES = [
         "unknown key 'bogus'"),
     row("trials-out-proc", ["trials", "{short}", *TRIALS, "--out", "/proc/t.jsonl"], 2,
         "cannot write results file"),
+    row("trials-out-directory", ["trials", "{short}", *TRIALS, "--out", "{out}"], 2, "directory",
+        owner("etrobo_dsl/trials/store.py (via cmd_trials): --out naming a directory says 'results "
+              "file ... already exists; add --resume'; it should say the path is a directory "
+              "(--resume cannot help)")),
     row("trials-resume-no-out", ["trials", "{short}", "--resume"], 2, "--resume needs --out"),
     row("trials-directory", ["trials", "{adir}"], 2, "directory",
         owner("etrobo_dsl/cli/cmd_trials.py prepare(): a directory is reported as 'no such "
@@ -187,6 +195,19 @@ CASES = [
     row("run-unknown-robot", ["run", EX1, "--device", "ev3dev", "--robot", "nosuch"], 2,
         "unknown robot profile 'nosuch'"),
     row("run-profile-without-backend", ["run", EX1, "--device", "ev3dev"], 2, "no devices.ev3dev section"),
+    row("run-trace-unwritable", ["run", "{short}", "--device", "ev3dev", "--robot", "ev3", "--rehearse",
+                                 "straight", "--yes", "--trace", "{afile}/t.npz"], 2, "cannot write the trace",
+        owner("etrobo_dsl/cli/cmd_run.py: a --trace in a folder that does not exist is found only "
+              "after the robot has run (a warning, exit 0); it should be refused before anything "
+              "moves, e.g. with etrobo_dsl.tracefile.check_output_path(path, 'trace') (exit 2)")),
+    row("run-period-negative", ["run", "{short}", "--device", "ev3dev", "--robot", "ev3", "--rehearse",
+                                "straight", "--yes", "--period", "-5"], 2, "--period",
+        owner("etrobo_dsl/cli/cmd_run.py: --period -5 is accepted and the run goes ahead (exit 0); "
+              "a period of 0 ms or less should be a usage error (exit 2) before connecting")),
+    row("run-time-limit-negative", ["run", "{short}", "--device", "ev3dev", "--robot", "ev3", "--rehearse",
+                                    "straight", "--yes", "--time-limit", "-1"], 2, "--time-limit",
+        owner("etrobo_dsl/cli/cmd_run.py: --time-limit -1 starts the run, the watchdog ends it "
+              "after one tick, exit 0; a limit of 0 s or less should be a usage error (exit 2)")),
     row("run-rehearse-unknown-course", ["run", EX1, "--device", "ev3dev", "--robot", "ev3",
                                         "--rehearse", "X", "--yes"], 2, "unknown course 'X'"),
 ]
@@ -195,7 +216,7 @@ CASES = [
 def expand(args: list[str], bad: dict[str, Path], trace: Path, out: Path) -> list[str]:
     values = {**{k: str(v) for k, v in bad.items()}, "trace": str(trace), "short": str(SHORT),
               "out": str(out)}
-    return [re.sub(r"\{([\w.]+)\}", lambda m: values[m.group(1)], a) for a in args]
+    return [re.sub(r"\{([\w./]+)\}", lambda m: values[m.group(1)], a) for a in args]
 
 
 @pytest.mark.parametrize(("args", "code", "fragment"), CASES)

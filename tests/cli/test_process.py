@@ -97,3 +97,16 @@ def test_ctrl_c_during_sim_exits_130_and_leaves_no_half_written_trace(tmp_path: 
     for path in written:  # the runs that finished wrote whole traces; no temporary file
         assert path.suffix == ".npz" and not path.name.startswith(".")
         assert len(load_trace(path)) > 0
+
+
+@pytest.mark.parametrize("args", [["sim", str(SHORT)], ["primitives"], ["rule", "--markdown"]],
+                         ids=["sim", "primitives", "rule-markdown"])
+def test_a_closed_pipe_ends_quietly(args: list[str]) -> None:
+    """``etrobo-dsl ... | head -1``: the reader goes away; exit 0 and no traceback."""
+    proc = subprocess.Popen([sys.executable, "-m", "etrobo_dsl", *args], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    proc.stdout.close()  # the reader is gone before the first line is written
+    _out, err = proc.communicate(timeout=60)
+    assert "Traceback" not in err and "Exception ignored" not in err, err
+    assert proc.returncode == 0, err

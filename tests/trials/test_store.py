@@ -93,3 +93,15 @@ def test_editing_the_strategy_makes_its_trials_new(tmp_path: Path) -> None:
     after = make_trials(strategy, 2)
     assert {t.key for t in before}.isdisjoint({t.key for t in after})
     assert [t.seed for t in before] == [t.seed for t in after]
+
+
+def test_a_dead_worker_is_recorded_and_resume_reruns_what_it_took(tmp_path: Path) -> None:
+    out = tmp_path / "r.jsonl"
+    trials = make_trials(STRATEGY, 6)
+    report = run_trials(trials, fn=trial_fakes.crashing_sim, executor=LocalExecutor(2), out=out)
+    assert len(report.records) == 6  # every trial has a record: nothing hangs, nothing lost
+    dead = [r for r in report.records if r["status"] == "error"]
+    assert any(r["trial"] == 2 for r in dead)
+    assert all(r["error"]["type"] == "BrokenProcessPool" for r in dead)
+    again = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(2), out=out, resume=True)
+    assert again.ran == len(dead) and all(r["status"] == "ok" for r in again.records)

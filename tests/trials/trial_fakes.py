@@ -56,3 +56,11 @@ def slow_sim(trial: Trial) -> dict[str, Any]:
     """Takes a while, so a test can kill the run in the middle."""
     time.sleep(float(os.environ.get("FAKE_SIM_SLEEP_S", "0.15")))
     return fake_sim(trial)
+
+
+def crashing_sim(trial: Trial) -> dict[str, Any]:
+    """Kills its worker process on trial 2 (a crash, not an exception)."""
+    if trial.index == 2:
+        os._exit(3)
+    time.sleep(0.05)
+    return fake_sim(trial)

@@ -11,7 +11,7 @@ from etrobo_dsl.lint.rules import (bad_config, budget_not_time, budget_over_targ
                                    initial_state, machine_recursion, missing_argument,
                                    missing_sensor, missing_unit, no_final_state,
                                    no_path_to_final, out_of_range, over_time_limit,
-                                   plan_undefined_machine, section_without_until,
+                                   plan_undefined_machine, second_goal, section_without_until,
                                    unbounded_wait, uncovered_requirement, unknown_argument,
                                    unknown_course, unknown_name, unknown_override,
                                    unknown_primitive, unknown_profile, unknown_requirement,
@@ -31,7 +31,7 @@ RULE_MODULES = (
     missing_argument, wrong_type, missing_unit, wrong_dimension, out_of_range,
     unknown_override,
     # E4xx time budgets
-    budget_over_target, budget_not_time, over_time_limit,
+    budget_over_target, budget_not_time, over_time_limit, second_goal,
     # E5xx course and plan
     unknown_course, section_without_until, plan_undefined_machine,
     # E6xx traceability

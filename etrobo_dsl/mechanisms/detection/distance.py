@@ -18,8 +18,12 @@ def travel_mm(tick: Tick) -> float:
     return 0.5 * (odo.left_mm + odo.right_mm)
 
 
-class Distance(Detector):
-    """``distance``: signed travel since reset (mm)."""
+class SinceReset(Detector):
+    """A reading that counts from its value at reset: ``value(tick)`` minus that.
+
+    Subclasses give the running total in ``value``; before the first reset the base
+    is 0, so the reading is the total itself.
+    """
 
     __slots__ = ("_base",)
 
@@ -27,11 +31,24 @@ class Distance(Detector):
                  robot: Mapping[str, float] | None = None) -> None:
         self._base = 0.0
 
+    def value(self, tick: Tick) -> float:
+        """The running total this reading counts from."""
+        raise NotImplementedError
+
     def reset(self, tick: Tick) -> None:
-        self._base = travel_mm(tick)
+        self._base = self.value(tick)
 
     def update(self, tick: Tick) -> float:
-        return travel_mm(tick) - self._base
+        return self.value(tick) - self._base
+
+
+class Distance(SinceReset):
+    """``distance``: signed travel since reset (mm)."""
+
+    __slots__ = ()
+
+    def value(self, tick: Tick) -> float:
+        return travel_mm(tick)
 
 
 class CourseDistance(Detector):
@@ -47,20 +64,13 @@ class CourseDistance(Detector):
         return tick.odo.distance_mm
 
 
-class Elapsed(Detector):
+class Elapsed(SinceReset):
     """``elapsed``: time since reset (s)."""
 
-    __slots__ = ("_t0",)
+    __slots__ = ()
 
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        self._t0 = 0.0
-
-    def reset(self, tick: Tick) -> None:
-        self._t0 = tick.t_s
-
-    def update(self, tick: Tick) -> float:
-        return tick.t_s - self._t0
+    def value(self, tick: Tick) -> float:
+        return tick.t_s
 
 
 class RunTime(Detector):
@@ -76,52 +86,31 @@ class RunTime(Detector):
         return tick.t_s
 
 
-class Heading(Detector):
+class Heading(SinceReset):
     """``heading``: heading change since reset (deg, + = turned right)."""
 
-    __slots__ = ("_h0",)
+    __slots__ = ()
 
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        self._h0 = 0.0
-
-    def reset(self, tick: Tick) -> None:
-        self._h0 = tick.odo.heading_deg
-
-    def update(self, tick: Tick) -> float:
-        return tick.odo.heading_deg - self._h0
+    def value(self, tick: Tick) -> float:
+        return tick.odo.heading_deg
 
 
-class LeftEncoder(Detector):
+class LeftEncoder(SinceReset):
     """``left_encoder``: rear-left encoder since reset (deg)."""
 
-    __slots__ = ("_e0",)
+    __slots__ = ()
 
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        self._e0 = 0.0
-
-    def reset(self, tick: Tick) -> None:
-        self._e0 = tick.enc_left_deg
-
-    def update(self, tick: Tick) -> float:
-        return tick.enc_left_deg - self._e0
+    def value(self, tick: Tick) -> float:
+        return tick.enc_left_deg
 
 
-class RightEncoder(Detector):
+class RightEncoder(SinceReset):
     """``right_encoder``: rear-right encoder since reset (deg)."""
 
-    __slots__ = ("_e0",)
+    __slots__ = ()
 
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        self._e0 = 0.0
-
-    def reset(self, tick: Tick) -> None:
-        self._e0 = tick.enc_right_deg
-
-    def update(self, tick: Tick) -> float:
-        return tick.enc_right_deg - self._e0
+    def value(self, tick: Tick) -> float:
+        return tick.enc_right_deg
 
 
 class Touched(Detector):

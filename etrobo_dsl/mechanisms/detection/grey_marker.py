@@ -10,31 +10,19 @@ from __future__ import annotations
 from typing import Mapping
 
 from etrobo_dsl.mechanisms.args import num
-from etrobo_dsl.mechanisms.base import Detector, Tick
-from etrobo_dsl.mechanisms.detection.distance import travel_mm
+from etrobo_dsl.mechanisms.base import Tick
+from etrobo_dsl.mechanisms.detection.over_travel import SeenOverTravel
 
 
-class GreyMarker(Detector):
+class GreyMarker(SeenOverTravel):
     """``grey_marker(length, low, high)``."""
 
-    __slots__ = ("length_mm", "low", "high", "_run", "_last")
+    __slots__ = ("low", "high")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float] | None = None) -> None:
-        self.length_mm = num(args, "length", 15.0)
+        super().__init__(num(args, "length", 15.0))
         self.low = num(args, "low", 25.0) / 100.0
         self.high = num(args, "high", 75.0) / 100.0
-        self._run = 0.0
-        self._last = 0.0
 
-    def reset(self, tick: Tick) -> None:
-        self._run = 0.0
-        self._last = travel_mm(tick)
-
-    def update(self, tick: Tick) -> bool:
-        s = travel_mm(tick)
-        if self.low <= tick.light <= self.high:
-            self._run += abs(s - self._last)
-        else:
-            self._run = 0.0
-        self._last = s
-        return self._run >= self.length_mm
+    def seen(self, tick: Tick) -> bool:
+        return self.low <= tick.light <= self.high

@@ -14,7 +14,7 @@ from typing import Mapping
 
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Detector, Tick
-from etrobo_dsl.mechanisms.detection.distance import travel_mm
+from etrobo_dsl.mechanisms.detection.over_travel import SeenOverTravel
 
 
 class LineFound(Detector):
@@ -35,29 +35,17 @@ class LineFound(Detector):
 DEEP_WHITE = 0.8
 
 
-class LineLost(Detector):
+class LineLost(SeenOverTravel):
     """``line_lost(length)``: only white seen over ``length`` mm."""
 
-    __slots__ = ("length_mm", "_run", "_last")
+    __slots__ = ()
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float] | None = None) -> None:
-        self.length_mm = num(args, "length", 40.0)
-        self._run = 0.0
-        self._last = 0.0
+        super().__init__(num(args, "length", 40.0))
 
-    def reset(self, tick: Tick) -> None:
-        self._run = 0.0
-        self._last = travel_mm(tick)
-
-    def update(self, tick: Tick) -> bool:
-        s = travel_mm(tick)
+    def seen(self, tick: Tick) -> bool:
         thr = tick.threshold
-        if tick.light > thr + DEEP_WHITE * (1.0 - thr):
-            self._run += abs(s - self._last)
-        else:
-            self._run = 0.0
-        self._last = s
-        return self._run >= self.length_mm
+        return tick.light > thr + DEEP_WHITE * (1.0 - thr)
 
 
 class Light(Detector):

@@ -12,33 +12,21 @@ from __future__ import annotations
 from typing import Mapping
 
 from etrobo_dsl.mechanisms.args import num
-from etrobo_dsl.mechanisms.base import Detector, Tick
-from etrobo_dsl.mechanisms.detection.distance import travel_mm
+from etrobo_dsl.mechanisms.base import Tick
+from etrobo_dsl.mechanisms.detection.over_travel import SeenOverTravel
 
 #: fraction of the threshold below which the sensor is inside the line, not on its
 #: edge (an edge trace hovers at the threshold itself; its dips stay above this)
 DEEP_BLACK = 0.7
 
 
-class TJunction(Detector):
+class TJunction(SeenOverTravel):
     """``t_junction(length)``."""
 
-    __slots__ = ("length_mm", "_run", "_last")
+    __slots__ = ()
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float] | None = None) -> None:
-        self.length_mm = num(args, "length", 30.0)
-        self._run = 0.0
-        self._last = 0.0
+        super().__init__(num(args, "length", 30.0))
 
-    def reset(self, tick: Tick) -> None:
-        self._run = 0.0
-        self._last = travel_mm(tick)
-
-    def update(self, tick: Tick) -> bool:
-        s = travel_mm(tick)
-        if tick.light < DEEP_BLACK * tick.threshold:
-            self._run += abs(s - self._last)
-        else:
-            self._run = 0.0
-        self._last = s
-        return self._run >= self.length_mm
+    def seen(self, tick: Tick) -> bool:
+        return tick.light < DEEP_BLACK * tick.threshold

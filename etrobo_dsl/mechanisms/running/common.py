@@ -1,4 +1,5 @@
-"""Helpers the running mechanisms share: finishing, robot geometry, heading hold."""
+"""Helpers the running mechanisms share: finishing, robot geometry, heading hold, and
+the fixed-command turn."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.control.steering import wheels_for_steer
 from etrobo_dsl.mechanisms.detection.distance import travel_mm
 
-__all__ = ["Geometry", "finish", "hold_heading", "travel_mm"]
+__all__ = ["Geometry", "HeadingTurn", "finish", "hold_heading", "travel_mm"]
 
 #: heading hold: front angle (deg) per degree of heading error, and its clamp
 HOLD_GAIN = 4.0
@@ -49,3 +50,35 @@ def hold_heading(tick: Tick, base_pct: float, target_deg: float, geo: Geometry) 
         steer = -HOLD_MAX_DEG
     tick.steer_deg_cmd = steer
     tick.left_pct, tick.right_pct = wheels_for_steer(base_pct, steer, geo.tread, geo.wheelbase)
+
+
+class HeadingTurn(Action):
+    """Hold one command (front angle, rear powers) until the heading has changed by
+    ``angle`` in either direction (deg, + = right); ``turn`` and ``circle_turn``.
+
+    Subclasses work out ``steer``, ``left`` and ``right`` once in their constructor and
+    then call ``__init__`` here.
+    """
+
+    __slots__ = ("angle", "left", "right", "steer", "_h0")
+
+    def __init__(self, angle: float, left: float, right: float, steer: float) -> None:
+        self.angle = angle
+        self.left = left
+        self.right = right
+        self.steer = steer
+        self._h0 = 0.0
+
+    def start(self, tick: Tick) -> None:
+        self.done = False
+        self._h0 = tick.odo.heading_deg
+
+    def step(self, tick: Tick) -> None:
+        if self.done:
+            return
+        if abs(tick.odo.heading_deg - self._h0) >= abs(self.angle):
+            finish(self, tick)
+            return
+        tick.steer_deg_cmd = self.steer
+        tick.left_pct = self.left
+        tick.right_pct = self.right
