@@ -71,7 +71,7 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     if int(seed) < 0:  # numpy's generator refuses it deep inside the simulator otherwise
         raise UsageError(f"seed must be 0 or more, got {seed}")
     if trace_path:  # a trace that cannot be written is refused before the run, not after it
-        from etrobo_dsl.tracefile import check_output_path
+        from etrobo_dsl.fileio import check_output_path
 
         check_output_path(trace_path, "trace")
     report = load_checked(path, overrides)

@@ -13,20 +13,19 @@ degrees); steering + = right; powers in % (+ = forward).
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import tempfile
 import zipfile
 import zlib
 from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import numpy as np
 
 from etrobo_dsl.errors import UsageError
+# re-exported: these lived here first and callers import them from this module
+from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path  # noqa: F401
 
 #: the columns every trace has, in row order
 COLUMNS: tuple[str, ...] = ("t_s", "x_mm", "y_mm", "heading_deg", "light_raw", "sonar_cm",
@@ -127,63 +126,6 @@ class Trace:
                 np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)),
                                     **{k: np.asarray(v, dtype=np.float64) for k, v in self.columns.items()})
         return p
-
-
-class OutputError(UsageError, OSError):
-    """An output file cannot be written: a usage error (exit 2, with a hint) that is also
-    an :class:`OSError`, so code that already catches ``OSError`` around a save (a robot
-    run reports the failure and still prints its result) keeps working."""
-
-
-def check_output_path(path: str | Path, what: str) -> Path:
-    """Refuse, before any work, an output path whose folder is missing or that is a folder.
-
-    ``sim --trace``/``--plot`` call it before simulating, so a typo in the path costs
-    no run. Whatever this cannot see (a read-only file system) fails in
-    :func:`atomic_output` with the same kind of message.
-    """
-    p = Path(path)
-    if p.is_dir():
-        raise OutputError(f"{p}: cannot write the {what}: it is a directory",
-                         hint=f"give a file name for the {what}, e.g. {p / ('run.png' if what == 'plot' else 'run.npz')}")
-    parent = p.parent
-    if not parent.is_dir():
-        why = "is a file, not a folder" if parent.exists() else "does not exist"
-        raise OutputError(f"{p}: cannot write the {what}: the folder {parent} {why}",
-                         hint="create the folder first, or choose another path")
-    return p
-
-
-@contextlib.contextmanager
-def atomic_output(path: str | Path, what: str) -> Iterator[str]:
-    """Yield a temporary file name beside ``path``; on success it replaces ``path``.
-
-    A failure or Ctrl-C while writing removes the temporary file, so ``path`` is
-    either the old file (or absent) or the complete new one, never half-written.
-    The temporary name keeps ``path``'s suffix (matplotlib picks the format from it).
-    An :class:`OSError` becomes an :class:`OutputError` naming the path (exit 2).
-    """
-    p = check_output_path(path, what)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=f".tmp{p.suffix}", dir=p.parent)
-    except OSError as exc:
-        raise OutputError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
-                          hint="choose a path in a folder you can write to") from None
-    os.close(fd)
-    umask = os.umask(0)  # mkstemp makes the file 0600; give it the mode open() would
-    os.umask(umask)
-    try:
-        os.chmod(tmp, 0o666 & ~umask)
-        yield tmp
-        os.replace(tmp, p)
-    except OutputError:
-        raise
-    except OSError as exc:
-        raise OutputError(f"{p}: cannot write the {what}: {exc.strerror or exc}",
-                          hint="choose a path in a folder you can write to") from None
-    finally:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
 
 
 def load_trace(path: str | Path) -> Trace:

@@ -35,10 +35,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         if args.output == args.file:
             raise UsageError("refusing to overwrite the input file", hint="choose another -o path")
-        try:
-            write_atomic(args.output, text)
-        except OSError as exc:
-            raise UsageError(f"{args.output}: cannot write: {exc.strerror or exc}") from None
+        write_atomic(args.output, text)  # an unwritable path is a usage error (exit 2)
     else:
         sys.stdout.write(text)
     return 0

@@ -3,7 +3,9 @@
 Without a flag the canonical text is printed. ``--check`` lists the files that would
 change and exits 1 if there are any; ``--write`` rewrites them in place (through a
 temporary file and ``os.replace``, so a file is never left half-written). Comments
-are kept. A file with errors is not formatted: its findings are printed, exit 1.
+are kept. A file with errors (or not UTF-8 text) is not formatted: its findings are
+printed, exit 1. A directory stands for every .etr file under it (sorted, hidden
+folders skipped), as for ``lint``; a directory without any is a usage error (exit 2).
 """
 
 from __future__ import annotations
@@ -11,7 +13,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tempfile
 
 from etrobo_dsl.errors import StrategyError, UsageError
 
@@ -19,7 +20,7 @@ HELP = "print or rewrite the canonical text form"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("files", nargs="+", metavar="FILE", help=".etr strategy files")
+    parser.add_argument("files", nargs="+", metavar="FILE", help=".etr strategy files, or directories (every .etr file under them)")
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--check", action="store_true",
                       help="change nothing; list the files that are not formatted (exit 1 if any)")
@@ -34,36 +35,51 @@ def print_findings(path: str, source: str, diagnostics: tuple) -> None:  # type:
     sys.stderr.write(format_text([LintReport(path, source, tuple(diagnostics))]))
 
 
-def write_atomic(path: str, text: str) -> None:
-    """Replace ``path`` by ``text`` in one step: a crash leaves the old or the new file."""
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".etrobo-fmt-", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        try:
-            os.chmod(tmp, os.stat(path).st_mode & 0o7777)
-        except OSError:
-            pass
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+def write_atomic(path: str, text: str, what: str = "output") -> None:
+    """Replace ``path`` by ``text`` in one step: a crash leaves the old or the new file
+    (the file keeps its mode). An unwritable path raises
+    :class:`etrobo_dsl.fileio.OutputError` (a usage error, exit 2)."""
+    from etrobo_dsl.fileio import write_text_atomic
+
+    write_text_atomic(path, text, what)
+
+
+def expand_paths(paths: list[str]) -> list[str]:
+    """The files to format: named files as given, a directory as the .etr files under it."""
+    files: list[str] = []
+    for path in paths:
+        if not os.path.isdir(path):
+            files.append(path)
+            continue
+        found: list[str] = []
+        for root, dirs, names in os.walk(path):
+            dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+            found += [os.path.join(root, n) for n in names if n.endswith(".etr")]
+        if not found:
+            raise UsageError(f"{path}: is a directory with no .etr files in it",
+                             hint="give .etr files, or a directory that holds some")
+        files += sorted(found)
+    return files
 
 
 def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.diagnostics import has_errors
     from etrobo_dsl.lang import format_source, load_file, syntax_of
 
     status = 0
     changed: list[str] = []
-    for path in args.files:
+    files = expand_paths(args.files)
+    for path in files:
         if syntax_of(path) != "etr":
             raise UsageError(f"{path}: fmt formats .etr files",
                              hint="use 'etrobo-dsl convert FILE --to etr' for a YAML strategy")
         result = load_file(path)  # UsageError (exit 2) when unreadable
+        if not result.source and has_errors(list(result.diagnostics)):
+            # nothing was read as text (not UTF-8, too large): report why, not the
+            # parse of the empty text load_file leaves behind
+            print_findings(path, result.source, result.diagnostics)
+            status = 1
+            continue
         try:
             formatted = format_source(result.source, result.path)
         except StrategyError as exc:
@@ -75,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
                 changed.append(path)
         elif args.write:
             if formatted != result.source:
-                write_atomic(path, formatted)
+                write_atomic(path, formatted, "formatted file")
                 print(f"reformatted {path}")
         else:
             sys.stdout.write(formatted)
@@ -85,5 +101,5 @@ def run(args: argparse.Namespace) -> int:
         if changed:
             status = 1
         elif status == 0:
-            print(f"{len(args.files)} file{'s' if len(args.files) != 1 else ''} already formatted")
+            print(f"{len(files)} file{'s' if len(files) != 1 else ''} already formatted")
     return status

@@ -23,9 +23,17 @@ def run(args: argparse.Namespace) -> int:
     if args.markdown:
         sys.stdout.write(markdown())
         return 0
-    if args.list or not args.rule:
+    if args.list:
         sys.stdout.write(rule_list())
-        return 0 if args.list else 2
+        return 0
+    if not args.rule:
+        # the usage and what to type next, not 80 lines of list that scroll the usage away
+        usage = argparse.ArgumentParser(prog="etrobo-dsl rule")
+        add_arguments(usage)
+        sys.stderr.write(usage.format_usage())
+        print("etrobo-dsl rule: give a rule code or name, e.g. 'etrobo-dsl rule E101'\n"
+              "  hint: 'etrobo-dsl rule --list' lists every rule", file=sys.stderr)
+        return 2
     rule = get_rule(args.rule)
     if rule is None:
         names = [r.code for r in all_rules()] + [r.name for r in all_rules()]

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import os
 import sys
 import tempfile
@@ -32,6 +33,22 @@ HELP = "run a strategy on a robot through a device backend"
 DEFAULT_ROBOT = {"ev3dev": "ev3", "nxt": "nxtrike"}
 
 
+def positive_float(unit: str) -> Any:
+    """An argparse type: a finite number above 0 (a period or limit of 0 or less would
+    spin the control loop or end the run at its first tick)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
+        if not math.isfinite(value) or value <= 0:
+            raise argparse.ArgumentTypeError(f"must be more than 0 {unit}, got {text}")
+        return value
+
+    parse.__name__ = f"number of {unit}"
+    return parse
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategy", help="strategy file (.etr or .yaml)")
     parser.add_argument("--device", required=True, choices=("ev3dev", "nxt"), help="device backend")
@@ -43,9 +60,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trace", metavar="FILE", help="write the run's trace (.npz) for 'etrobo-dsl plot'")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param (repeatable), e.g. --set back_up=20mm")
-    parser.add_argument("--period", type=float, metavar="MS", help="control period in ms "
+    parser.add_argument("--period", type=positive_float("ms"), metavar="MS", help="control period in ms "
                         "(default: the profile's devices.BACKEND.period_ms)")
-    parser.add_argument("--time-limit", type=float, default=120.0, metavar="S",
+    parser.add_argument("--time-limit", type=positive_float("s"), default=120.0, metavar="S",
                         help="end the run after S seconds (default 120, the course limit)")
     parser.add_argument("--rehearse", metavar="COURSE",
                         help="ev3dev only: no robot; run the real ev3dev2 code on a fake device tree "
@@ -55,6 +72,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     path = os.fspath(args.strategy)
+    if args.trace:  # a typo in the trace path is refused before anything moves
+        from etrobo_dsl.fileio import check_output_path
+
+        check_output_path(args.trace if args.trace.endswith(".npz") else args.trace + ".npz", "trace")
     strategy, parsed = _checked(path, args.overrides)
     profile = load_robot(args.robot or strategy.robot or DEFAULT_ROBOT[args.device])
     if args.device not in profile.section("devices"):

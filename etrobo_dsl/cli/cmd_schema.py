@@ -14,16 +14,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from etrobo_dsl.errors import UsageError
     from etrobo_dsl.export.schema import json_schema
+    from etrobo_dsl.fileio import write_text_atomic
 
     text = json.dumps(json_schema(), indent=2, ensure_ascii=False) + "\n"
-    if args.output:
-        try:
-            with open(args.output, "w", encoding="utf-8") as fh:
-                fh.write(text)
-        except OSError as exc:
-            raise UsageError(f"{args.output}: cannot write: {exc.strerror}") from None
+    if args.output:  # atomic: an unwritable path is exit 2, never a half-written schema
+        write_text_atomic(args.output, text, "schema")
         return 0
     sys.stdout.write(text)
     return 0

@@ -46,14 +46,18 @@ def _load_strategy(path: str) -> Any:
     diags = tuple(getattr(result, "diagnostics", ()) or ())
     if result.strategy is None or has_errors(list(diags)):
         first = next((d for d in diags if d.is_error), None)
-        where = f"{first.span}: {first.message}" if first is not None else "cannot be loaded"
-        raise UsageError(f"{path}: {where}", hint=f"run 'etrobo-dsl lint {path}' for every problem")
+        # a finding's span already starts with the file name: do not print it twice
+        what = f"{first.span or path}: {first.message}" if first is not None else f"{path}: cannot be loaded"
+        raise UsageError(what, hint=f"run 'etrobo-dsl lint {path}' for every problem")
     return result.strategy
 
 
 def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.fileio import check_output_path, write_text_atomic
     from etrobo_dsl.traceability import RENDERERS, build_matrix
 
+    if args.output:  # a typo in -o is refused before the (slower) loading
+        check_output_path(args.output, "matrix")
     if not Path(args.requirements).is_file():
         raise UsageError(f"{args.requirements}: no such requirements file",
                          hint="see strategies/requirements.yaml for the format")
@@ -62,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     matrix = build_matrix(strategies, requirements)
     text = RENDERERS[args.format](matrix)
     if args.output:
-        Path(args.output).write_text(text, encoding="utf-8")
+        write_text_atomic(args.output, text, "matrix")
     else:
         sys.stdout.write(text)
     for spec in matrix.uncovered:

@@ -19,6 +19,7 @@ every motor; if that fails too, it says so loudly: stop the robot by hand.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import re
 from collections.abc import Callable
@@ -110,7 +111,12 @@ class NXTDevice(PacedAdapter):
         self._steer_now = 0.0
         with deadline(connect_timeout_s, f"nxt: the NXT at {self.address}"):
             self.brick = brick if brick is not None else self._open_brick()
-            self._setup()
+            try:
+                self._setup()
+            except BaseException:
+                if brick is None:  # ours: close it now, quietly (a given brick is the caller's)
+                    self.close()
+                raise
         self.timer.start()
 
     # -- connection -----------------------------------------------------------
@@ -228,10 +234,18 @@ class NXTDevice(PacedAdapter):
         )
 
     def close(self) -> None:
+        """Disconnect, quietly. When the link is already broken nxt-python's
+        ``Brick.close`` raises and leaves its connection set, so the brick's ``__del__``
+        would try again at exit and print "Exception ignored ... Traceback": the failed
+        brick forgets its connection (this instance only) so that never happens."""
+        brick = getattr(self, "brick", None)
+        if brick is None:
+            return
         try:
-            self.brick.close()
+            brick.close()
         except Exception:  # noqa: BLE001 - best effort on the way out
-            pass
+            with contextlib.suppress(Exception):
+                brick._sock = None  # what Brick.close sets after a clean close
 
 
 class _BackendLog(logging.Handler):

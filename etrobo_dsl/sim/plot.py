@@ -8,9 +8,10 @@ from typing import Any
 import numpy as np
 
 from etrobo_dsl.errors import UsageError
+from etrobo_dsl.fileio import atomic_output, check_output_path
 from etrobo_dsl.sim.course import Course
 from etrobo_dsl.sim.draw import draw_course
-from etrobo_dsl.tracefile import Trace, atomic_output, check_output_path
+from etrobo_dsl.tracefile import Trace
 
 EVENT_COLOURS = {"fall": "#c0392b", "course_out": "#c0392b", "time_limit": "#c0392b",
                  "contact": "#e74c3c", "gate": "#e67e22", "wheel": "#8e44ad"}

@@ -67,6 +67,17 @@ class Rig:
     def mark_fault(self) -> None:
         self.fault_t = self.clock()
 
+    def fault_on_tick(self, inject: Callable[[], None]) -> None:
+        """At the ``FAULT_TICK``-th time step: note the fault's time, then ``inject`` it."""
+        ticks = iter(range(1000))
+
+        def hook() -> None:
+            if next(ticks) == FAULT_TICK:
+                self.mark_fault()
+                inject()
+
+        self.on_tick(hook)
+
     def all_stopped(self) -> bool:
         if self.kind == "ev3dev":
             return all(self.ev3.is_stopped(p) and self.ev3.last_command(p).value == "stop"
@@ -124,14 +135,7 @@ def test_mechanism_exception_stops(rig: Rig) -> None:
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_signal_stops_and_handlers_are_restored(rig: Rig, signum: int) -> None:
     before = signal.getsignal(signum)
-    ticks = iter(range(1000))
-
-    def hook() -> None:
-        if next(ticks) == FAULT_TICK:
-            rig.mark_fault()
-            os.kill(os.getpid(), signum)
-
-    rig.on_tick(hook)
+    rig.fault_on_tick(lambda: os.kill(os.getpid(), signum))
     with pytest.raises(RunAborted) as aborted:
         with FailSafe(rig.device) as safe:
             drive(safe, 100, rig)
@@ -142,17 +146,13 @@ def test_signal_stops_and_handlers_are_restored(rig: Rig, signum: int) -> None:
 
 
 def test_failing_sensor_read_stops(rig: Rig) -> None:
-    ticks = iter(range(1000))
+    def break_light() -> None:
+        if rig.kind == "ev3dev":
+            rig.ev3.break_sensor("in3")
+        else:
+            rig.nxt.fail_reads = True
 
-    def hook() -> None:
-        if next(ticks) == FAULT_TICK:
-            rig.mark_fault()
-            if rig.kind == "ev3dev":
-                rig.ev3.break_sensor("in3")
-            else:
-                rig.nxt.fail_reads = True
-
-    rig.on_tick(hook)
+    rig.fault_on_tick(break_light)
     with pytest.raises(DeviceError) as err:
         with FailSafe(rig.device, name="robot") as safe:
             drive(safe, 100, rig)
@@ -162,14 +162,7 @@ def test_failing_sensor_read_stops(rig: Rig) -> None:
 
 def test_transport_disconnect_stops_nxt(fake_root: Path) -> None:
     rig = Rig("nxt", fake_root)
-    ticks = iter(range(1000))
-
-    def hook() -> None:
-        if next(ticks) == FAULT_TICK:
-            rig.mark_fault()
-            rig.backend.drop_link()
-
-    rig.on_tick(hook)
+    rig.fault_on_tick(rig.backend.drop_link)
     with pytest.raises(DeviceError, match="link lost"):
         with FailSafe(rig.device) as safe:
             drive(safe, 100, rig)
@@ -179,14 +172,7 @@ def test_transport_disconnect_stops_nxt(fake_root: Path) -> None:
 
 def test_read_that_hangs_times_out_and_stops_nxt(fake_root: Path) -> None:
     rig = Rig("nxt", fake_root)
-    ticks = iter(range(1000))
-
-    def hook() -> None:
-        if next(ticks) == FAULT_TICK:
-            rig.mark_fault()
-            rig.nxt.hang()
-
-    rig.on_tick(hook)
+    rig.fault_on_tick(rig.nxt.hang)
     with pytest.raises(DeviceTimeout, match="did not answer within 0.2 s"):
         with FailSafe(rig.device, read_deadline_s=0.2) as safe:
             drive(safe, 100, rig)

@@ -116,3 +116,13 @@ def test_yaml_goal_must_be_a_boolean() -> None:
     assert (d.span.line, d.span.column) == (5, 11)  # type: ignore[union-attr]
     off = load_text("strategy: g\nplan:\n  - {run: m, goal: false}\n", "g.yaml")
     assert off.diagnostics == () and _goals(off.strategy) == [False]  # type: ignore[arg-type]
+
+
+def test_lark_gives_the_same_goal_ir_and_spans() -> None:
+    from etrobo_dsl.lang import parser
+
+    ours = load_text(ETR, "g.etr").strategy
+    parser._get_tables().builder.reset("g.etr")
+    reference = parser.lark_parser().parse(ETR, start="start")
+    assert reference == ours
+    assert [i.span for i in reference.plan] == [i.span for i in ours.plan]  # type: ignore[union-attr]

@@ -63,9 +63,11 @@ def _what(item: PlanItem) -> str:
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     goals = [item for item in ctx.strategy.plan if item.goal]
-    first = goals[0] if goals else None
+    if not goals:
+        return
+    first = goals[0]
     for item in goals[1:]:
-        line = f" (line {first.span.line})" if first is not None and first.span is not None else ""
+        line = f" (line {first.span.line})" if first.span is not None else ""
         yield Diagnostic(CODE, NAME, SEVERITY,
                          f"{_what(item)} is marked `goal`, but {_what(first)}{line} already "
                          "passes the goal gate",
