@@ -81,6 +81,24 @@ def _caret(line_text: str, col: int, end_line: int, line: int, end_col: int) -> 
     return pad + "^" + "~" * (width - 1)
 
 
+#: widest source line shown in full under a finding; a longer one (generated or
+#: minified text, one 9,000-character line) is cut to this many characters around the caret
+SNIPPET_WIDTH = 100
+
+
+def _clip(text: str, col: int, stop: int) -> tuple[str, int, int]:
+    """``text`` cut to :data:`SNIPPET_WIDTH` around columns ``col`` .. ``stop`` (1-based,
+    ``stop`` exclusive), with ``…`` where text was cut; returns the columns shifted to match."""
+    if len(text) <= SNIPPET_WIDTH:
+        return text, col, stop
+    begin = max(0, min(col - 1 - SNIPPET_WIDTH // 4, len(text) - SNIPPET_WIDTH))
+    end = begin + SNIPPET_WIDTH
+    lead = "…" if begin > 0 else ""
+    tail = "…" if end < len(text) else ""
+    shift = begin - len(lead)
+    return lead + text[begin:end] + tail, col - shift, min(stop, end + 1) - shift
+
+
 def format_text(reports: Sequence[LintReport], color: bool = False) -> str:
     out: list[str] = []
     counts = {Severity.ERROR: 0, Severity.WARNING: 0, Severity.INFO: 0}
@@ -101,9 +119,10 @@ def format_text(reports: Sequence[LintReport], color: bool = False) -> str:
                 head = _paint(head, d, file, line, col)
             out.append(head)
             if d.span is not None and 0 < line <= len(src):
-                text = src[line - 1]
+                stop = end_col if end_line == line else len(src[line - 1]) + 1
+                text, col_shown, stop_shown = _clip(src[line - 1], col, stop)
                 out.append(f"  {text}")
-                caret = _caret(text, col, end_line, line, end_col)
+                caret = _caret(text, col_shown, line, line, stop_shown)
                 out.append(f"  {_paint_plain(caret, _STYLE[d.severity]) if color else caret}")
             if d.hint:
                 out.append(f"  hint: {d.hint}")

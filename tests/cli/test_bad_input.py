@@ -67,18 +67,14 @@ CASES = [
     # ---------------------------------------------------------------------- rule
     row("rule-unknown-code", ["rule", "E999"], 2, "unknown rule 'E999'"),
     row("rule-near-name", ["rule", "syntax-eror"], 2, "did you mean 'syntax-error'"),
+    row("rule-no-args", ["rule"], 2, "'etrobo-dsl rule --list' lists every rule"),
     # ----------------------------------------------------------------------- fmt
     row("fmt-check-yaml", ["fmt", "--check", L_YAML], 2, "fmt formats .etr files"),
     row("fmt-missing", ["fmt", "{missing.etr}"], 2, "no such file"),
     row("fmt-error-last-line", ["fmt", "{lasterr.etr}"], 1, "lasterr.etr:24:3: E001"),
     row("fmt-check-and-write", ["fmt", "--check", "--write", R], 2, "not allowed with"),
-    row("fmt-binary-etr", ["fmt", "{garbage.etr}"], 1, "not UTF-8",
-        owner("etrobo_dsl/cli/cmd_fmt.py + lang: fmt on a non-UTF-8 .etr formats the empty "
-              "text load_file left and reports \"expected 'strategy', found the end of the "
-              "text\"; it should print load_file's own E001 'the file is not UTF-8 text'")),
-    row("fmt-directory", ["fmt", "{adir}"], 2, "directory",
-        owner("etrobo_dsl/cli/cmd_fmt.py: fmt on a directory says 'fmt formats .etr files'; "
-              "it should say the path is a directory")),
+    row("fmt-binary-etr", ["fmt", "{garbage.etr}"], 1, "not UTF-8"),
+    row("fmt-directory", ["fmt", "{adir}"], 2, "is a directory with no .etr files"),
     # ------------------------------------------------------------------- convert
     row("convert-to-toml", ["convert", R, "--to", "toml"], 2, "invalid choice: 'toml'"),
     row("convert-no-to", ["convert", R], 2, "required: --to"),
@@ -184,10 +180,9 @@ CASES = [
     row("trace-requirements-binary", ["trace", R, "-r", "{garbage.yaml}"], 2, "cannot read requirements"),
     row("trace-requirements-etr", ["trace", R, "-r", R], 2, "not valid YAML"),
     row("trace-strategy-list", ["trace", "{list.yaml}", "-r", REQS], 2, "list.yaml:1:1"),
-    row("trace-out-proc", ["trace", R, "-r", REQS, "-o", "/proc/x.md"], 2, "cannot write",
-        owner("etrobo_dsl/cli/cmd_trace.py run(): Path(args.output).write_text raises "
-              "FileNotFoundError -> 'internal error' exit 3; it should be a UsageError "
-              "'cannot write' (exit 2), written atomically like convert -o")),
+    row("trace-out-proc", ["trace", R, "-r", REQS, "-o", "/proc/x.md"], 2, "cannot write"),
+    row("trace-out-dir", ["trace", R, "-r", REQS, "-o", "{out}"], 2, "it is a directory"),
+    row("trace-out-missing-dir", ["trace", R, "-r", REQS, "-o", "{out}/no/x.md"], 2, "does not exist"),
     # ----------------------------------------------------------------------- run
     row("run-device-unknown", ["run", EX1, "--device", "foo"], 2, "invalid choice: 'foo'"),
     row("run-missing", ["run", "{missing.etr}", "--device", "ev3dev"], 2, "no such file"),
@@ -196,18 +191,14 @@ CASES = [
         "unknown robot profile 'nosuch'"),
     row("run-profile-without-backend", ["run", EX1, "--device", "ev3dev"], 2, "no devices.ev3dev section"),
     row("run-trace-unwritable", ["run", "{short}", "--device", "ev3dev", "--robot", "ev3", "--rehearse",
-                                 "straight", "--yes", "--trace", "{afile}/t.npz"], 2, "cannot write the trace",
-        owner("etrobo_dsl/cli/cmd_run.py: a --trace in a folder that does not exist is found only "
-              "after the robot has run (a warning, exit 0); it should be refused before anything "
-              "moves, e.g. with etrobo_dsl.tracefile.check_output_path(path, 'trace') (exit 2)")),
+                                 "straight", "--yes", "--trace", "{afile}/t.npz"], 2, "cannot write the trace"),
     row("run-period-negative", ["run", "{short}", "--device", "ev3dev", "--robot", "ev3", "--rehearse",
-                                "straight", "--yes", "--period", "-5"], 2, "--period",
-        owner("etrobo_dsl/cli/cmd_run.py: --period -5 is accepted and the run goes ahead (exit 0); "
-              "a period of 0 ms or less should be a usage error (exit 2) before connecting")),
+                                "straight", "--yes", "--period", "-5"], 2, "--period: must be more than 0 ms"),
+    row("run-period-zero", ["run", "{short}", "--device", "ev3dev", "--period", "0"], 2, "--period"),
+    row("run-period-nan", ["run", "{short}", "--device", "ev3dev", "--period", "nan"], 2, "--period"),
     row("run-time-limit-negative", ["run", "{short}", "--device", "ev3dev", "--robot", "ev3", "--rehearse",
-                                    "straight", "--yes", "--time-limit", "-1"], 2, "--time-limit",
-        owner("etrobo_dsl/cli/cmd_run.py: --time-limit -1 starts the run, the watchdog ends it "
-              "after one tick, exit 0; a limit of 0 s or less should be a usage error (exit 2)")),
+                                    "straight", "--yes", "--time-limit", "-1"], 2,
+        "--time-limit: must be more than 0 s"),
     row("run-rehearse-unknown-course", ["run", EX1, "--device", "ev3dev", "--robot", "ev3",
                                         "--rehearse", "X", "--yes"], 2, "unknown course 'X'"),
 ]

@@ -38,6 +38,7 @@ Passing example (yaml):
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
@@ -48,6 +49,19 @@ CODE = "E101"
 NAME = "unknown-primitive"
 SEVERITY = Severity.ERROR
 
+#: a name the catalog lacks is often a plugin's primitive (an ``etrobo_dsl.primitives``
+#: entry point, see examples/04_custom_primitive) whose package is not installed in
+#: this environment: say so, since a typo is not the only cause
+PLUGIN_HINT = ("if it comes from a plugin package, install that package (pip install PACKAGE); "
+               "`etrobo-dsl primitives` lists the primitives installed")
+
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    return from_analysis(ctx, CODE, NAME, SEVERITY)
+    for d in from_analysis(ctx, CODE, NAME, SEVERITY):
+        # "unknown action or machine 'x'", "unknown condition 'x'", "unknown controller
+        # 'x'": the name is in no catalog (a misplaced known name says what it is instead)
+        if d.message.startswith("unknown "):
+            hint = (f"{d.hint} (or install the plugin package that provides it: pip install PACKAGE)"
+                    if d.hint else f"no installed primitive has this name; {PLUGIN_HINT}")
+            d = dataclasses.replace(d, hint=hint)
+        yield d
