@@ -24,12 +24,7 @@ from .conftest import ROOT, SHORT, run_process
     pytest.param(["convert", "{list.yaml}", "--to", "toml"], 2, "invalid choice", id="convert-toml"),
     pytest.param([], 2, "usage: etrobo-dsl", id="no-command"),
     pytest.param(["run", "examples/01_line_trace.etr", "--device", "nxt", "--address", "11:22"], 2,
-                 "did not set up", id="run-nxt-bad-address",
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "etrobo_dsl/devices/nxt.py: after the clean 'did not set up' error, "
-                     "nxt-python's Brick.__del__ prints 'Exception ignored ... Traceback ... "
-                     "OSError: Bad file descriptor' at exit; the half-open brick should be "
-                     "closed (or its close errors swallowed) before the error is raised"))),
+                 "did not set up", id="run-nxt-bad-address"),
 ])
 def test_process_bad_input(args: list[str], code: int, fragment: str, bad: dict[str, Path]) -> None:
     import re
