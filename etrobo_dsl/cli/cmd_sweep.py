@@ -6,7 +6,8 @@ import argparse
 import json
 import sys
 
-from etrobo_dsl.cli.cmd_trials import add_common_arguments, execute_all, lint_or_report, prepare
+from etrobo_dsl.cli.cmd_trials import (add_common_arguments, check_course, execute_all, exit_status,
+                                       lint_or_report, prepare)
 from etrobo_dsl.errors import UsageError
 
 HELP = "run trials over a parameter grid"
@@ -36,12 +37,14 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"'{sorted(clash)[0]}' is both --set and --grid", hint="drop one of them")
     # every value is checked by the linter before the first trial (unknown param,
     # wrong unit, out of range), with the --set values beside it
-    if not lint_or_report(path, sets):
+    lint = lint_or_report(path, sets)
+    if lint is None:
         return 1
     for grid in grids:
         for value in grid.values:
-            if not lint_or_report(path, [*sets, (grid.name, value)]):
+            if lint_or_report(path, [*sets, (grid.name, value)]) is None:
                 return 1
+    check_course(path, lint, args.course)
     points = grid_points(grids)
     trials = [t for point in points for t in
               make_trials(path, args.trials, base_seed=args.seed, course=args.course,
@@ -58,4 +61,4 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(sweep_json(rows, names), indent=2))
     else:
         print(format_sweep(rows, names))
-    return 0
+    return exit_status(report)

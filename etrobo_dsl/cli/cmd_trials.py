@@ -79,27 +79,52 @@ def load_trial_fn(spec: str | None) -> Callable[..., Any]:
 
 def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tuple[str, ...]]:
     """Checks every run does before any trial: the file, the options, ``--set``."""
+    from etrobo_dsl.trials.store import check_results_path
+
     path = Path(args.strategy)
+    if path.is_dir():
+        raise UsageError(f"{path}: is a directory, not a strategy file",
+                         hint="give one .etr or .yaml file (`etrobo-dsl lint DIR` checks a whole folder)")
     if not path.is_file():
         raise UsageError(f"{path}: no such strategy file")
     if args.trials < 1:
         raise UsageError(f"-n must be at least 1, got {args.trials}")
     if args.resume and not args.out:
         raise UsageError("--resume needs --out FILE (the results file to continue)")
+    if args.out:
+        check_results_path(args.out)
     return path, parse_sets(args.sets), parse_randomize(args.randomize)
 
 
-def lint_or_report(path: Path, sets: Sequence[tuple[str, str]]) -> bool:
-    """Lint with the overrides; print the linter's findings and return False on errors."""
+def lint_or_report(path: Path, sets: Sequence[tuple[str, str]]) -> Any:
+    """Lint with the overrides: the lint report, or (the linter's findings printed) None."""
     from etrobo_dsl.trials.runner import check_strategy
 
     try:
-        check_strategy(path, [f"{k}={v}" for k, v in sets])
+        return check_strategy(path, [f"{k}={v}" for k, v in sets])
     except StrategyError as exc:
         print(exc.message, file=sys.stderr)
         print(f"etrobo-dsl: {path}: not run: fix the errors above first", file=sys.stderr)
-        return False
-    return True
+        return None
+
+
+def check_course(path: Path, report: Any, course: str | None) -> None:
+    """The course and robot every trial will load, loaded once now: an unknown course
+    is one usage error (exit 2), not N error records and a summary of nothing."""
+    from etrobo_dsl.trials.runner import check_setting
+
+    check_setting(report.strategy, course, where=path)
+
+
+def exit_status(report: Any) -> int:
+    """0 when at least one trial ran; 1 when every trial raised (nothing was measured)."""
+    records = report.records
+    if records and all(r.get("status") == "error" for r in records):
+        first = records[0].get("error") or {}
+        print(f"etrobo-dsl: error: every trial raised an error; nothing was measured "
+              f"(first: {first.get('type', '?')}: {first.get('message', '')})", file=sys.stderr)
+        return 1
+    return 0
 
 
 def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
@@ -136,8 +161,10 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.summary import format_summary, summarize
 
     path, sets, randomize = prepare(args)
-    if not lint_or_report(path, sets):
+    lint = lint_or_report(path, sets)
+    if lint is None:
         return 1
+    check_course(path, lint, args.course)
     trials = make_trials(path, args.trials, base_seed=args.seed, course=args.course,
                          overrides=sets, randomize=randomize)
     report = execute_all(args, trials, f"trials {path.name}")
@@ -148,4 +175,4 @@ def run(args: argparse.Namespace) -> int:
         setting = " ".join(f"{k}={v}" for k, v in sets)
         print(format_summary(summary, title=f"{path} (seed {args.seed}, randomize "
                              f"{','.join(randomize) or 'none'}{', ' + setting if setting else ''})"))
-    return 0
+    return exit_status(report)

@@ -169,20 +169,19 @@ class Typer:
         return UNKNOWN
 
     def _unknown_name(self, expr: Name, machine: Machine | None) -> None:
-        from etrobo_dsl.lint.util import did_you_mean
+        from etrobo_dsl.lint.util import suggestion
 
         prim = self.ctx.catalog.get(expr.id)
         if prim is not None:
             self.report("unknown-name", f"'{expr.id}' is {prim.kind.value}, not a value or "
                         "condition", expr.span, "conditions are detectors and readings")
             return
-        hint, best = did_you_mean(expr.id, self.ctx.names_in_scope(machine))
-        fixes = (Fix(expr.span, best),) if best and expr.span else ()
+        hint, fixes = suggestion(expr.id, self.ctx.names_in_scope(machine), expr.span)
         self.report("unknown-name", f"unknown name '{expr.id}'", expr.span,
                     hint or "declare it with `param` or produce it with `-> name`", fixes)
 
     def _call(self, call: Call, machine: Machine | None) -> Ty:
-        from etrobo_dsl.lint.util import did_you_mean
+        from etrobo_dsl.lint.util import suggestion
 
         prim = self.ctx.catalog.get(call.func)
         if prim is None or prim.kind is not Kind.CONDITION:
@@ -193,9 +192,8 @@ class Typer:
                 what = f"'{call.func}' is a machine, not a condition"
             else:
                 what = f"unknown condition '{call.func}'"
-            hint, best = did_you_mean(call.func, self.ctx.call_candidates("condition"))
             span = name_span(call.span, call.func)
-            fixes = (Fix(span, best),) if best and span else ()
+            hint, fixes = suggestion(call.func, self.ctx.call_candidates("condition"), span)
             self.report("unknown-primitive", what, span, hint, fixes)
             return UNKNOWN
         if not self.in_condition:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import difflib
 from typing import Iterable, Iterator
 
-from etrobo_dsl.ir import Binary, Call, Expr, Name, Unary
+from etrobo_dsl.diagnostics import Fix
+from etrobo_dsl.ir import Binary, Call, Expr, Name, Span, Unary
 
 
 def suggest(word: str, candidates: Iterable[str]) -> str | None:
@@ -21,6 +22,22 @@ def did_you_mean(word: str, candidates: Iterable[str]) -> tuple[str | None, str 
     if best is None:
         return None, None
     return f"did you mean '{best}'?", best
+
+
+def suggestion(word: str, candidates: Iterable[str], where: Span | None,
+               listing: str | None = None) -> tuple[str | None, tuple[Fix, ...]]:
+    """``(hint, fixes)`` for an unknown ``word`` written at ``where``.
+
+    The hint is "did you mean 'x'?", with a fix writing x over ``where`` when the span is
+    known; without a close match it is ``"<listing>: a, b"`` naming every candidate, when
+    a ``listing`` word is given and there are candidates, else ``None`` (the caller's own
+    fallback then applies)."""
+    names = list(candidates)
+    hint, best = did_you_mean(word, names)
+    fixes = (Fix(where, best),) if best and where else ()
+    if hint is None and listing is not None and names:
+        hint = f"{listing}: " + ", ".join(names)
+    return hint, fixes
 
 
 def walk_expr(expr: Expr | None) -> Iterator[Expr]:

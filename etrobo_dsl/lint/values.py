@@ -11,10 +11,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from etrobo_dsl.catalog import ParamSpec
-from etrobo_dsl.diagnostics import Fix
 from etrobo_dsl.ir import Call, Expr, Machine, Name, Number, Param, String
 from etrobo_dsl.lint.types import Problem, Ty, Typer, expected_text, expr_text, name_span
-from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.lint.util import suggestion
 from etrobo_dsl.units import Dim, format_quantity, from_canonical
 
 if TYPE_CHECKING:
@@ -94,9 +93,8 @@ class Analysis(Typer):
                     "run": "machine"}[role]
             what = f"unknown {noun} '{call.func}'" if sig is None else \
                 f"'{call.func}' is {_a(sig.kind)} {sig.kind}, not {_a(noun)} {noun}"
-            hint, best = did_you_mean(call.func, self.ctx.call_candidates(role))
             span = name_span(call.span, call.func)
-            fixes = (Fix(span, best),) if best and span else ()
+            hint, fixes = suggestion(call.func, self.ctx.call_candidates(role), span)
             self.report(kind, what, span, hint, fixes)
             return
         if sig.kind == "machine" and site_role in ("entry", "exit", "effect"):
@@ -128,11 +126,10 @@ class Analysis(Typer):
         for name, expr in self.ctx.overrides.items():
             p = self.ctx.params.get(name)
             if p is None:
-                hint, best = did_you_mean(name, self.ctx.params)
+                hint, _fixes = suggestion(name, self.ctx.params, None, "params")
                 self.report("unknown-override", f"--set {name}: the strategy has no param "
                             f"'{name}'", getattr(expr, "span", None),
-                            hint or ("params: " + ", ".join(self.ctx.params)
-                                     if self.ctx.params else "the strategy declares no params"))
+                            hint or "the strategy declares no params")
                 continue
             self.check_value(expr, param_spec_of(self.ctx, p, None), None, f"--set {name}")
 
@@ -173,12 +170,10 @@ class Analysis(Typer):
                 found = sig.param(arg.name)
                 if found is None:
                     names = [p.name for p in sig.params]
-                    hint, best = did_you_mean(arg.name, names)
                     span = name_span(arg.span, arg.name)
-                    fixes = (Fix(span, best),) if best and span else ()
+                    hint, fixes = suggestion(arg.name, names, span, "arguments")
                     self.report("unknown-argument", f"{sig.name}() has no argument '{arg.name}'",
-                                span, hint or ("arguments: " + ", ".join(names) if names
-                                               else f"{sig.name}() takes no arguments"), fixes)
+                                span, hint or f"{sig.name}() takes no arguments", fixes)
                     continue
                 spec = found
             if spec.name in seen:
@@ -271,8 +266,7 @@ class Analysis(Typer):
             self.report("wrong-type", f"{where} expects one of {choices}; got "
                         f"'{expr_text(expr)}'", expr.span)
             return
-        hint, best = did_you_mean(word, spec.choices)
-        fixes = (Fix(expr.span, best),) if best and expr.span else ()
+        hint, fixes = suggestion(word, spec.choices, expr.span)
         self.report("wrong-type", f"{where} expects one of {choices}; '{word}' is not one",
                     expr.span, hint or f"{spec.name}: {spec.doc or 'one of ' + choices}", fixes)
 
@@ -282,8 +276,7 @@ class Analysis(Typer):
                 return
             ty = self.resolve(expr.id, None)
             if ty is None:
-                hint, best = did_you_mean(expr.id, self.ctx.profiles)
-                fixes = (Fix(expr.span, best),) if best and expr.span else ()
+                hint, fixes = suggestion(expr.id, self.ctx.profiles, expr.span)
                 self.report("unknown-profile", f"unknown profile '{expr.id}'", expr.span,
                             hint or _declare_profile(self.ctx), fixes)
                 return
@@ -301,8 +294,7 @@ class Analysis(Typer):
             if found is not None and found[1] is not None:
                 return  # a machine parameter passes a value through
             if self.resolve(expr.id, machine) is None:
-                hint, best = did_you_mean(expr.id, self.ctx.produced)
-                fixes = (Fix(expr.span, best),) if best and expr.span else ()
+                hint, fixes = suggestion(expr.id, self.ctx.produced, expr.span)
                 self.report("value-never-produced", f"no action produces '{expr.id}'",
                             expr.span, hint or "bind it where it is made: "
                             "`read_barcode() -> layout`", fixes)

@@ -151,13 +151,13 @@ class _Binder:
                          if item.until is not None else None)
                 entries.append(PlanEntry("section", item.name, item.span, spec,
                                          tuple(dets.slots), until,
-                                         self._budget(item.budget), item.reqs))
+                                         self._budget(item.budget), item.reqs, item.goal))
             else:
                 runner = self._machine_call(item.machine, self.root, item.label, 0)
                 spec = ActionSpec(item.machine.func, item.machine.span, None, _returns(runner))
                 entries.append(PlanEntry("run", item.label, item.span, spec, (),
                                          _runner_done(runner), self._budget(item.budget),
-                                         item.reqs))
+                                         item.reqs, item.goal))
         program = Program(s.name, entries, self.ctx, self._calibration(), self.robot,
                           self.profile.period_s)
         done_ref.append(program.plan.action_done)

@@ -43,6 +43,7 @@ class PlanEntry:
     until: Callable[[], Any] | None  # None: until the action (or machine) is done
     budget_s: float | None
     reqs: tuple[str, ...] = ()
+    goal: bool = False  # passes the goal gate (``goal`` in the plan)
 
 
 @dataclass(slots=True)
@@ -58,6 +59,7 @@ class ItemResult:
     end_s: float | None = None
     checkpoint_s: float | None = None  # time counted against the budget (REQ02 checkpoint)
     budget_met: bool | None = None  # None: no budget
+    goal: bool = False  # the item that passes the goal gate: REQ02's target ends with it
 
     @property
     def time_s(self) -> float | None:
@@ -69,7 +71,7 @@ class ItemResult:
         return {"name": self.name, "kind": self.kind, "where": self.where, "reqs": list(self.reqs),
                 "start_s": self.start_s, "end_s": self.end_s, "time_s": self.time_s,
                 "budget_s": self.budget_s, "checkpoint_s": self.checkpoint_s,
-                "budget_met": self.budget_met}
+                "budget_met": self.budget_met, "goal": self.goal}
 
 
 @dataclass(slots=True)
@@ -105,6 +107,12 @@ class RunResult:
     values: dict[str, Any] = field(default_factory=dict)
     calibration: dict[str, float] = field(default_factory=dict)
 
+    @property
+    def goal_s(self) -> float | None:
+        """When the item marked ``goal`` ended: the run time REQ02's target covers.
+        ``None`` without a ``goal`` item, or when the run never got past it."""
+        return next((i.end_s for i in self.items if i.goal), None)
+
 
 class PlanRunner:
     """Steps the plan's items in order and keeps their times and budgets."""
@@ -112,8 +120,8 @@ class PlanRunner:
     def __init__(self, entries: list[PlanEntry], ctx: RunContext) -> None:
         self.entries = entries
         self.ctx = ctx
-        self.results = [ItemResult(e.name, e.kind, str(e.span) if e.span else "", e.reqs, e.budget_s)
-                        for e in entries]
+        self.results = [ItemResult(e.name, e.kind, str(e.span) if e.span else "", e.reqs, e.budget_s,
+                                   goal=e.goal) for e in entries]
         self.index = -1
         self.item: PlanEntry | None = None
         self.action: Running | None = None

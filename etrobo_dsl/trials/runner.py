@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
-from etrobo_dsl.errors import StrategyError
+from etrobo_dsl.errors import StrategyError, UsageError
 from etrobo_dsl.trials.executor import Executor, LocalExecutor
 from etrobo_dsl.trials.spec import Trial, TrialFn, simulate_trial
 from etrobo_dsl.trials.store import BadLine, ResultStore, load_results
@@ -31,9 +31,10 @@ class RunReport:
     bad_lines: list[BadLine] = field(default_factory=list)
 
 
-def check_strategy(path: str | Path, overrides: Sequence[str] = ()) -> None:
-    """Lint the strategy with the overrides; raise :class:`StrategyError` carrying the
-    linter's text output when it has errors (an unknown param, a wrong unit, …)."""
+def check_strategy(path: str | Path, overrides: Sequence[str] = ()) -> Any:
+    """Lint the strategy with the overrides and return the lint report; raise
+    :class:`StrategyError` carrying the linter's text output when it has errors (an
+    unknown param, a wrong unit, …)."""
     from etrobo_dsl.diagnostics import has_errors
     from etrobo_dsl.lint import format_diagnostics, lint_file
 
@@ -41,6 +42,31 @@ def check_strategy(path: str | Path, overrides: Sequence[str] = ()) -> None:
     if has_errors(list(report.diagnostics)):
         text = format_diagnostics([report], "text")
         raise StrategyError(str(text).rstrip(), diagnostics=tuple(report.diagnostics))
+    return report
+
+
+def check_setting(strategy: Any, course: str | None = None, robot: str | None = None,
+                  *, where: str | Path = "strategy") -> str:
+    """Load the course and the robot profile the trials will run with and return the
+    course name: ``course``, else the strategy's; ``robot``, else the strategy's, else
+    ``nxtrike`` (as :func:`etrobo_dsl.simulate.simulate` chooses them).
+
+    ``strategy`` is the IR of the linted strategy (``check_strategy(...).strategy``);
+    ``where`` names it in the message.  Called before the first trial: an unknown
+    course would otherwise make every trial an error record.  Raises the simulator's
+    :class:`~etrobo_dsl.errors.CourseError` ("unknown course 'X' (known: …)", "unknown
+    robot profile …") or a :class:`UsageError` when there is no course at all.
+    """
+    from etrobo_dsl.robot import load_robot
+    from etrobo_dsl.sim import load_course
+
+    name = course or getattr(strategy, "course", None)
+    if not name:
+        raise UsageError(f"{where}: no course to run on",
+                         hint="give --course R|L, or `course R` in the strategy")
+    load_course(name)
+    load_robot(robot or getattr(strategy, "robot", None) or "nxtrike")
+    return str(name)
 
 
 def run_trials(

@@ -66,6 +66,25 @@ def load_results(path: str | Path) -> LoadedResults:
     return loaded
 
 
+def check_results_path(path: str | Path) -> Path:
+    """Refuse a results path that can never be a file: a directory, or a path below a
+    plain file.  Missing folders are fine (the store creates them).  The CLI calls this
+    before any trial, so a typo in ``--out`` costs no run."""
+    p = Path(path)
+    hint = f"give a file name, e.g. {p / 'results.jsonl'}" if p.is_dir() else \
+        "choose a path whose folders are folders (missing ones are created)"
+    if p.is_dir():
+        # not "already exists; add --resume": resuming cannot turn a folder into a file
+        raise UsageError(f"cannot write results file {p}: it is a directory", hint=hint)
+    for parent in p.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise UsageError(f"cannot write results file {p}: {parent} is a file, not a folder",
+                                 hint=hint)
+            break
+    return p
+
+
 class ResultStore:
     """Appends records to a JSONL file.
 
@@ -73,7 +92,7 @@ class ResultStore:
     (or overwritten by) the new run."""
 
     def __init__(self, path: str | Path, *, resume: bool = False) -> None:
-        self.path = Path(path)
+        self.path = check_results_path(path)
         if self.path.exists() and self.path.stat().st_size > 0 and not resume:
             raise UsageError(
                 f"results file {self.path} already exists",

@@ -56,9 +56,9 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
+from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.lint.util import suggestion
 
 CODE = "E201"
 NAME = "initial-state"
@@ -73,9 +73,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
             yield Diagnostic(CODE, NAME, SEVERITY, f"machine '{m.name}' has no initial state",
                              m.span, f"add `initial {first}`" if first else "add `initial NAME`")
         elif m.initial not in states:
-            hint, best = did_you_mean(m.initial, states)
-            span = m.initial_span or m.span
-            fixes = (Fix(m.initial_span, best),) if best and m.initial_span else ()
+            hint, fixes = suggestion(m.initial, states, m.initial_span, "states")
             yield Diagnostic(CODE, NAME, SEVERITY, f"initial state '{m.initial}' is not a "
-                             f"state of machine '{m.name}'", span,
-                             hint or ("states: " + ", ".join(states) if states else None), fixes)
+                             f"state of machine '{m.name}'", m.initial_span or m.span,
+                             hint, fixes)

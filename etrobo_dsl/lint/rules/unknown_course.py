@@ -43,9 +43,9 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
+from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.lint.util import suggestion
 
 CODE = "E501"
 NAME = "unknown-course"
@@ -57,8 +57,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     known = ctx.course_names
     if not name or not known or name in known:
         return
-    hint, best = did_you_mean(name, known)
     span = ctx.word_span(ctx.strategy.span, name)
+    hint, fixes = suggestion(name, known, span, "courses")
     yield Diagnostic(CODE, NAME, SEVERITY, f"unknown course '{name}'", span or ctx.strategy.span,
-                     hint or "courses: " + ", ".join(known),
-                     (Fix(span, best),) if span and best else ())
+                     hint, fixes)

@@ -59,9 +59,8 @@ PLUGIN_HINT = ("if it comes from a plugin package, install that package (pip ins
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for d in from_analysis(ctx, CODE, NAME, SEVERITY):
         # "unknown action or machine 'x'", "unknown condition 'x'", "unknown controller
-        # 'x'": the name is in no catalog (a misplaced known name says what it is instead)
-        if d.message.startswith("unknown "):
-            hint = (f"{d.hint} (or install the plugin package that provides it: pip install PACKAGE)"
-                    if d.hint else f"no installed primitive has this name; {PLUGIN_HINT}")
-            d = dataclasses.replace(d, hint=hint)
+        # 'x'": the name is in no catalog (a misplaced known name says what it is
+        # instead). A close name ("did you mean") is the likelier cause and stays alone.
+        if d.message.startswith("unknown ") and not d.hint:
+            d = dataclasses.replace(d, hint=f"no installed primitive has this name; {PLUGIN_HINT}")
         yield d

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
+from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.lint.util import suggestion
 
 CODE = "E601"
 NAME = "unknown-requirement"
@@ -54,6 +54,6 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         if rid in known:
             continue
         where = ctx.word_span(span, rid)
-        hint, best = did_you_mean(rid, known)
+        hint, fixes = suggestion(rid, known, where)
         yield Diagnostic(CODE, NAME, SEVERITY, f"requirement '{rid}' is not in {reqs.path}",
-                         where or span, hint, (Fix(where, best),) if where and best else ())
+                         where or span, hint, fixes)

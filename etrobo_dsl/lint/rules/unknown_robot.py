@@ -44,9 +44,9 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
+from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.lint.util import suggestion
 from etrobo_dsl.robot import shipped_robots
 
 CODE = "E105"
@@ -58,9 +58,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     if ctx.robot is not None:
         return
     strategy = ctx.strategy
-    known = shipped_robots()
-    hint, best = did_you_mean(ctx.robot_name, known)
     span = ctx.word_span(strategy.span, ctx.robot_name) if strategy.robot else None
+    hint, fixes = suggestion(ctx.robot_name, shipped_robots(), span, "robots")
     yield Diagnostic(CODE, NAME, SEVERITY, f"unknown robot profile '{ctx.robot_name}'",
-                     span or strategy.span, hint or "robots: " + ", ".join(known),
-                     (Fix(span, best),) if span and best else ())
+                     span or strategy.span, hint, fixes)

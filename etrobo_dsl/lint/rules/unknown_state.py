@@ -61,10 +61,10 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.diagnostics import Diagnostic, Fix, Severity
+from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import did_you_mean
+from etrobo_dsl.lint.util import suggestion
 
 CODE = "E104"
 NAME = "unknown-state"
@@ -82,13 +82,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         for target, span in targets:
             if target in states:
                 continue
-            hint, best = did_you_mean(target, states)
+            hint, fixes = suggestion(target, states, ctx.word_span(span, target, last=True),
+                                     "states")
             yield Diagnostic(CODE, NAME, SEVERITY,
-                             f"machine '{m.name}' has no state '{target}'", span,
-                             hint or "states: " + ", ".join(states) if states else hint,
-                             _fix(ctx, span, target, best))
-
-
-def _fix(ctx: LintContext, span: Span | None, target: str, best: str | None) -> tuple[Fix, ...]:
-    where = ctx.word_span(span, target, last=True)
-    return (Fix(where, best),) if best and where else ()
+                             f"machine '{m.name}' has no state '{target}'", span, hint, fixes)
