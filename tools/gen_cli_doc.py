@@ -60,10 +60,13 @@ EXIT_CODES: dict[str, dict[int, str]] = {
               2: "missing file, unknown course, bad option"},
     "plot": {0: "the picture was written",
              2: "the trace is missing or not a trace, unknown --course, -o cannot be written"},
-    "trials": {0: "the trials ran (the summary says how many succeeded)",
-               1: "the strategy (with --set) has lint errors: no trial ran",
-               2: "missing file, -n < 1, bad --set/--randomize/--workers, unwritable --out"},
-    "sweep": {0: "the sweep ran", 1: "a grid value or --set fails lint: no trial ran",
+    "trials": {0: "the trials ran (the summary says how many succeeded; trials that raised are a warning)",
+               1: "the strategy (with --set) has lint errors: no trial ran; or every trial raised: "
+                  "nothing was measured",
+               2: "missing file or a directory, -n < 1, bad --set/--randomize/--workers, unknown "
+                  "course or robot, unwritable --out (a directory, or below a file): no trial ran"},
+    "sweep": {0: "the sweep ran", 1: "a grid value or --set fails lint: no trial ran; or every "
+              "trial raised: nothing was measured",
               2: "no --grid, malformed --grid, the options of trials"},
     "trace": {0: "the matrix was printed", 1: "--strict: a spec is uncovered or an id is unknown",
               2: "a strategy or the requirements file is missing or unreadable"},

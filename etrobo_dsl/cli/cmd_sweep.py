@@ -6,8 +6,8 @@ import argparse
 import json
 import sys
 
-from etrobo_dsl.cli.cmd_trials import (add_common_arguments, check_course, execute_all, exit_status,
-                                       lint_or_report, prepare)
+from etrobo_dsl.cli.cmd_trials import (EXIT_CODES_TEXT, add_common_arguments, check_course, execute_all,
+                                       exit_status, lint_or_report, prepare)
 from etrobo_dsl.errors import UsageError
 
 HELP = "run trials over a parameter grid"
@@ -21,6 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--section", metavar="NAME",
                         help="show this difficult section's success (default: all, and completion)")
     parser.add_argument("--plot", metavar="FILE", help="draw success rate against the parameter (.png/.svg)")
+    parser.epilog = (EXIT_CODES_TEXT.replace("the trials ran", "the sweep ran")
+                     .replace("a --set value", "a --set or --grid value"))
 
 
 def run(args: argparse.Namespace) -> int:

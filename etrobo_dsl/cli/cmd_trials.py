@@ -16,6 +16,15 @@ from etrobo_dsl.errors import StrategyError, UsageError
 
 HELP = "run many randomized trials and summarise success rates"
 
+#: the exit codes, shown by ``--help`` (``sweep`` shares them)
+EXIT_CODES_TEXT = (
+    "Exit codes: 0 the trials ran (a trial that raised is recorded with its cause, left out "
+    "of the rates and counted in a warning); 1 the strategy or a --set value has lint "
+    "errors (no trial ran), or every trial raised (nothing was measured); 2 usage error: a "
+    "missing file, a directory, an unknown course or robot, a bad option or an unwritable --out "
+    "(no trial ran); 130 interrupted (--out keeps the finished trials: --resume)."
+)
+
 def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr or .yaml)")
     parser.add_argument("-n", "--trials", type=int, default=30, metavar="N",
@@ -41,6 +50,7 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_common_arguments(parser)
+    parser.epilog = EXIT_CODES_TEXT
 
 
 def parse_randomize(text: str) -> tuple[str, ...]:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 from importlib import resources
-from typing import TYPE_CHECKING, Iterator, Mapping
+from typing import TYPE_CHECKING, Iterable, Iterator, Mapping, Protocol, TypeVar
 
 from etrobo_dsl.catalog import Catalog, Kind, ParamSpec, Primitive, RobotLimit, default_catalog
 from etrobo_dsl.errors import EtroboError
@@ -85,34 +85,19 @@ class LintContext:
     @cached_property
     def machines(self) -> dict[str, Machine]:
         """Machines by name; the first definition wins (duplicates are a finding)."""
-        out: dict[str, Machine] = {}
-        for m in self.strategy.machines:
-            out.setdefault(m.name, m)
-        return out
+        return _by_name(self.strategy.machines)
 
     @cached_property
     def profiles(self) -> dict[str, Profile]:
-        out: dict[str, Profile] = {}
-        for p in self.strategy.profiles:
-            out.setdefault(p.name, p)
-        return out
+        return _by_name(self.strategy.profiles)
 
     @cached_property
     def params(self) -> dict[str, Param]:
-        out: dict[str, Param] = {}
-        for p in self.strategy.params:
-            out.setdefault(p.name, p)
-        return out
+        return _by_name(self.strategy.params)
 
     @cached_property
     def _states(self) -> dict[int, dict[str, State]]:
-        out: dict[int, dict[str, State]] = {}
-        for m in self.strategy.machines:
-            table: dict[str, State] = {}
-            for s in m.states:
-                table.setdefault(s.name, s)
-            out[id(m)] = table
-        return out
+        return {id(m): _by_name(m.states) for m in self.strategy.machines}
 
     def states(self, machine: Machine) -> dict[str, State]:
         """States of ``machine`` by name (first definition wins)."""
@@ -332,6 +317,22 @@ class LintContext:
             for s in m.states:
                 if s.timeout is not None:
                     yield s.timeout.after, m
+
+
+class _Named(Protocol):
+    @property
+    def name(self) -> str: ...
+
+
+_N = TypeVar("_N", bound=_Named)
+
+
+def _by_name(items: Iterable[_N]) -> dict[str, _N]:
+    """Items by name; the first definition wins (a second one is duplicate-name's finding)."""
+    out: dict[str, _N] = {}
+    for item in items:
+        out.setdefault(item.name, item)
+    return out
 
 
 def _courses_root() -> Traversable:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING, Iterable, Iterator
 
 from etrobo_dsl.ir import Machine, Section, Span
 
@@ -78,6 +78,15 @@ class Flow:
 
     def graph(self, machine: Machine) -> MachineGraph:
         return self.graphs[id(machine)]
+
+    def rooted(self) -> Iterator[MachineGraph]:
+        """The graph of every machine whose initial state is one of its states, in file
+        order. A machine without one is initial-state's (E201) finding; the flow rules
+        skip it, as from no initial state every state would look unreachable."""
+        for m in self.ctx.strategy.machines:
+            graph = self.graph(m)
+            if m.initial in graph.states:
+                yield graph
 
     # ------------------------------------------------------------------ machine calls
     @cached_property

@@ -154,23 +154,24 @@ CASES = [
         "unknown key 'bogus'"),
     row("trials-out-proc", ["trials", "{short}", *TRIALS, "--out", "/proc/t.jsonl"], 2,
         "cannot write results file"),
-    row("trials-out-directory", ["trials", "{short}", *TRIALS, "--out", "{out}"], 2, "directory",
-        owner("etrobo_dsl/trials/store.py (via cmd_trials): --out naming a directory says 'results "
-              "file ... already exists; add --resume'; it should say the path is a directory "
-              "(--resume cannot help)")),
+    row("trials-out-directory", ["trials", "{short}", *TRIALS, "--out", "{out}"], 2, "directory"),
     row("trials-resume-no-out", ["trials", "{short}", "--resume"], 2, "--resume needs --out"),
-    row("trials-directory", ["trials", "{adir}"], 2, "directory",
-        owner("etrobo_dsl/cli/cmd_trials.py prepare(): a directory is reported as 'no such "
-              "strategy file'; it should say the path is a directory")),
-    row("trials-unknown-course", ["trials", "{short}", *TRIALS, "--course", "X"], 2, "unknown course 'X'",
-        owner("etrobo_dsl/cli/cmd_trials.py / trials: --course X runs every trial, each errors "
-              "with CourseError, and the command exits 0 with a summary of errored trials; it "
-              "should check the course before the first trial and exit 2")),
+    row("trials-directory", ["trials", "{adir}"], 2, "directory"),
+    row("trials-unknown-course", ["trials", "{short}", *TRIALS, "--course", "X"], 2, "unknown course 'X'"),
+    row("trials-out-under-file", ["trials", "{short}", *TRIALS, "--out", "{afile}/x.jsonl"], 2,
+        "is a file, not a folder"),
+    row("trials-course-binary", ["trials", "{short}", *TRIALS, "--course", "{garbage.yaml}"], 2, "not UTF-8"),
+    row("trials-unknown-robot", ["trials", "{badrobot.etr}", *TRIALS], 1, "E105 [unknown-robot]"),
     # --------------------------------------------------------------------- sweep
     row("sweep-no-grid", ["sweep", "{short}", *TRIALS], 2, "needs at least one --grid"),
     row("sweep-grid-no-equals", ["sweep", "{short}", *TRIALS, "--grid", "back_up"], 2, "expected NAME=VALUES"),
     row("sweep-grid-unknown-param", ["sweep", "{short}", *TRIALS, "--grid", "nope=1mm..2mm:1mm"], 1, "E306"),
     row("sweep-grid-wrong-unit", ["sweep", "{short}", *TRIALS, "--grid", "back_up=0s..1s:1s"], 1, "E304"),
+    row("sweep-unknown-course", ["sweep", "{short}", *TRIALS, "--grid", "back_up=0mm..10mm:10mm",
+                                 "--course", "X"], 2, "unknown course 'X'"),
+    row("sweep-directory", ["sweep", "{adir}", "--grid", "back_up=0mm..10mm:10mm"], 2, "is a directory"),
+    row("sweep-out-directory", ["sweep", "{short}", *TRIALS, "--grid", "back_up=0mm..10mm:10mm",
+                                "--out", "{out}"], 2, "it is a directory"),
     row("sweep-grid-zero-step", ["sweep", "{short}", *TRIALS, "--grid", "back_up=0mm..9mm:0mm"], 2,
         "STEP must be positive"),
     # --------------------------------------------------------------------- trace

@@ -58,6 +58,45 @@ def test_bad_overrides_are_the_linters_error_before_any_trial(
     assert not out.exists()  # no trial ran, not even the file was opened
 
 
+@pytest.mark.parametrize("command", ["trials", "sweep"])
+def test_exit_1_only_when_every_trial_raised(command: str, capsys: pytest.CaptureFixture[str]) -> None:
+    grid = ["--grid", "back_up=10mm..20mm:10mm"] if command == "sweep" else []
+    base = [command, str(TINY), "-n", "6", *grid, "--workers", "1", "--trial-fn"]
+    # some trials raised: the rates of the others are a measurement (exit 0, a warning)
+    assert main([*base, "trial_fakes:flaky_sim"]) == 0
+    err = capsys.readouterr().err
+    assert "trials raised an error" in err and "nothing was measured" not in err
+    # every trial raised: no rate at all, and a script must see it
+    assert main([*base, "trial_fakes:broken_sim"]) == 1
+    err = capsys.readouterr().err
+    assert "every trial raised an error; nothing was measured" in err
+    assert "RuntimeError: simulator exploded on trial 0" in err
+
+
+def test_resuming_a_finished_run_is_not_a_failure(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "r.jsonl"
+    args = ["trials", str(TINY), "-n", "4", "--out", str(out), *FAKE]
+    assert main(args) == 0
+    assert main([*args, "--resume"]) == 0  # nothing ran now, every record is a measurement
+    assert "4 trials already in" in capsys.readouterr().err
+
+
+def test_a_bad_course_or_out_path_is_refused_before_any_trial(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "r.jsonl"
+    assert main(["trials", str(TINY), "-n", "3", "--course", "nosuch", "--out", str(out), *FAKE]) == 2
+    assert "unknown course 'nosuch' (known: " in capsys.readouterr().err
+    assert not out.exists()
+    (tmp_path / "plain").write_text("x", encoding="utf-8")
+    assert main(["trials", str(TINY), "-n", "3", "--out", str(tmp_path / "plain" / "r.jsonl"), *FAKE]) == 2
+    assert "plain is a file, not a folder" in capsys.readouterr().err
+    assert main(["trials", str(TINY), "-n", "3", "--out", str(tmp_path), *FAKE]) == 2
+    assert "it is a directory" in capsys.readouterr().err
+    nested = tmp_path / "new" / "dir" / "r.jsonl"  # missing folders are still created
+    assert main(["trials", str(TINY), "-n", "2", "--out", str(nested), *FAKE]) == 0
+    assert nested.is_file()
+
+
 def test_unreachable_scheduler_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -> None:
     pytest.importorskip("distributed")
     start = time.monotonic()

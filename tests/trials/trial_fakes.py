@@ -64,3 +64,8 @@ def crashing_sim(trial: Trial) -> dict[str, Any]:
         os._exit(3)
     time.sleep(0.05)
     return fake_sim(trial)
+
+
+def broken_sim(trial: Trial) -> dict[str, Any]:
+    """Raises on every trial: nothing is ever measured."""
+    raise RuntimeError(f"simulator exploded on trial {trial.index}")

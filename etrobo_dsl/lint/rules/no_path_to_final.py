@@ -73,11 +73,9 @@ SEVERITY = Severity.ERROR
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    for m in ctx.strategy.machines:
-        graph = ctx.flow.graph(m)
-        if not graph.finals or m.initial not in graph.states:
-            continue
-        if m.initial not in graph.reaches_final:
+    for graph in ctx.flow.rooted():
+        m = graph.machine
+        if graph.finals and m.initial not in graph.reaches_final:
             finals = ", ".join(sorted(graph.finals))
             yield Diagnostic(CODE, NAME, SEVERITY, f"machine '{m.name}' can never reach a "
                              f"final state ({finals}) from '{m.initial}'",

@@ -74,10 +74,8 @@ SEVERITY = Severity.WARNING
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    for m in ctx.strategy.machines:
-        graph = ctx.flow.graph(m)
-        if m.initial not in graph.states:
-            continue  # initial-state reports it; everything would be "unreachable"
+    for graph in ctx.flow.rooted():
+        m = graph.machine
         seen: set[str] = set()
         for s in m.states:
             if s.name not in graph.reachable and s.name not in seen:
