@@ -25,7 +25,8 @@ from etrobo_dsl.lang.codes import SYNTAX_CODES, diag
 from etrobo_dsl.lang.limits import MAX_INPUT_BYTES
 
 __all__ = ["LoadResult", "LangSyntaxError", "SYNTAX_CODES", "load_file", "load_text", "parse_expr",
-           "parse_overrides", "to_etr", "to_yaml", "format_source", "syntax_of", "check_same_meaning"]
+           "parse_overrides", "to_etr", "to_yaml", "format_source", "convert_source", "syntax_of",
+           "check_same_meaning"]
 
 SUFFIXES = {".etr": "etr", ".yaml": "yaml", ".yml": "yaml"}
 
@@ -173,6 +174,20 @@ def format_source(text: str, path: str) -> str:
     formatted = format_with_comments(result.strategy, text)  # type: ignore[arg-type]
     check_same_meaning(result.strategy, formatted, "etr", path)  # type: ignore[arg-type]
     return formatted
+
+
+def convert_source(strategy: Strategy, source: str, source_syntax: str, target: str, path: str) -> str:
+    """``strategy`` (loaded from ``source``) in the ``target`` syntax, with the source's
+    comments carried to the same nodes (:mod:`etrobo_dsl.lang.convert_comments`).
+
+    Raises :class:`StrategyError` for what YAML cannot hold, :class:`EtroboError` if the
+    output would not load back into the same IR.
+    """
+    from etrobo_dsl.lang.convert_comments import convert_with_comments
+
+    text = convert_with_comments(strategy, source, source_syntax, target)
+    check_same_meaning(strategy, text, target, path)
+    return text
 
 
 def check_same_meaning(strategy: Strategy, text: str, syntax: str, path: str) -> None:

@@ -103,6 +103,12 @@ class LintContext:
         """States of ``machine`` by name (first definition wins)."""
         return self._states[id(machine)]
 
+    def each_state(self) -> Iterator[tuple[Machine, State]]:
+        """Every state with its machine, in file order."""
+        for m in self.strategy.machines:
+            for s in m.states:
+                yield m, s
+
     @staticmethod
     def machine_params(machine: Machine | None) -> dict[str, Param]:
         return {p.name: p for p in machine.params} if machine is not None else {}

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Iterable, Iterator
 
-from etrobo_dsl.ir import Machine, Section, Span
+from etrobo_dsl.ir import Machine, Section, Span, State
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint.context import LintContext
@@ -28,6 +28,14 @@ def bfs(starts: Iterable[str], edges: dict[str, list[str]]) -> set[str]:
                 seen.add(nxt)
                 queue.append(nxt)
     return seen
+
+
+def exits(state: State) -> list[tuple[str, Span | None]]:
+    """Where a state can go, as (target, span): its transitions, then its timeout."""
+    out = [(t.target, t.span) for t in state.transitions]
+    if state.timeout is not None:
+        out.append((state.timeout.target, state.timeout.span))
+    return out
 
 
 @dataclass
@@ -68,9 +76,7 @@ class Flow:
             for s in m.states:
                 if s.final:
                     continue
-                targets = [t.target for t in s.transitions if t.target in states]
-                if s.timeout is not None and s.timeout.target in states:
-                    targets.append(s.timeout.target)
+                targets = [target for target, _span in exits(s) if target in states]
                 edges.setdefault(s.name, []).extend(targets + level)
             finals = {s.name for s in m.states if s.final}
             out[id(m)] = MachineGraph(m, edges, set(states), finals)
@@ -79,14 +85,14 @@ class Flow:
     def graph(self, machine: Machine) -> MachineGraph:
         return self.graphs[id(machine)]
 
-    def rooted(self) -> Iterator[MachineGraph]:
-        """The graph of every machine whose initial state is one of its states, in file
+    def rooted(self) -> Iterator[tuple[Machine, MachineGraph]]:
+        """Every machine whose initial state is one of its states, with its graph, in file
         order. A machine without one is initial-state's (E201) finding; the flow rules
         skip it, as from no initial state every state would look unreachable."""
         for m in self.ctx.strategy.machines:
             graph = self.graph(m)
             if m.initial in graph.states:
-                yield graph
+                yield m, graph
 
     # ------------------------------------------------------------------ machine calls
     @cached_property
@@ -94,11 +100,10 @@ class Flow:
         """machine -> machines its states call as sub-machines (with the call span)."""
         out: dict[str, list[tuple[str, Span | None]]] = {}
         machines = self.ctx.machines
-        for m in self.ctx.strategy.machines:
-            for s in m.states:
-                if s.do is not None and s.do.call.func in machines \
-                        and self.ctx.catalog.get(s.do.call.func) is None:
-                    out.setdefault(m.name, []).append((s.do.call.func, s.do.call.span))
+        for m, s in self.ctx.each_state():
+            if s.do is not None and s.do.call.func in machines \
+                    and self.ctx.catalog.get(s.do.call.func) is None:
+                out.setdefault(m.name, []).append((s.do.call.func, s.do.call.span))
         return out
 
     def call_cycles(self) -> list[list[str]]:

@@ -84,7 +84,9 @@ def test_convert_refuses_a_file_with_errors(tmp_path: Path, capsys: pytest.Captu
 
 def test_convert_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["convert", str(DATA / "full.yaml"), "--to", "etr"]) == 0
-    assert capsys.readouterr().out.startswith("strategy full_demo\n")
+    out = capsys.readouterr().out
+    assert out.startswith("# A strategy that uses every feature of the language")  # the header comment
+    assert "\nstrategy full_demo\n" in out
 
 
 def test_output_with_another_meaning_is_never_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,

@@ -72,11 +72,9 @@ SEVERITY = Severity.ERROR
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    for m in ctx.strategy.machines:
-        for s in m.states:
-            if not s.final and not s.transitions and s.timeout is None:
-                escape = " (only a machine-level transition can leave it)" if m.transitions \
-                    else ""
-                yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' of machine "
-                                 f"'{m.name}' has no transition and no timeout{escape}",
-                                 s.span, "add `on done -> NEXT`, a `timeout`, or make it final")
+    for m, s in ctx.each_state():
+        if not s.final and not s.transitions and s.timeout is None:
+            escape = " (only a machine-level transition can leave it)" if m.transitions else ""
+            yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' of machine "
+                             f"'{m.name}' has no transition and no timeout{escape}",
+                             s.span, "add `on done -> NEXT`, a `timeout`, or make it final")

@@ -73,8 +73,7 @@ SEVERITY = Severity.ERROR
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    for graph in ctx.flow.rooted():
-        m = graph.machine
+    for m, graph in ctx.flow.rooted():
         if graph.finals and m.initial not in graph.reaches_final:
             finals = ", ".join(sorted(graph.finals))
             yield Diagnostic(CODE, NAME, SEVERITY, f"machine '{m.name}' can never reach a "

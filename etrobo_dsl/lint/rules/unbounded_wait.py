@@ -77,21 +77,19 @@ SEVERITY = Severity.WARNING
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    for m in ctx.strategy.machines:
-        if m.transitions:
-            continue  # a machine-level escape applies in every state
-        for s in m.states:
-            if s.final or s.timeout is not None or not s.transitions:
-                continue
-            sensor = _sensor_event(ctx, s)
-            if sensor is None:
-                continue
-            if any(_bounded(ctx, t.event, s) and (t.guard is None or _bounded(ctx, t.guard, s))
-                   for t in s.transitions):
-                continue
-            yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' can wait for ever on "
-                             f"{sensor}: nothing bounds it in time or distance", s.span,
-                             "add `timeout 10 s -> NEXT` or an `on distance >= ...` fallback")
+    for m, s in ctx.each_state():
+        # a machine-level escape applies in every state
+        if m.transitions or s.final or s.timeout is not None or not s.transitions:
+            continue
+        sensor = _sensor_event(ctx, s)
+        if sensor is None:
+            continue
+        if any(_bounded(ctx, t.event, s) and (t.guard is None or _bounded(ctx, t.guard, s))
+               for t in s.transitions):
+            continue
+        yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' can wait for ever on "
+                         f"{sensor}: nothing bounds it in time or distance", s.span,
+                         "add `timeout 10 s -> NEXT` or an `on distance >= ...` fallback")
 
 
 def _sensor_event(ctx: LintContext, state: State) -> str | None:

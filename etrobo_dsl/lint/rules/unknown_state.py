@@ -64,6 +64,7 @@ from typing import Iterator
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Span
 from etrobo_dsl.lint.context import LintContext
+from etrobo_dsl.lint.flow import exits
 from etrobo_dsl.lint.util import suggestion
 
 CODE = "E104"
@@ -76,9 +77,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         states = ctx.states(m)
         targets: list[tuple[str, Span | None]] = [(t.target, t.span) for t in m.transitions]
         for s in m.states:
-            targets += [(t.target, t.span) for t in s.transitions]
-            if s.timeout is not None:
-                targets.append((s.timeout.target, s.timeout.span))
+            targets += exits(s)
         for target, span in targets:
             if target in states:
                 continue

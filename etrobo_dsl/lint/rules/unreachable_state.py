@@ -74,8 +74,7 @@ SEVERITY = Severity.WARNING
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    for graph in ctx.flow.rooted():
-        m = graph.machine
+    for m, graph in ctx.flow.rooted():
         seen: set[str] = set()
         for s in m.states:
             if s.name not in graph.reachable and s.name not in seen:
