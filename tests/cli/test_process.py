@@ -23,8 +23,9 @@ from .conftest import ROOT, SHORT, run_process
     pytest.param(["plot", "{other.npz}"], 2, "not an etrobo-dsl trace file", id="plot-not-a-trace"),
     pytest.param(["convert", "{list.yaml}", "--to", "toml"], 2, "invalid choice", id="convert-toml"),
     pytest.param([], 2, "usage: etrobo-dsl", id="no-command"),
-    pytest.param(["run", "examples/01_line_trace.etr", "--device", "nxt", "--address", "11:22"], 2,
-                 "did not set up", id="run-nxt-bad-address"),
+    # a closed port on loopback: refused at once, no traffic leaves the machine
+    pytest.param(["run", "examples/01_line_trace.etr", "--device", "nxt", "--address", "127.0.0.1:9"], 2,
+                 "no NXT brick found at 127.0.0.1:9", id="run-nxt-bad-address"),
 ])
 def test_process_bad_input(args: list[str], code: int, fragment: str, bad: dict[str, Path]) -> None:
     import re

@@ -1,0 +1,208 @@
+"""``etrobo-dsl convert`` carries comments across syntaxes (lang/convert_comments.py)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from etrobo_dsl.cli.main import main
+from etrobo_dsl.lang import convert_source, format_source, load_text
+from etrobo_dsl.lang.comments import scan
+from etrobo_dsl.lang.convert_comments import scan_yaml
+from etrobo_dsl.lint import lint_file, lint_text
+
+ROOT = Path(__file__).resolve().parents[2]
+
+ETR = """\
+# header: why this strategy exists
+# second header line
+strategy c
+target 45 s
+
+# the back-up distance (seed experiment)
+param back = 15 mm range 0 mm .. 30 mm  # tuned on the board
+
+calibration {
+  black = 591  # a raw light value
+  white = sample
+  threshold = 50 %
+}
+
+plan {
+  # the first straight
+  section go { do line_trace(edge=left) until course_distance >= 1000 mm }  # to the curve
+  run m as inner
+}
+
+machine m {
+  initial a  # start here
+  # a waits for the sensor
+  state a {
+    do stop()
+    on done -> b  # then finish
+    timeout 2 s -> b
+  }
+  final b
+}
+# the end of the file
+"""
+
+YAML = """\
+# header: why this strategy exists
+strategy: c
+target: 45 s
+params:
+  # the back-up distance
+  back:
+    value: 15 mm  # tuned on the board
+    range: [0 mm, 30 mm]
+    doc: "not # a comment"
+calibration:
+  black: 591  # a raw light value
+  white: sample#1
+  threshold: 50 %
+plan:
+  # the first straight
+  - section: go
+    do: line_trace(edge=left)
+    until: course_distance >= 1000 mm  # to the curve
+  - run: m
+    as: inner
+machines:
+  m:
+    initial: a  # start here
+    states:
+      # a waits for the sensor
+      a:
+        do: stop()
+        transitions:
+          - when: done
+            goto: b  # then finish
+        timeout:
+          after: 2 s
+          goto: b
+      b: final
+# the end of the file
+"""
+
+
+def texts(source: str, syntax: str) -> list[str]:
+    comments, _code = scan_yaml(source) if syntax == "yaml" else scan(source)
+    return [c.text for c in comments]
+
+
+def convert(source: str, syntax: str, target: str) -> str:
+    result = load_text(source, f"s.{syntax}")
+    assert result.ok, result.diagnostics
+    return convert_source(result.strategy, source, syntax, target, f"<{target}>")  # type: ignore[arg-type]
+
+
+def line_of(text: str, needle: str) -> int:
+    """0-based number of the first line of ``text`` containing ``needle``."""
+    return next(i for i, line in enumerate(text.splitlines()) if needle in line)
+
+
+def test_etr_to_yaml_places_every_comment() -> None:
+    out = convert(ETR, "etr", "yaml")
+    rows = out.splitlines()
+    assert rows[:3] == ["# header: why this strategy exists", "# second header line", "strategy: c"]
+    assert rows[line_of(out, "the back-up distance") + 1] == "  back:"
+    assert rows[line_of(out, "the first straight") + 1] == "  - section: go"
+    assert rows[line_of(out, "a waits for the sensor") + 1] == "      a:"
+    # trailing comments: the last node starting before the comment on its line
+    assert "    range: [0 mm, 30 mm]  # tuned on the board" in rows
+    assert "  black: 591  # a raw light value" in rows
+    assert "    until: course_distance >= 1000 mm  # to the curve" in rows
+    assert "    initial: a  # start here" in rows
+    assert "          - when: done  # then finish" in rows
+    assert rows[-1] == "# the end of the file"
+    assert sorted(texts(out, "yaml")) == sorted(texts(ETR, "etr"))
+
+
+def test_yaml_to_etr_places_every_comment() -> None:
+    out = convert(YAML, "yaml", "etr")
+    rows = out.splitlines()
+    assert rows[:2] == ["# header: why this strategy exists", "strategy c"]
+    assert rows[line_of(out, "the back-up distance") + 1].startswith("param back = 15 mm")
+    # `value:` has no line of its own in .etr: the comment goes with the param
+    assert rows[line_of(out, "param back")].endswith("  # tuned on the board")
+    assert 'doc: "not # a comment"' not in out and '"not # a comment"' in out  # a string, not a comment
+    assert "  black = 591  # a raw light value" in rows
+    assert rows[line_of(out, "the first straight") + 1] == "  section go {"
+    assert "    until course_distance >= 1000 mm  # to the curve" in rows
+    assert "  initial a  # start here" in rows
+    assert rows[line_of(out, "a waits for the sensor") + 1] == "  state a {"
+    # `goto: b` is part of the transition's one .etr line
+    assert "    on done -> b  # then finish" in rows
+    assert rows[-1] == "# the end of the file"
+    assert sorted(texts(out, "etr")) == sorted(texts(YAML, "yaml"))
+
+
+def test_round_trip_keeps_comments_and_meaning() -> None:
+    there = convert(ETR, "etr", "yaml")
+    back = convert(there, "yaml", "etr")
+    assert load_text(back, "b.etr").strategy == load_text(ETR, "a.etr").strategy
+    formatted = format_source(ETR, "a.etr")
+    # the same as formatting the original, but for one place: fmt keeps a comment after
+    # a one-line block after its `}`, convert after the node it follows (here `until`)
+    assert back.replace("  # to the curve\n  }", "\n  }  # to the curve") == formatted
+    assert convert(back, "etr", "yaml") == there
+
+
+def test_yaml_scanner_ignores_hashes_inside_scalars() -> None:
+    text = ('a: "x # y"  # one\nb: c#d\nc: \'# no\'\nd: |  # two\n  # not a comment\n'
+            'e: >-\n  also # not\n# three\n')
+    assert texts(text, "yaml") == ["# one", "# two", "# three"]
+
+
+def test_a_comment_yaml_cannot_hold_is_made_safe() -> None:
+    out = convert("strategy c  # bell \x07 here\n", "etr", "yaml")
+    assert out == "strategy: c  # bell ? here\n"
+
+
+def _lint_same(original: Path, converted: Path) -> None:
+    before, after = lint_file(str(original)), lint_file(str(converted))
+    assert [(d.code, d.message) for d in after.diagnostics] == [
+        (d.code, d.message) for d in before.diagnostics]
+
+
+@pytest.mark.parametrize("name, target", [("r_course.etr", "yaml"), ("r_course.yaml", "etr")])
+def test_suppressions_lint_the_same_after_conversion(tmp_path: Path, name: str, target: str) -> None:
+    """The shipped strategies (copied: others edit strategies/) keep `ignore[E401]` on
+    the element it suppresses, so the converted file lints exactly as its source."""
+    for f in ("r_course.etr", "r_course.yaml", "requirements.yaml"):
+        if (ROOT / "strategies" / f).exists():
+            shutil.copy(ROOT / "strategies" / f, tmp_path / f)
+    source = tmp_path / name
+    out = tmp_path / f"converted.{target}"
+    assert main(["convert", str(source), "--to", target, "-o", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    assert "# etrobo: ignore[E401]" in text
+    _lint_same(source, out)
+    # and the suppression is what keeps it clean: without it the finding is back
+    bare = tmp_path / f"bare.{target}"
+    bare.write_text(text.replace("# etrobo: ignore[E401]", "#"), encoding="utf-8")
+    assert "E401" in [d.code for d in lint_file(str(bare)).diagnostics]
+    assert sorted(texts(text, target)) == sorted(texts(source.read_text(encoding="utf-8"), name[-4:].strip(".")))
+
+
+SUPPRESSED_ETR = """\
+strategy s
+plan {
+  section go { do line_trace(edge=left) until course_distance >= 1000 }  # etrobo: ignore[E303]
+}
+"""
+
+
+def test_a_suppression_on_a_one_line_section_goes_to_the_line_it_suppresses() -> None:
+    """In YAML the unitless `until` has a line of its own: the comment must go there."""
+    assert "E303" in [d.code for d in lint_text(SUPPRESSED_ETR.replace("# etrobo: ignore[E303]", ""),
+                                                "s.etr").diagnostics]
+    yaml_text = convert(SUPPRESSED_ETR, "etr", "yaml")
+    assert "    until: course_distance >= 1000  # etrobo: ignore[E303]" in yaml_text.splitlines()
+    codes = [d.code for d in lint_text(SUPPRESSED_ETR, "s.etr").diagnostics]
+    assert [d.code for d in lint_text(yaml_text, "s.yaml").diagnostics] == codes
+    back = convert(yaml_text, "yaml", "etr")
+    assert [d.code for d in lint_text(back, "s.etr").diagnostics] == codes
