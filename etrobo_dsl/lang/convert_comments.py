@@ -85,8 +85,19 @@ def _pattern(word: str, syntax: str) -> re.Pattern[str]:
     return re.compile(r"\s*" + re.escape(word) + r"(\s|$)")
 
 
-def _resolve(line: Line, code_lines: list[str], syntax: str) -> tuple[int | None, int]:
-    """Source line and column of an output line (searching for statements without a node)."""
+def _resolve(line: Line, code_lines: list[str], syntax: str, root: int) -> tuple[int | None, int]:
+    """Source line and column of an output line (searching for statements without a node).
+
+    ``root`` is the strategy's first source line. YAML keys of the strategy itself may
+    come in any order, so those (``strategy:``, ``req:``, ...) are looked for among
+    the unindented lines of the whole file.
+    """
+    if syntax == "yaml":
+        word = _top_level_word(line, root)
+        if word is not None:
+            pattern = re.compile(re.escape(word) + r"\s*:")
+            return next(((n, 1) for n, code in enumerate(code_lines, 1) if pattern.match(code)),
+                        (None, 0))
     if line.source_line is not None or line.search is None:
         return line.source_line, line.source_column
     word, first, last = line.search
@@ -98,18 +109,29 @@ def _resolve(line: Line, code_lines: list[str], syntax: str) -> tuple[int | None
     return None, 0
 
 
+def _top_level_word(line: Line, root: int) -> str | None:
+    """The key of a line that stands for a key of the strategy mapping itself."""
+    if line.search is not None and line.source_line is None and line.search[1] == root \
+            and not line.text.startswith(" "):
+        return line.search[0]
+    if line.source_line == root and line.text.startswith("strategy"):
+        return "strategy"
+    return None
+
+
 def _clean(text: str, target: str) -> str:
     """A comment's text safe in the target syntax (YAML refuses some raw characters)."""
     return _YAML_UNPRINTABLE.sub("?", text) if target == "yaml" else text
 
 
 def place_comments(out: Iterable[Line], comments: list[Comment], code_lines: list[str],
-                   source_syntax: str, target: str) -> str:
+                   source_syntax: str, target: str, root: int = 1) -> str:
     """The text of ``out`` (lines of the ``target`` writer) with ``comments`` attached to
-    the nodes they belong to; ``code_lines`` are the source's lines without comments."""
+    the nodes they belong to; ``code_lines`` are the source's lines without comments,
+    ``root`` the strategy's first source line (own-line comments above it stay on top)."""
     rows: list[tuple[str, int | None, int]] = []
     for line in out:
-        src, col = _resolve(line, code_lines, source_syntax)
+        src, col = _resolve(line, code_lines, source_syntax, root)
         if source_syntax == "yaml" and line.text.strip() == "}":
             src = None  # a .etr block's closing brace stands for no YAML node
         rows.append((line.text, src, col))
@@ -117,8 +139,12 @@ def place_comments(out: Iterable[Line], comments: list[Comment], code_lines: lis
     above: dict[int, list[str]] = {}
     after: dict[int, list[str]] = {}
     tail: list[str] = []
+    head: list[str] = []
     for c in comments:
         text = _clean(c.text, target)
+        if c.own_line and c.line < root:
+            head.append(text)
+            continue
         if not c.own_line:
             same = [a for a in anchors if a[0] == c.line]
             before = [a for a in same if a[1] < c.column] or same[:1]
@@ -132,7 +158,7 @@ def place_comments(out: Iterable[Line], comments: list[Comment], code_lines: lis
             above.setdefault(min(below)[2], []).append(text)
         else:
             tail.append(text)
-    result: list[str] = []
+    result: list[str] = head
     for i, (text, _src, _col) in enumerate(rows):
         indent = " " * (len(text) - len(text.lstrip(" ")))
         result.extend(indent + t for t in above.get(i, ()))
@@ -151,4 +177,5 @@ def convert_with_comments(strategy: ir.Strategy, source: str, source_syntax: str
     else:
         out = writer_etr.lines(strategy)
     comments, code_lines = scan_yaml(source) if source_syntax == "yaml" else scan(source)
-    return place_comments(out, comments, code_lines, source_syntax, target)
+    root = strategy.span.line if strategy.span is not None else 1
+    return place_comments(out, comments, code_lines, source_syntax, target, root)

@@ -78,7 +78,7 @@ SEVERITY = Severity.WARNING
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for m, s in ctx.each_state():
-        # a machine-level escape applies in every state
+        # m.transitions: a machine-level escape applies in every state, so none waits for ever
         if m.transitions or s.final or s.timeout is not None or not s.transitions:
             continue
         sensor = _sensor_event(ctx, s)
