@@ -9,6 +9,13 @@ The object (issue 4 item 5) holds at least ``completed``, ``run_time_s``,
 ``bonus_s``, ``result_time_s``, ``sections`` (plan items, ``kind: "plan"``, and the
 course's difficult sections, ``kind: "difficult"``), ``failure``, ``sim_time_s``,
 ``wall_time_s``, ``strategy``, ``course``, ``seed``, ``overrides`` and ``events``.
+
+Where the wall time goes: ``wall_time_s`` is the whole call; ``setup_s`` is loading,
+linting and binding the strategy and preparing the course (``course_s`` of it, the
+simulator's construction: mostly the course's reflectance raster, which
+``raster`` says was "drawn", "drawn, cached", read from the "disk cache" or already
+in "memory"); ``run_wall_s`` is the closed loop itself (run, close, score). Writing a
+trace makes up the rest.
 """
 
 from __future__ import annotations
@@ -86,7 +93,9 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
                          hint="give --course R|L, or `course R` in the strategy")
     profile = load_robot(robot or ir_strategy.robot or "nxtrike")
     rand = _randomize(randomize)
+    course0 = time.perf_counter()
     sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand)
+    course_s = time.perf_counter() - course0
     log = EventLog()
     recorder = sim.record() if trace_path else None
     if recorder is not None:
@@ -95,11 +104,13 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
 
     parsed, _diags = parse_overrides(list(overrides))  # already linted: no errors here
     program = bind(ir_strategy, overrides=parsed, robot=profile, check=False, log=log)
+    run0 = time.perf_counter()
     try:
         result = program.run(sim, time_limit_s=float(sim.course.time_limit_s))
     finally:
         sim.close()
     score = sim.score()
+    run_wall_s = time.perf_counter() - run0
     saved = None
     if recorder is not None and trace_path:  # a recorder exactly when there is a trace path
         recorder.meta.update({"strategy": ir_strategy.name, "strategy_path": path,
@@ -108,6 +119,10 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
                    overrides=overrides, randomize=rand, events=events)
     out["wall_time_s"] = time.perf_counter() - wall0
+    out["setup_s"] = run0 - wall0
+    out["course_s"] = course_s
+    out["run_wall_s"] = run_wall_s
+    out["raster"] = str(getattr(sim.raster, "origin", "drawn"))
     if saved:
         out["trace"] = saved
     return out

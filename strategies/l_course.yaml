@@ -191,16 +191,7 @@ machines:
         do: climb_step()
         transitions:
           - when: done
-            goto: settle
-        req: [REQ01-05]
-      settle:
-        do: turn(angle=-9 deg, speed=20 %)
-        transitions:
-          - when: done
             goto: read
-        timeout:
-          after: 2 s
-          goto: read
         req: [REQ01-05]
       read:
         do: read_barcode(lead=30 mm) -> layout
@@ -259,7 +250,7 @@ machines:
     initial: approach
     states:
       approach:
-        do: line_trace(edge=left, profile=slow)
+        do: line_trace(edge=left, profile=tight)
         transitions:
           - when: heading <= -85 deg
             goto: to_space

@@ -122,21 +122,6 @@ machines:
         do: climb_step()
         transitions:
           - when: done
-            goto: settle
-        req: [REQ01-09]
-      settle:
-        do: turn(angle=-9 deg, speed=20 %)
-        transitions:
-          - when: done
-            goto: centre
-        timeout:
-          after: 2 s
-          goto: centre
-        req: [REQ01-09]
-      centre:
-        do: drive(steer=0 deg, left=0 %, right=0 %, time=250 ms)
-        transitions:
-          - when: done
             goto: find_t
         req: [REQ01-09]
       find_t:

@@ -238,10 +238,7 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
         if f.get("detail"):
             parts.append(f"— {f['detail']}")
         con.print("  " + " ".join(parts))
-    speed = r["sim_time_s"] / r["wall_time_s"] if r.get("wall_time_s") else 0.0
-    count = r["events"] if isinstance(r["events"], int) else len(r["events"])
-    con.print(f"  [dim]simulated {r['sim_time_s']:.2f} s in {r['wall_time_s']:.2f} s wall "
-              f"({speed:.0f}x real time), {count} events[/]")
+    con.print(f"  [dim]{timing(r)}[/]")
     if r.get("trace"):
         con.print(f"  trace: {r['trace']}")
     if r.get("plot"):
@@ -252,6 +249,32 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
             detail = f" {e['detail']}" if e["detail"] else ""
             con.print(f"    {e['t_s']:8.3f} s  {e['kind']:<13} {e['name']}{detail}{where}", markup=False)
     con.print()
+
+
+#: how the summary names where the course raster came from (``raster`` in the object)
+RASTER_NOTE = {"drawn, cached": "course drawn; cached for next time",
+               "drawn": "course drawn; not cached",
+               "disk cache": "course from cache", "memory": "course already drawn"}
+
+
+def timing(r: Mapping[str, Any]) -> str:
+    """"simulated 16.60 s in 0.06 s (277x real time); set-up 0.68 s (...)": the closed
+    loop's speed apart from the one-off set-up (older objects: the whole wall time)."""
+    count = r["events"] if isinstance(r["events"], int) else len(r["events"])
+    run_s = r.get("run_wall_s")
+    if run_s is None:
+        wall = r.get("wall_time_s") or 0.0
+        speed = r["sim_time_s"] / wall if wall else 0.0
+        return (f"simulated {r['sim_time_s']:.2f} s in {wall:.2f} s wall "
+                f"({speed:.0f}x real time), {count} events")
+    speed = r["sim_time_s"] / run_s if run_s else 0.0
+    text = f"simulated {r['sim_time_s']:.2f} s in {run_s:.2f} s ({speed:.0f}x real time)"
+    if r.get("setup_s") is not None:
+        text += f"; set-up {float(r['setup_s']):.2f} s"
+        note = RASTER_NOTE.get(str(r.get("raster", "")))
+        if note:
+            text += f" ({note})"
+    return f"{text}; {count} events"
 
 
 def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:

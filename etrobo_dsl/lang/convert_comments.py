@@ -21,6 +21,7 @@ taken for one.
 from __future__ import annotations
 
 import re
+from bisect import bisect_left, bisect_right
 from typing import Iterable
 
 import yaml
@@ -102,11 +103,31 @@ def _resolve(line: Line, code_lines: list[str], syntax: str, root: int) -> tuple
         return line.source_line, line.source_column
     word, first, last = line.search
     pattern = _pattern(word, syntax)
+    if syntax == "yaml":
+        return _yaml_key(pattern, first, code_lines)
     for number in range(max(first, 1), min(last, len(code_lines)) + 1):
         code = code_lines[number - 1]
         if pattern.match(code):
             return number, len(code) - len(code.lstrip()) + 1
     return None, 0
+
+
+def _yaml_key(pattern: re.Pattern[str], first: int, code_lines: list[str]) -> tuple[int | None, int]:
+    """The owner's own key (``req:`` of a state, not of one of its transitions): the
+    least indented match inside the owner's block, which starts at line ``first``."""
+    if not 1 <= first <= len(code_lines):
+        return None, 0
+    base = _indent(code_lines[first - 1])
+    best: tuple[int, int] | None = None
+    for number in range(first + 1, len(code_lines) + 1):
+        code = code_lines[number - 1]
+        if not code.strip():
+            continue
+        if _indent(code) <= base:
+            break  # the end of the owner's block
+        if pattern.match(code) and (best is None or _indent(code) < best[1] - 1):
+            best = (number, _indent(code) + 1)
+    return best if best is not None else (None, 0)
 
 
 def _top_level_word(line: Line, root: int) -> str | None:
@@ -124,11 +145,85 @@ def _clean(text: str, target: str) -> str:
     return _YAML_UNPRINTABLE.sub("?", text) if target == "yaml" else text
 
 
+def _blocks(s: ir.Strategy) -> list[tuple[ir.Span, bool]]:
+    """Spans of the nodes that hold statements of their own (a comment may end one),
+    sorted, each with whether it is a YAML list item (a plan section)."""
+    nodes: list[tuple[object, bool]] = [(s.calibration, False)]
+    nodes += [(i, True) for i in s.plan if isinstance(i, ir.Section)]
+    for m in s.machines:
+        nodes.append((m, False))
+        nodes += [(st, False) for st in m.states if not st.final]
+    found = [(n.span, item) for n, item in nodes if getattr(n, "span", None) is not None]  # type: ignore[attr-defined]
+    return sorted(found, key=lambda b: (b[0].line, b[0].column))
+
+
+def _indent(text: str) -> int:
+    return len(text) - len(text.lstrip(" "))
+
+
+def _closing(c: Comment, blocks: list[tuple[ir.Span, bool]], code_lines: list[str],
+             syntax: str) -> ir.Span | None:
+    """The block an own-line comment ends (the code after it is ``}`` in .etr, or less
+    indented in YAML): the comment stays at the end of that block, not above what follows."""
+    nxt = next((code for code in code_lines[c.line:] if code.strip()), None)
+    indent = c.column - 1
+    if nxt is None:  # the end of the file closes every YAML block
+        if syntax == "etr" or indent == 0:
+            return None
+    elif not (nxt.lstrip().startswith("}") if syntax == "etr" else _indent(nxt) < indent):
+        return None
+    for span, item in reversed(blocks):  # the innermost block is the last to start
+        if span.line >= c.line:
+            continue
+        if syntax == "etr":
+            if c.line <= span.end_line:
+                return span
+            continue
+        # YAML: inside while more indented than the key (a list item's keys line up
+        # with its first key) and no code in between has closed the block
+        limit = span.column - (2 if item else 1)
+        if indent > limit and not any(code.strip() and _indent(code) <= limit
+                                      for code in code_lines[span.line:c.line - 1]):
+            return span
+    return None
+
+
+def _part_of(c: Comment, anchors: list[tuple[int, int, int]], lo: int, hi: int,
+             code_lines: list[str]) -> int | None:
+    """The output row of the statement a YAML own-line comment is inside of, when the key
+    below it is part of that statement in the other syntax (``budget:`` of a ``run``,
+    ``goto:``/``effect:`` of a transition, ``range:`` of a param): the row of the nearest
+    node above, if that key is nested in it and holds no node of its own."""
+    below = next((n for n in range(c.line + 1, len(code_lines) + 1) if code_lines[n - 1].strip()), None)
+    if below is None or not lo or (hi < len(anchors) and anchors[hi][0] == below):
+        return None  # a node starts right below: the comment is above it
+    key = _indent(code_lines[below - 1])
+    if key <= _indent(code_lines[anchors[lo - 1][0] - 1]):
+        return None  # not nested in the node above
+    if hi < len(anchors) and _indent(code_lines[anchors[hi][0] - 1]) > key:
+        return None  # a header (`states:`) over the next node: above that node
+    first = bisect_left([a[0] for a in anchors], anchors[lo - 1][0])
+    return min(anchors[first:lo], key=lambda a: (a[1], a[2]))[2]
+
+
+def _block_end(rows: list[tuple[str, int | None, int]], start: int) -> int:
+    """The row before which a block's last comment goes: after the rows of the block
+    written at ``start`` (more indented than it), before trailing blank rows."""
+    j = start + 1
+    while j < len(rows) and (not rows[j][0].strip() or _indent(rows[j][0]) > _indent(rows[start][0])):
+        j += 1
+    while j - 1 > start and not rows[j - 1][0].strip():
+        j -= 1
+    return j
+
+
 def place_comments(out: Iterable[Line], comments: list[Comment], code_lines: list[str],
-                   source_syntax: str, target: str, root: int = 1) -> str:
+                   source_syntax: str, target: str, root: int = 1,
+                   blocks: list[tuple[ir.Span, bool]] | None = None) -> str:
     """The text of ``out`` (lines of the ``target`` writer) with ``comments`` attached to
     the nodes they belong to; ``code_lines`` are the source's lines without comments,
-    ``root`` the strategy's first source line (own-line comments above it stay on top)."""
+    ``root`` the strategy's first source line (own-line comments above it stay on top),
+    ``blocks`` the spans of the nodes with a block (:func:`_blocks`)."""
     rows: list[tuple[str, int | None, int]] = []
     for line in out:
         src, col = _resolve(line, code_lines, source_syntax, root)
@@ -136,33 +231,46 @@ def place_comments(out: Iterable[Line], comments: list[Comment], code_lines: lis
             src = None  # a .etr block's closing brace stands for no YAML node
         rows.append((line.text, src, col))
     anchors = sorted((src, col, i) for i, (_t, src, col) in enumerate(rows) if src is not None)
-    above: dict[int, list[str]] = {}
+    above: dict[int, list[tuple[str, int | None]]] = {}  # (text, indent when not the row's)
     after: dict[int, list[str]] = {}
+    row_of: dict[tuple[int, int], int] = {}
+    for src, col, i in reversed(anchors):
+        row_of[(src, col)] = i
     tail: list[str] = []
     head: list[str] = []
+    keys = [a[0] for a in anchors]  # sorted source lines, for bisection
     for c in comments:
         text = _clean(c.text, target)
         if c.own_line and c.line < root:
             head.append(text)
             continue
+        lo, hi = bisect_left(keys, c.line), bisect_right(keys, c.line)
         if not c.own_line:
-            same = [a for a in anchors if a[0] == c.line]
+            same = anchors[lo:hi]
             before = [a for a in same if a[1] < c.column] or same[:1]
-            if not before:  # nothing starts on this line: the node it is inside of
-                before = [a for a in anchors if a[0] < c.line]
+            header = source_syntax == "yaml" and code_lines[c.line - 1].rstrip().endswith(":")
+            if not before and lo and not header:  # nothing starts on this line: the node
+                before = [anchors[lo - 1]]  # it is inside of (a header: what follows)
             if before:
                 after.setdefault(max(before)[2], []).append(text)
                 continue
-        below = [a for a in anchors if a[0] > c.line]
-        if below:
-            above.setdefault(min(below)[2], []).append(text)
+        block = _closing(c, blocks or [], code_lines, source_syntax)
+        start = row_of.get((block.line, block.column)) if block is not None else None
+        part = _part_of(c, anchors, lo, hi, code_lines) if source_syntax == "yaml" else None
+        if start is not None:
+            indent = _indent(rows[start][0]) + 2
+            above.setdefault(_block_end(rows, start), []).append((text, indent))
+        elif part is not None:
+            above.setdefault(part, []).append((text, None))
+        elif hi < len(anchors):
+            above.setdefault(anchors[hi][2], []).append((text, None))
         else:
             tail.append(text)
     result: list[str] = head
-    for i, (text, _src, _col) in enumerate(rows):
-        indent = " " * (len(text) - len(text.lstrip(" ")))
-        result.extend(indent + t for t in above.get(i, ()))
-        result.append("  ".join([text, *after[i]]) if i in after else text)
+    for i, (text, _src, _col) in enumerate([*rows, ("", None, 0)]):
+        result.extend(" " * (_indent(text) if at is None else at) + t for t, at in above.get(i, ()))
+        if i < len(rows):
+            result.append("  ".join([text, *after[i]]) if i in after else text)
     result.extend(tail)
     return "\n".join(result) + "\n"
 
@@ -178,4 +286,4 @@ def convert_with_comments(strategy: ir.Strategy, source: str, source_syntax: str
         out = writer_etr.lines(strategy)
     comments, code_lines = scan_yaml(source) if source_syntax == "yaml" else scan(source)
     root = strategy.span.line if strategy.span is not None else 1
-    return place_comments(out, comments, code_lines, source_syntax, target, root)
+    return place_comments(out, comments, code_lines, source_syntax, target, root, _blocks(strategy))

@@ -8,6 +8,8 @@ YAML reads it back as the same text (or the same number); otherwise it is quoted
 :func:`lines` yields each output line with the source position of the IR node it came
 from (a :class:`~etrobo_dsl.lang.writer_etr.Line`, as the ``.etr`` writer does), so
 ``convert`` can carry the source's comments across (:mod:`etrobo_dsl.lang.convert_comments`).
+Only lines that are statements in ``.etr`` too are placed (``until:``, not ``after:`` or
+``if:``, parts of their statement): a comment after a statement stays with it.
 """
 
 from __future__ import annotations
@@ -139,7 +141,7 @@ def _strategy(s: ir.Strategy) -> Iterator[Line]:
         for pr in s.profiles:
             if pr.reqs:
                 yield _at(f"  {scalar(pr.name)}:", pr)
-                yield _at(f"    controller: {scalar(call(pr.controller))}", pr.controller)
+                yield _u(f"    controller: {scalar(call(pr.controller))}")
                 yield from _reqs("    ", pr.reqs, pr)
             else:
                 yield _at(f"  {scalar(pr.name)}: {scalar(call(pr.controller))}", pr)
@@ -159,9 +161,9 @@ def _param(p: ir.Param) -> Iterator[Line]:
         yield _at(f"  {scalar(p.name)}: {scalar(expr(p.default))}", p)
         return
     yield _at(f"  {scalar(p.name)}:", p)
-    yield _at(f"    value: {scalar(expr(p.default))}", p.default)
+    yield _u(f"    value: {scalar(expr(p.default))}")
     if p.low is not None and p.high is not None:
-        yield from _key("    ", "range", _list([expr(p.low), expr(p.high)], "      "), _at("", p.low))
+        yield from _key("    ", "range", _list([expr(p.low), expr(p.high)], "      "))
     if p.doc is not None:
         yield _u(f"    doc: {scalar(p.doc)}")
     yield from _reqs("    ", p.reqs, p)
@@ -192,7 +194,7 @@ def _transitions(indent: str, transitions: tuple[ir.Transition, ...]) -> Iterato
         yield _at(f"{indent}  - when: {scalar(expr(t.event))}", t)
         inner = indent + "    "
         if t.guard is not None:
-            yield _at(f"{inner}if: {scalar(expr(t.guard))}", t.guard)
+            yield _u(f"{inner}if: {scalar(expr(t.guard))}")
         yield _u(f"{inner}goto: {scalar(t.target)}")
         yield from _actions(inner, "effect", t.effects)
         yield from _reqs(inner, t.reqs, t)
@@ -241,6 +243,6 @@ def _state(st: ir.State) -> Iterator[Line]:
     yield from _transitions(ind, st.transitions)
     if st.timeout is not None:
         yield _at(f"{ind}timeout:", st.timeout)
-        yield _at(f"{ind}  after: {scalar(expr(st.timeout.after))}", st.timeout.after)
+        yield _u(f"{ind}  after: {scalar(expr(st.timeout.after))}")
         yield _u(f"{ind}  goto: {scalar(st.timeout.target)}")
     yield from _reqs(ind, st.reqs, st)

@@ -98,11 +98,20 @@ def step(s: "Simulator") -> None:
     zone = zcells[zi] if 0 <= zi < zsize else 0
     blocked = False
     lv = s.levels
+    phi = 0.0
     if zone & Z_BOARD or lv[0] >= 0 or lv[1] >= 0 or lv[2] >= 0:
         blocked = _boards(s, t, x, y, th, nx, ny, nth)
         if s.ended:
             s.x, s.y, s.th, s.v, s.om = nx, ny, nth, 0.0, 0.0
             return
+        if blocked == 2 or blocked == 4:  # one rear wheel against a step, the other free
+            piv = _pivot(s, t, x, y, th, nx, ny, nth, blocked)
+            if s.ended:
+                s.v = s.om = 0.0
+                return
+            if piv is not None:
+                nx, ny, nth, phi = piv
+                blocked = 0
     if zone & Z_OBSTACLE or (zone & Z_TRACK and s.world.train_near(t, nx, ny)):
         if zone & Z_TRACK:
             s.world.place_train(t)
@@ -121,6 +130,10 @@ def step(s: "Simulator") -> None:
         # encoders: the wheel's ground speed, or the spinning speed when traction is exceeded
         el = (wl - fl * tau2) if slip_l else (v - om * half)
         er = (wr - fr * tau2) if slip_r else (v + om * half)
+        if phi:  # pivoting: the wheel against the step stands, the other rolls round it
+            om = phi / dt
+            el, er = (0.0, 2.0 * half * om) if phi > 0.0 else (-2.0 * half * om, 0.0)
+            v = 0.5 * (el + er)
         s.enc_l += el * f_enc
         s.enc_r += er * f_enc
         s.x, s.y, s.th, s.v, s.om = nx, ny, nth, v, om
@@ -156,14 +169,40 @@ def _wheel(x: float, y: float, th: float, ahead: float, left: float) -> tuple[fl
     return x + c * ahead - sn * left, y + sn * ahead + c * left
 
 
+def _pivot(s: "Simulator", t: float, x: float, y: float, th: float, nx: float, ny: float,
+           nth: float, blocked: int) -> tuple[float, float, float, float] | None:
+    """One rear wheel stands against a climb edge, the other is free: the free wheel rolls
+    on round the standing one (a skewed robot squares itself on the edge, the seed's
+    rear-wheel stop). The pivoted pose and the turn, or None when that is blocked too."""
+    half = 0.5 * s.tread
+    i = 1 if blocked == 2 else 2  # the standing wheel: 1 rear-left, 2 rear-right
+    side = half if i == 1 else -half
+    px, py = _wheel(x, y, th, 0.0, side)
+    ax, ay = _wheel(x, y, th, 0.0, -side)
+    bx, by = _wheel(nx, ny, nth, 0.0, -side)
+    d = (bx - ax) * _cos(th) + (by - ay) * _sin(th)  # the free wheel's forward travel
+    if d <= 0.0:
+        return None
+    phi = d / (2.0 * half) if i == 1 else -d / (2.0 * half)
+    c, sn = _cos(phi), _sin(phi)
+    qx, qy = px + c * (x - px) - sn * (y - py), py + sn * (x - px) + c * (y - py)
+    keep = s.push_since[i]  # still pushed against the edge: its climb timer runs on
+    again = _boards(s, t, x, y, th, qx, qy, th + phi)
+    s.push_since[i] = keep
+    if s.ended or again:
+        return None
+    return qx, qy, th + phi, phi
+
+
 def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
-            nx: float, ny: float, nth: float) -> bool:
-    """Wheels against boards for the move; True when a step blocks it (may end the run)."""
+            nx: float, ny: float, nth: float) -> int:
+    """Wheels against boards for the move: a bit mask of the wheels a step blocks (bit i
+    for wheel i: 0 front, 1 rear-left, 2 rear-right), 0 when none; may end the run."""
     ter = s.terrain
     half = 0.5 * s.tread
     offs = ((s.wheelbase, 0.0), (0.0, half), (0.0, -half))
     levels = list(s.levels)
-    blocked = False
+    blocked = 0
     cl = s.climb
     for i, (ahead, left) in enumerate(offs):
         ax, ay = _wheel(x, y, th, ahead, left)
@@ -192,7 +231,7 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
             if up:
                 levels[i] = new
             else:
-                blocked = True
+                blocked |= 1 << i
         elif new < 0:  # leaving a board
             board = ter.boards[old]
             edge = ter.edge(old, ax, ay, bx, by)
@@ -200,7 +239,7 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
                 levels[i] = -1
             else:
                 s._end("fall", f"{WHEELS[i]} wheel fell off {board.name} ({board.edge_name(edge)})", bx, by)
-                return True
+                return 1
         else:  # straight from one board onto a touching one
             levels[i] = new
     if not blocked:

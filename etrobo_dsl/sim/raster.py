@@ -2,17 +2,21 @@
 
 One byte per 2 mm pixel, 255 = white mat, 0 = black line, grey markers in between,
 blurred by the sensor's spot so a reading near an edge is the mix a real sensor sees.
-Rendered once per (course, barcode layout) and shared by every simulator instance.
+Rendered once per (course, barcode layout) and shared by every simulator instance;
+the drawn lines and markers are also kept on disk between runs
+(:mod:`etrobo_dsl.sim.raster_cache`), so a new process does not draw them again.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from etrobo_dsl.sim import raster_cache
 from etrobo_dsl.sim.course import Course
+from etrobo_dsl.sim.geometry import LinePath
 
 PIXEL_MM = 2.0
 WHITE, GREY, BLACK = 255, 128, 0  # assumption: grey markers reflect half way
@@ -26,6 +30,9 @@ class Raster:
     width: int
     height: int
     pixel_mm: float
+    #: where the drawn course came from: "drawn" (and not stored), "drawn, cached"
+    #: (stored for the next process), "disk cache", or "memory" (this process drew it)
+    origin: str = field(default="drawn", compare=False)
 
     def at(self, x_mm: float, y_mm: float) -> int:
         ix = int(x_mm / self.pixel_mm)
@@ -39,7 +46,7 @@ class Raster:
 
 
 _CACHE: dict[tuple[int, tuple[tuple[int, ...], ...], float], tuple[object, Raster]] = {}
-_BASE: dict[tuple[int, float], tuple[object, np.ndarray, np.ndarray]] = {}
+_BASE: dict[tuple[int, float], tuple[object, np.ndarray, np.ndarray, str]] = {}
 
 
 def raster_for(course: Course, spot_mm: float) -> Raster:
@@ -56,7 +63,8 @@ def raster_for(course: Course, spot_mm: float) -> Raster:
             _CACHE.pop(next(iter(_CACHE)))
         hit = (course.line, render(course, spot_mm))  # keep the line alive: its id is the key
         _CACHE[key] = hit
-    return hit[1]
+        return hit[1]
+    return replace(hit[1], origin="memory")
 
 
 def _disc(radius_px: float) -> tuple[np.ndarray, np.ndarray]:
@@ -121,26 +129,61 @@ def _box_blur(img: np.ndarray, k: int) -> np.ndarray:
     return out
 
 
+def _path_key(path: LinePath) -> tuple[object, ...]:
+    p = path.start
+    return ((p.x_mm, p.y_mm, p.heading_deg), path.width_mm,
+            tuple((q.kind, q.length_mm, q.curvature, q.shift_mm) for q in path.pieces))
+
+
+def disk_key(course: Course, spot_mm: float) -> str:
+    """The on-disk cache key of the drawn course: everything :func:`draw_base` reads."""
+    return raster_cache.key(("base", PIXEL_MM, (WHITE, GREY, BLACK), round(spot_mm, 3),
+                             _kernel(spot_mm), tuple(course.mat_mm), _path_key(course.line),
+                             tuple(_path_key(m) for m in course.marks), tuple(course.markers)))
+
+
+def draw_base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
+    """Draw the lines and grey markers (no barcodes) and blur them by the spot."""
+    w = int(math.ceil(course.mat_mm[0] / PIXEL_MM))
+    h = int(math.ceil(course.mat_mm[1] / PIXEL_MM))
+    img = np.full((h, w), WHITE, dtype=np.uint8)
+    for path in (course.line, *course.marks):
+        pts, _ = path.samples(1.0)
+        _stamp(img, pts, path.width_mm / 2, BLACK)
+    pts, ss = course.line.samples(1.0)
+    for s0, length in course.markers:
+        sel = pts[(ss >= s0) & (ss <= s0 + length)]
+        _stamp(img, sel, course.line.width_mm, GREY)  # assumption: marker twice the line width
+    blurred = np.clip(np.rint(_box_blur(img, _kernel(spot_mm))), 0, 255).astype(np.uint8)
+    return img, blurred
+
+
 def _base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
-    """Unblurred and blurred images of the lines and grey markers (cached per course)."""
+    """Unblurred and blurred images of the lines and grey markers (cached)."""
+    img, blurred, _origin = _base_origin(course, spot_mm)
+    return img, blurred
+
+
+def _base_origin(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray, str]:
+    """Unblurred and blurred images of the lines and grey markers, and where they came
+    from (cached per course in memory, and on disk between processes)."""
     key = (id(course.line), round(spot_mm, 3))
     hit = _BASE.get(key)
-    if hit is None:
-        w = int(math.ceil(course.mat_mm[0] / PIXEL_MM))
-        h = int(math.ceil(course.mat_mm[1] / PIXEL_MM))
-        img = np.full((h, w), WHITE, dtype=np.uint8)
-        for path in (course.line, *course.marks):
-            pts, _ = path.samples(1.0)
-            _stamp(img, pts, path.width_mm / 2, BLACK)
-        pts, ss = course.line.samples(1.0)
-        for s0, length in course.markers:
-            sel = pts[(ss >= s0) & (ss <= s0 + length)]
-            _stamp(img, sel, course.line.width_mm, GREY)  # assumption: marker twice the line width
-        blurred = np.clip(np.rint(_box_blur(img, _kernel(spot_mm))), 0, 255).astype(np.uint8)
-        if len(_BASE) >= 8:
-            _BASE.pop(next(iter(_BASE)))
-        hit = _BASE[key] = (course.line, img, blurred)
-    return hit[1], hit[2]
+    if hit is not None:
+        return hit[1], hit[2], "memory"
+    name = disk_key(course, spot_mm)
+    shape = (int(math.ceil(course.mat_mm[1] / PIXEL_MM)), int(math.ceil(course.mat_mm[0] / PIXEL_MM)))
+    loaded = raster_cache.load(name, shape)
+    if loaded is not None:
+        img, blurred = loaded
+        origin = "disk cache"
+    else:
+        img, blurred = draw_base(course, spot_mm)
+        origin = "drawn, cached" if raster_cache.save(name, img, blurred) else "drawn"
+    if len(_BASE) >= 8:
+        _BASE.pop(next(iter(_BASE)))
+    _BASE[key] = (course.line, img, blurred, origin)
+    return img, blurred, origin
 
 
 def _kernel(spot_mm: float) -> int:
@@ -149,9 +192,9 @@ def _kernel(spot_mm: float) -> int:
 
 def render(course: Course, spot_mm: float) -> Raster:
     """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot."""
-    base, blurred = _base(course, spot_mm)
+    base, blurred, origin = _base_origin(course, spot_mm)
     if not course.barcodes:
-        return Raster(blurred.tobytes(), base.shape[1], base.shape[0], PIXEL_MM)
+        return Raster(blurred.tobytes(), base.shape[1], base.shape[0], PIXEL_MM, origin)
     img = base.copy()
     out = blurred.copy()
     k = _kernel(spot_mm)
@@ -178,4 +221,4 @@ def render(course: Course, spot_mm: float) -> Raster:
         cx1 = win.shape[1] - (m if x1 < img.shape[1] else 0)
         cy1 = win.shape[0] - (m if y1 < img.shape[0] else 0)
         out[y0 + cy0:y0 + cy1, x0 + cx0:x0 + cx1] = win[cy0:cy1, cx0:cx1]
-    return Raster(out.tobytes(), img.shape[1], img.shape[0], PIXEL_MM)
+    return Raster(out.tobytes(), img.shape[1], img.shape[0], PIXEL_MM, origin)

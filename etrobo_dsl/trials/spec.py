@@ -26,7 +26,9 @@ TrialFn = Callable[["Trial"], Mapping[str, Any]]
 
 #: record fields that measure the machine, not the run: they differ between repeats
 #: of the same trial and are left out when records are compared
-WALL_CLOCK_FIELDS = ("wall_time_s", "worker")
+WALL_CLOCK_FIELDS = ("wall_time_s", "worker",
+                     # simulate()'s set-up/run split and where the course raster came from
+                     "setup_s", "course_s", "run_wall_s", "raster")
 
 
 #: what ``--randomize`` accepts if the simulator does not publish its own list

@@ -108,11 +108,11 @@ def test_etr_to_yaml_places_every_comment() -> None:
     out = convert(ETR, "etr", "yaml")
     rows = out.splitlines()
     assert rows[:3] == ["# header: why this strategy exists", "# second header line", "strategy: c"]
-    assert rows[line_of(out, "the back-up distance") + 1] == "  back:"
+    assert rows[line_of(out, "the back-up distance") + 1].startswith("  back:")
     assert rows[line_of(out, "the first straight") + 1] == "  - section: go"
     assert rows[line_of(out, "a waits for the sensor") + 1] == "      a:"
-    # trailing comments: the last node starting before the comment on its line
-    assert "    range: [0 mm, 30 mm]  # tuned on the board" in rows
+    # trailing comments: the last statement starting before the comment on its line
+    assert "  back:  # tuned on the board" in rows
     assert "  black: 591  # a raw light value" in rows
     assert "    until: course_distance >= 1000 mm  # to the curve" in rows
     assert "    initial: a  # start here" in rows
@@ -206,3 +206,106 @@ def test_a_suppression_on_a_one_line_section_goes_to_the_line_it_suppresses() ->
     assert [d.code for d in lint_text(yaml_text, "s.yaml").diagnostics] == codes
     back = convert(yaml_text, "yaml", "etr")
     assert [d.code for d in lint_text(back, "s.etr").diagnostics] == codes
+
+
+MOVED_ETR = """\
+strategy s
+target 10 s
+plan {
+  section a { do line_trace(edge=left) until course_distance >= 1000 mm budget 8 s }
+  section go { do line_trace(edge=left) budget 5 s until course_distance >= 1000 mm }  # etrobo: ignore[E401] why
+}
+"""
+
+
+def test_convert_moves_a_suppression_to_the_line_of_its_finding(tmp_path: Path) -> None:
+    """By node the comment would follow `until` (the last node before it on the line),
+    but E401 is reported at `budget`: convert asks the linter and moves it there."""
+    by_node = convert(MOVED_ETR, "etr", "yaml")
+    assert "    until: course_distance >= 1000 mm  # etrobo: ignore[E401] why" in by_node.splitlines()
+    assert "E401" in [d.code for d in lint_text(by_node, "s.yaml").diagnostics]
+    source, out = tmp_path / "s.etr", tmp_path / "s.yaml"
+    source.write_text(MOVED_ETR, encoding="utf-8")
+    assert main(["convert", str(source), "--to", "yaml", "-o", str(out)]) == 0
+    rows = out.read_text(encoding="utf-8").splitlines()
+    assert "    budget: 5 s  # etrobo: ignore[E401] why" in rows
+    assert "    until: course_distance >= 1000 mm" in rows
+    _lint_same(source, out)
+    assert load_text("\n".join(rows), "s.yaml").strategy == load_text(MOVED_ETR, "s.etr").strategy
+
+
+SHUFFLED = """\
+# header
+machines:
+  # machine m does the thing
+  m:
+    states:
+      b: final
+      a:
+        timeout: {after: 2 s, goto: b}   # flow mapping
+        do: stop()  # wait
+    initial: a
+plan:
+  - run: m
+req:
+  - REQ01  # why this req
+  - REQ02
+strategy: c   # the name
+"""
+
+
+def test_yaml_keys_in_any_order_keep_their_comments() -> None:
+    """YAML keys may come in any order: a comment follows its key, not its place."""
+    out = convert(SHUFFLED, "yaml", "etr").splitlines()
+    assert out[:3] == ["# header", "strategy c  # the name", "req REQ01, REQ02  # why this req"]
+    assert out[out.index("machine m {") - 1] == "# machine m does the thing"
+    assert "    do stop()  # wait" in out and "    timeout 2 s -> b  # flow mapping" in out
+
+
+@pytest.mark.parametrize("name", ["full.etr", "full.yaml"])
+@pytest.mark.parametrize("target", ["etr", "yaml"])
+def test_every_comment_of_the_full_fixture_is_carried(name: str, target: str) -> None:
+    from .conftest import DATA
+
+    source = (DATA / name).read_text(encoding="utf-8")
+    syntax = name.split(".")[1]
+    out = convert(source, syntax, target)
+    assert sorted(texts(out, target)) == sorted(texts(source, syntax))
+
+
+END_OF_BLOCKS = """\
+strategy s
+
+plan {
+  section go {
+    do stop()
+    # end of go
+  }
+}
+
+machine m {
+  initial a
+
+  state a {
+    do stop()
+    # end of a
+  }
+  # end of m
+}
+# after m
+machine n {
+  initial x
+
+  final x
+}
+"""
+
+
+def test_a_comment_at_the_end_of_a_block_stays_in_it() -> None:
+    """Not above whatever follows the block: inside it, after its last statement."""
+    there = convert(END_OF_BLOCKS, "etr", "yaml").splitlines()
+    assert there[there.index("    do: stop()") + 1] == "    # end of go"
+    at = there.index("        do: stop()")
+    assert there[at + 1:at + 5] == ["        # end of a", "    # end of m", "  # after m", '  "n":']
+    back = convert("\n".join(there) + "\n", "yaml", "etr")
+    assert back == format_source(END_OF_BLOCKS, "s.etr")

@@ -125,6 +125,24 @@ def test_climb_step_phases() -> None:
     assert act.done and p.tick.t_s == pytest.approx(blocked_until + ON_TOP_MM / 730.0, abs=0.01)
 
 
+def test_climb_step_counts_on_top_from_the_last_block() -> None:
+    # a skewed robot: the first rear wheel gets up at 0.7 s, the robot rolls 20 mm and the
+    # second wheel is blocked from 0.75 s to 0.9 s; done ON_TOP_MM after that, not before
+    p = Plant()
+    act = ClimbStep({"surge": 100.0, "surge_time": 0.25, "low": 35.0, "climb": 100.0,
+                     "stall": 0.2, "climb_time": 0.6}, ROBOT)
+    act.start(p.tick)
+    for _ in range(1000):
+        act.step(p.tick)
+        if act.done:
+            break
+        if 0.4 <= p.tick.t_s < 0.7 or 0.75 <= p.tick.t_s < 0.9:
+            p.tick.t_s += 0.004  # the wheels do not turn
+        else:
+            p.advance()
+    assert act.done and p.tick.t_s == pytest.approx(0.9 + ON_TOP_MM / 730.0, abs=0.01)
+
+
 def test_climb_step_gives_up_climbing_after_climb_time() -> None:
     p = Plant()
     act = ClimbStep({"surge": 100.0, "surge_time": 0.1, "low": 35.0, "climb": 100.0,

@@ -57,7 +57,8 @@ def test_a_lap_of_the_oval(lap: dict) -> None:
 def test_same_seed_same_result_and_trace(oval: Path, lap: dict, tmp_path: Path) -> None:
     a = simulate(oval, seed=1, trace_path=str(tmp_path / "a.npz"), events=True)
     b = simulate(oval, seed=1, trace_path=str(tmp_path / "b.npz"), events=True)
-    strip = lambda r: {k: v for k, v in r.items() if k not in ("wall_time_s", "trace")}  # noqa: E731
+    wall = ("wall_time_s", "setup_s", "course_s", "run_wall_s", "raster", "trace")
+    strip = lambda r: {k: v for k, v in r.items() if k not in wall}  # noqa: E731
     assert strip(a) == strip(b)
     assert strip(a)["events"] and len(strip(a)["events"]) == lap["events"]
     ta, tb = load_trace(a["trace"]), load_trace(b["trace"])
@@ -107,3 +108,34 @@ def test_cli_sim_lists_events_with_their_locations(oval: Path, capsys: pytest.Ca
     assert main(["sim", str(oval), "--seed", "1", "--events"]) == 0
     out = capsys.readouterr().out
     assert "item_start" in out and f"{oval}:9:3" in out and "budget" in out
+
+
+def test_wall_time_is_split_into_set_up_and_run(oval: Path, tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    from etrobo_dsl.sim import raster as R
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # an empty disk cache ...
+    monkeypatch.delenv("ETROBO_DSL_NO_CACHE", raising=False)
+    monkeypatch.setattr(R, "_BASE", {})  # ... and a new process's empty memory
+    monkeypatch.setattr(R, "_CACHE", {})
+    first = simulate(oval, seed=1)
+    assert first["raster"] == "drawn, cached"
+    for r in (first, simulate(oval, seed=1)):
+        assert 0 < r["course_s"] <= r["setup_s"]
+        assert 0 < r["run_wall_s"]
+        assert r["setup_s"] + r["run_wall_s"] <= r["wall_time_s"]
+    monkeypatch.setattr(R, "_BASE", {})
+    monkeypatch.setattr(R, "_CACHE", {})
+    assert simulate(oval, seed=1)["raster"] == "disk cache"
+
+
+def test_the_summary_gives_the_run_speed_apart_from_the_set_up() -> None:
+    from etrobo_dsl.cli.cmd_sim import timing
+
+    r = {"sim_time_s": 16.6, "run_wall_s": 0.06, "setup_s": 0.68, "wall_time_s": 0.75,
+         "raster": "drawn, cached", "events": 5}
+    assert timing(r) == ("simulated 16.60 s in 0.06 s (277x real time); set-up 0.68 s "
+                         "(course drawn; cached for next time); 5 events")
+    assert "(course from cache)" in timing({**r, "raster": "disk cache"})
+    old = {"sim_time_s": 16.6, "wall_time_s": 0.74, "events": [1, 2]}  # an object without the split
+    assert timing(old) == "simulated 16.60 s in 0.74 s wall (22x real time), 2 events"

@@ -93,6 +93,22 @@ def test_surge_manoeuvre_climbs_the_step() -> None:
     assert sim.truth.boards == ("step", "step", "step")
 
 
+def test_a_skewed_robot_squares_itself_on_the_climb_edge() -> None:
+    # seed rear-wheel stop: the rear wheel that meets the edge first stands, the other
+    # rolls on round it until it meets the edge too; both then climb together
+    sim = Simulator("step")
+    drive(sim, 40, 40, 0, 1.0)
+    drive(sim, 40, 40, 12, 0.6)  # turn ~12 deg right of the line
+    assert sim.truth.heading_deg < -8.0
+    assert wait_stall(sim, 40, "right", 0.2, 6.0, trace=False)  # front wheel at the edge
+    assert drive(sim, 100, 100, 0, 0.25)  # the surge lifts the front wheel
+    assert sim.truth.boards == ("step", "", "")
+    assert wait_stall(sim, 30, "right", 0.2, 3.0, trace=False)  # both rear wheels against it
+    assert abs(sim.truth.heading_deg) < 1.0  # squared on the edge (the line's normal)
+    assert drive(sim, 80, 80, 0, 0.4)
+    assert sim.truth.boards == ("step", "step", "step") and sim.failure is None
+
+
 def test_leaving_a_board_at_its_side_is_a_fall() -> None:
     sim = Simulator("step")
     assert wait_stall(sim, 40, "right")

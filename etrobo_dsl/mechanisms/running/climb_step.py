@@ -4,8 +4,12 @@ Phases: SETTLE - motors off for ``SETTLE_S`` so that the surge is sudden whateve
 approach speed; SURGE - ``surge`` % for ``surge_time`` s (the sudden surge lifts the
 front wheel onto the step); SQUARE - ``low`` % until the rear wheels stop against the edge (rear-
 wheel stop for ``stall`` s: both wheels are then squared on it); CLIMB - ``climb`` %
-lifts the rear wheels; done once they have rolled ``ON_TOP_MM`` past the edge (they are
-on top), or after ``climb_time`` s at the latest. Straight ahead throughout (front
+lifts the rear wheels; done once each of them has rolled ``ON_TOP_MM`` since the robot
+was last blocked (both are on top), or ``climb_time`` s into CLIMB at the latest. A
+skewed robot meets the edge one rear wheel at a time: the first lifted, it rolls on
+until the second is blocked, so the wheels' average (and a surge's wheel spin) would
+end the climb with one wheel still below the edge; a block in CLIMB (encoders still for
+``REBLOCK_S``) therefore restarts the count. Straight ahead throughout (front
 angle 0).
 """
 
@@ -25,13 +29,15 @@ SETTLE_S = 0.02
 #: rear-wheel travel after the stall that puts them on top of the step: past the edge
 #: by about a wheel radius (81.6 mm wheel, FACTS.md)
 ON_TOP_MM = 50.0
+#: encoders still this long at climb power: a wheel is against the edge again
+REBLOCK_S = 0.04
 
 
 class ClimbStep(Action):
     """``climb_step(surge, surge_time, low, climb, stall, climb_time)``."""
 
     __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase",
-                 "_stall", "_t0", "_s0")
+                 "_stall", "_reblock", "_t0", "_s0", "_l0", "_r0")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.surge = num(args, "surge", 100.0)
@@ -41,8 +47,9 @@ class ClimbStep(Action):
         self.climb_time = num(args, "climb_time", 0.6)
         self._stall = WheelStall({"for": num(args, "stall", 0.2),
                                   "min_power": min(10.0, self.low)})
+        self._reblock = WheelStall({"for": REBLOCK_S, "min_power": min(10.0, self.climb)})
         self.phase = SETTLE
-        self._t0 = self._s0 = 0.0
+        self._t0 = self._s0 = self._l0 = self._r0 = 0.0
 
     def start(self, tick: Tick) -> None:
         self.done = False
@@ -53,7 +60,9 @@ class ClimbStep(Action):
         self.phase = phase
         self._t0 = tick.t_s
         self._s0 = travel_mm(tick)
+        self._l0, self._r0 = tick.odo.left_mm, tick.odo.right_mm
         self._stall.reset(tick)
+        self._reblock.reset(tick)
 
     def step(self, tick: Tick) -> None:
         if self.done:
@@ -66,7 +75,13 @@ class ClimbStep(Action):
             self._enter(SQUARE, tick)
         elif phase == SQUARE and self._stall.update(tick):
             self._enter(CLIMB, tick)
-        elif phase == CLIMB and (t >= self.climb_time or travel_mm(tick) - self._s0 >= ON_TOP_MM):
+        elif phase == CLIMB and self._reblock.update(tick):
+            # blocked again: count the travel from here (climb_time still runs from the
+            # first block, so a step the wheels never get up ends the climb anyway)
+            self._l0, self._r0 = tick.odo.left_mm, tick.odo.right_mm
+            self._reblock.reset(tick)
+        elif phase == CLIMB and (t >= self.climb_time or min(
+                tick.odo.left_mm - self._l0, tick.odo.right_mm - self._r0) >= ON_TOP_MM):
             finish(self, tick)
             return
         power = (0.0, self.surge, self.low, self.climb)[self.phase]

@@ -1,0 +1,197 @@
+"""The course rasters kept on disk between runs (etrobo_dsl.sim.raster_cache)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from etrobo_dsl.sim import raster as R
+from etrobo_dsl.sim import raster_cache
+from etrobo_dsl.sim.course import Course, load_course
+from etrobo_dsl.sim.geometry import LinePath, Piece
+
+
+@pytest.fixture
+def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """An empty cache folder of this test's own, and an empty in-memory cache (as in a
+    new process)."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.delenv("ETROBO_DSL_NO_CACHE", raising=False)
+    monkeypatch.setattr(R, "_BASE", {})
+    monkeypatch.setattr(R, "_CACHE", {})
+    return tmp_path / "etrobo-dsl" / "rasters"
+
+
+def _new_process() -> None:
+    R._BASE.clear()
+    R._CACHE.clear()
+
+
+def _files(folder: Path) -> list[Path]:
+    return sorted(folder.glob("*.npz"))
+
+
+@pytest.mark.parametrize("name", ["oval", "barcode"])
+def test_cached_raster_is_bit_identical_to_a_fresh_one(cache: Path, name: str) -> None:
+    course = load_course(name)
+    first = R.raster_for(course, 8.0)
+    assert first.origin == "drawn, cached"
+    assert len(_files(cache)) == 1
+    assert R.raster_for(course, 8.0).origin == "memory"
+    _new_process()
+    again = R.raster_for(course, 8.0)
+    assert again.origin == "disk cache"
+    fresh_img, fresh_blurred = R.draw_base(course, 8.0)
+    assert again.data == first.data
+    assert (again.width, again.height) == (first.width, first.height)
+    img, blurred = R._base(course, 8.0)
+    assert np.array_equal(img, fresh_img) and np.array_equal(blurred, fresh_blurred)
+    assert img.dtype == np.uint8 and blurred.dtype == np.uint8
+
+
+def test_the_barcode_layout_is_painted_over_the_cached_course(cache: Path) -> None:
+    from dataclasses import replace
+
+    course = load_course("barcode")
+    R.raster_for(course, 8.0)
+    _new_process()
+    other = replace(course, barcodes=tuple(replace(b, layout=(3, 2, 1, 0)) for b in course.barcodes))
+    from_disk = R.raster_for(other, 8.0)
+    assert from_disk.origin == "disk cache"
+    _new_process()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("ETROBO_DSL_NO_CACHE", "1")
+        fresh = R.raster_for(other, 8.0)
+    assert fresh.origin == "drawn"
+    assert from_disk.data == fresh.data
+    assert from_disk.data != R.raster_for(course, 8.0).data  # the layout does show
+
+
+def _shifted(course: Course, dx: float) -> Course:
+    from dataclasses import replace
+
+    line = course.line
+    start = replace(line.start, x_mm=line.start.x_mm + dx)
+    return replace(course, line=LinePath(line.name, start, line.pieces, line.width_mm))
+
+
+def test_the_key_follows_the_course_and_the_spot() -> None:
+    course = load_course("oval")
+    base = R.disk_key(course, 8.0)
+    assert R.disk_key(load_course("oval"), 8.0) == base  # the same content, a new object
+    assert R.disk_key(_shifted(course, 1.0), 8.0) != base
+    assert R.disk_key(_shifted(course, 1e-9), 8.0) != base  # exact, not rounded
+    line = course.line
+    longer = LinePath(line.name, line.start, (*line.pieces, Piece("straight", 10.0)), line.width_mm)
+    from dataclasses import replace
+
+    assert R.disk_key(replace(course, line=longer), 8.0) != base
+    assert R.disk_key(replace(course, markers=((100.0, 40.0),)), 8.0) != base
+    assert R.disk_key(replace(course, mat_mm=(course.mat_mm[0] + 2, course.mat_mm[1])), 8.0) != base
+    assert R.disk_key(course, 12.0) != base
+    assert R.disk_key(load_course("R"), 8.0) != base
+
+
+def test_a_changed_course_is_drawn_not_read_from_the_old_file(cache: Path) -> None:
+    course = load_course("oval")
+    R.raster_for(course, 8.0)
+    _new_process()
+    moved = _shifted(course, 40.0)
+    r = R.raster_for(moved, 8.0)
+    assert r.origin == "drawn, cached"
+    assert len(_files(cache)) == 2
+    assert r.data == R.Raster(R.draw_base(moved, 8.0)[1].tobytes(), r.width, r.height, R.PIXEL_MM).data
+
+
+@pytest.mark.parametrize("damage", [b"", b"not a zip at all", b"PK\x03\x04truncated"])
+def test_a_corrupt_cache_file_is_drawn_again(cache: Path, damage: bytes) -> None:
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    (path,) = _files(cache)
+    path.write_bytes(damage)
+    _new_process()
+    again = R.raster_for(course, 8.0)
+    assert again.origin == "drawn, cached"
+    assert again.data == good
+    _new_process()
+    assert R.raster_for(course, 8.0).origin == "disk cache"  # the rewritten file is good
+
+
+def test_a_cache_file_of_the_wrong_shape_or_type_is_ignored(cache: Path) -> None:
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    (path,) = _files(cache)
+    img, blurred = R._base(course, 8.0)
+    for bad in (blurred[:-1], blurred.astype(np.int16)):
+        np.savez(path, img=img, blurred=bad)
+        _new_process()
+        again = R.raster_for(course, 8.0)
+        assert again.origin == "drawn, cached" and again.data == good
+
+
+def test_a_pickled_cache_file_is_not_unpickled(cache: Path) -> None:
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    (path,) = _files(cache)
+    np.savez(path, img=np.array([object()], dtype=object), blurred=np.array([1], dtype=object))
+    _new_process()
+    assert R.raster_for(course, 8.0).data == good
+
+
+def test_caching_can_be_turned_off(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("ETROBO_DSL_NO_CACHE", "1")
+    assert raster_cache.cache_dir() is None
+    r = R.raster_for(load_course("oval"), 8.0)
+    assert r.origin == "drawn"
+    assert not cache.exists()
+
+
+def test_no_temporary_files_are_left_behind(cache: Path) -> None:
+    R.raster_for(load_course("oval"), 8.0)
+    assert [p.suffix for p in cache.iterdir()] == [".npz"]
+
+
+def test_an_unwritable_cache_folder_means_no_cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker))  # a file where the folder would go
+    monkeypatch.delenv("ETROBO_DSL_NO_CACHE", raising=False)
+    monkeypatch.setattr(R, "_BASE", {})
+    monkeypatch.setattr(R, "_CACHE", {})
+    assert raster_cache.cache_dir() is None
+    assert R.raster_for(load_course("oval"), 8.0).origin == "drawn"
+
+
+def test_a_damaged_byte_inside_the_file_is_caught(cache: Path) -> None:
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    (path,) = _files(cache)
+    raw = bytearray(path.read_bytes())
+    for at in range(100, len(raw) - 100, max(1, len(raw) // 7)):  # headers, data, directory
+        damaged = raw.copy()
+        damaged[at] ^= 0xFF
+        path.write_bytes(bytes(damaged))
+        _new_process()
+        assert R.raster_for(course, 8.0).data == good, at
+
+
+def test_writers_racing_for_one_file_leave_a_good_one(cache: Path) -> None:
+    import threading
+
+    course = load_course("oval")
+    img, blurred = R.draw_base(course, 8.0)
+    name = R.disk_key(course, 8.0)
+    results: list[bool] = []
+    workers = [threading.Thread(target=lambda: results.append(raster_cache.save(name, img, blurred)))
+               for _ in range(6)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    assert results == [True] * 6
+    loaded = raster_cache.load(name, img.shape)
+    assert loaded is not None
+    assert np.array_equal(loaded[0], img) and np.array_equal(loaded[1], blurred)
+    assert [p.suffix for p in cache.iterdir()] == [".npz"]
