@@ -194,7 +194,7 @@ machines:
             goto: read
         req: [REQ01-05]
       read:
-        do: read_barcode(lead=30 mm) -> layout
+        do: read_barcode(lead=20 mm) -> layout
         transitions:
           - when: done
             goto: plan

@@ -136,6 +136,7 @@ machines:
             effect: [stop()]
         req: [REQ01-10]
       back:
+        entry: [reanchor(course_distance=13118 mm)]
         do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=back)
         transitions:
           - when: done
@@ -156,7 +157,7 @@ machines:
       descend:
         do: line_trace(edge=right, profile=on_board)
         transitions:
-          - when: course_distance >= 13640 mm
+          - when: course_distance >= 13590 mm
             goto: step_down
         req: [REQ01-13]
       step_down:
@@ -182,7 +183,7 @@ machines:
       approach:
         do: line_trace(edge=right, profile=board)
         transitions:
-          - when: course_distance >= 14420 mm
+          - when: course_distance >= 14368 mm
             goto: watch_1
             effect: [stop()]
         req: [REQ01-19]
@@ -210,7 +211,7 @@ machines:
       platform:
         do: line_trace(edge=right, profile=on_board)
         transitions:
-          - when: course_distance >= 14900 mm
+          - when: course_distance >= 14850 mm
             goto: watch_2
             effect: [stop()]
         req: [REQ01-19]
@@ -245,7 +246,7 @@ machines:
       approach:
         do: line_trace(edge=right, profile=board)
         transitions:
-          - when: course_distance >= 16250 mm
+          - when: course_distance >= 16200 mm
             goto: turn_in
             effect: [stop()]
         req: [REQ01-20]

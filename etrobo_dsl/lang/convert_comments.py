@@ -7,10 +7,15 @@ source position of the IR node it came from (``writer_etr.lines``,
 
 * a comment after code on its line goes to the end of the output line of the node
   that starts last before it on that line (so ``# etrobo: ignore[...]`` stays on the
-  line of the element it suppresses); when no node starts on that line (YAML's
-  ``goto: x``, ``.etr``'s closing ``}``) it goes with the nearest node above;
+  line of the element it suppresses; ``cli/cmd_convert`` then checks that with the
+  linter); when no node starts on that line (YAML's ``goto: x``, ``.etr``'s closing
+  ``}``) it goes with the nearest node above (after a YAML header such as
+  ``states:``, with what follows);
 * a comment on its own line goes above the output line of the first node below it
-  (header comments thus stay at the top); one below every node goes at the end.
+  (header comments thus stay at the top); one that ends a block (``}`` or a dedent
+  follows) stays at the end of that block; one above a YAML key that is only part of
+  a statement in ``.etr`` (``budget:`` of a ``run``, ``goto:``) goes above that
+  statement; one below every node goes at the end.
 
 Unlike ``fmt``, the other syntax may order things differently from the source, so a
 comment follows its node, not its place in the text. YAML comments are found as the
@@ -33,6 +38,8 @@ from etrobo_dsl.lang.writer_etr import Line
 _BLOCK_HEADER = re.compile(r"[|>][-+0-9]*")
 #: characters a YAML comment may not hold (the YAML reader's own rule)
 _YAML_UNPRINTABLE = yaml.reader.Reader.NON_PRINTABLE
+#: libyaml's scanner when present (same tokens and marks as the Python one, tested)
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def scan_yaml(text: str) -> tuple[list[Comment], list[str]]:
@@ -40,7 +47,7 @@ def scan_yaml(text: str) -> tuple[list[Comment], list[str]]:
     rows = text.split("\n")
     covered: list[list[tuple[int, int]]] = [[] for _ in rows]  # 0-based [start, end) columns
     if "#" in text:
-        for token in yaml.scan(text, Loader=yaml.SafeLoader):
+        for token in yaml.scan(text, Loader=_LOADER):
             start, end = token.start_mark, token.end_mark
             if isinstance(token, yaml.ScalarToken) and token.style in ("|", ">"):
                 # a block scalar's own header line may end in a comment: cover the
@@ -165,7 +172,7 @@ def _closing(c: Comment, blocks: list[tuple[ir.Span, bool]], code_lines: list[st
              syntax: str) -> ir.Span | None:
     """The block an own-line comment ends (the code after it is ``}`` in .etr, or less
     indented in YAML): the comment stays at the end of that block, not above what follows."""
-    nxt = next((code for code in code_lines[c.line:] if code.strip()), None)
+    nxt = next((code_lines[n] for n in range(c.line, len(code_lines)) if code_lines[n].strip()), None)
     indent = c.column - 1
     if nxt is None:  # the end of the file closes every YAML block
         if syntax == "etr" or indent == 0:
@@ -202,7 +209,9 @@ def _part_of(c: Comment, anchors: list[tuple[int, int, int]], lo: int, hi: int,
         return None  # not nested in the node above
     if hi < len(anchors) and _indent(code_lines[anchors[hi][0] - 1]) > key:
         return None  # a header (`states:`) over the next node: above that node
-    first = bisect_left([a[0] for a in anchors], anchors[lo - 1][0])
+    first = lo - 1
+    while first and anchors[first - 1][0] == anchors[lo - 1][0]:
+        first -= 1
     return min(anchors[first:lo], key=lambda a: (a[1], a[2]))[2]
 
 

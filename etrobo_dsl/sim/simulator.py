@@ -10,7 +10,9 @@ Model (numbers from the robot profile; assumptions documented there):
   sideways sliding up to ``front_grip_mm_s2`` (an implicit impulse each step). Rear
   powers that agree with the steering give the kinematic turn ``ω = v·tan δ / wheelbase``;
   disagreeing ones make the light front wheel slide. Encoders count the wheels' rotation
-  in whole degrees; a blocked robot does not move and its encoders stop changing.
+  in whole degrees; a blocked robot does not move and its encoders stop changing, except
+  that one rear wheel against a climb edge stands while the other rolls round it (a
+  skewed robot squares itself on the edge, ``physics._pivot``).
 - **Steering.** The organisers' P control: PWM = clamp(3 × error, 30..75) on the
   8-counts-per-degree steering encoder, slewing at ``max_rate_deg_s`` × PWM/75 × V/9,
   limited to ±80 deg.

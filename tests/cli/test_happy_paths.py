@@ -69,11 +69,6 @@ def test_convert_both_ways(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert run_cli(["lint", str(out), str(back)], capsys).code == 0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "etrobo_dsl/lang (convert, to_yaml/to_etr): comments are not carried across, and that "
-    "includes the suppression `# etrobo: ignore[E401]` on strategies/r_course.etr:105, so "
-    "`convert strategies/r_course.etr --to yaml -o r.yaml` turns a clean strategy into one "
-    "that fails lint with E401; convert should carry suppressions (or refuse/warn)"))
 def test_convert_keeps_a_clean_strategy_clean(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "r.yaml"
     assert run_cli(["convert", R, "--to", "yaml", "-o", str(out)], capsys).code == 0

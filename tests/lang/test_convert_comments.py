@@ -309,3 +309,62 @@ def test_a_comment_at_the_end_of_a_block_stays_in_it() -> None:
     assert there[at + 1:at + 5] == ["        # end of a", "    # end of m", "  # after m", '  "n":']
     back = convert("\n".join(there) + "\n", "yaml", "etr")
     assert back == format_source(END_OF_BLOCKS, "s.etr")
+
+
+def _sprinkled(text: str, syntax: str, seed: int) -> str:
+    """``text`` with comments added on many lines (own-line and trailing) wherever they
+    leave the meaning alone (a `#` inside a block scalar would not be a comment)."""
+    import random
+
+    rng = random.Random(seed)
+    meaning = load_text(text, f"a.{syntax}").strategy
+    rows, out = text.split("\n"), []
+    for i, row in enumerate(rows):
+        tries = []
+        if rng.random() < 0.3:
+            tries.append((out + [" " * (len(row) - len(row.lstrip())) + f"# own {i}"], row))
+        if row.strip() and rng.random() < 0.5:
+            tries.append((out, f"{row}  # after {i}"))
+        for new_out, new_row in tries:
+            if load_text("\n".join([*new_out, new_row, *rows[i + 1:]]), f"a.{syntax}").strategy == meaning:
+                out, row = new_out, new_row
+        out.append(row)
+    return "\n".join(out)
+
+
+def _ids(text: str, syntax: str) -> list[str]:
+    import re
+
+    return sorted(re.sub(r"\s+", " ", part).strip() for t in texts(text, syntax)
+                  for part in re.findall(r"#[^#]*", t))
+
+
+@pytest.mark.parametrize("name", ["full.etr", "full.yaml"])
+def test_no_comment_is_lost_in_either_direction(name: str) -> None:
+    """Comments on about half the lines of the full fixture: every one survives a
+    conversion to each syntax and back, and the meaning stays (convert checks it)."""
+    from .conftest import DATA
+
+    syntax = name.split(".")[1]
+    source = _sprinkled((DATA / name).read_text(encoding="utf-8"), syntax, seed=1)
+    assert len(_ids(source, syntax)) > 60
+    for target in ("etr", "yaml"):
+        out = convert(source, syntax, target)
+        assert _ids(out, target) == _ids(source, syntax)
+        assert _ids(convert(out, target, syntax), syntax) == _ids(source, syntax)
+
+
+def test_libyaml_and_python_scanners_find_the_same_comments(monkeypatch: pytest.MonkeyPatch) -> None:
+    """scan_yaml uses libyaml's scanner when present: its marks (in characters) must
+    match the Python scanner's, non-ASCII text included."""
+    import yaml
+
+    from etrobo_dsl.lang import convert_comments
+    from .conftest import DATA
+
+    text = (DATA / "full.yaml").read_text(encoding="utf-8") + (
+        'extra: "ünï # x"  # c1\nmore: éé#x  # c2\nblock: |  # c3\n  é # no\nflow: [x, "y#"]  # c4\n')
+    fast = convert_comments.scan_yaml(text)
+    monkeypatch.setattr(convert_comments, "_LOADER", yaml.SafeLoader)
+    assert convert_comments.scan_yaml(text) == fast
+    assert [c.text for c in fast[0]][-4:] == ["# c1", "# c2", "# c3", "# c4"]
