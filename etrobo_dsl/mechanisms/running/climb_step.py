@@ -20,7 +20,7 @@ from typing import Mapping
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.detection.wheel_stall import WheelStall
-from etrobo_dsl.mechanisms.running.common import finish, travel_mm
+from etrobo_dsl.mechanisms.running.common import finish
 
 SETTLE, SURGE, SQUARE, CLIMB = 0, 1, 2, 3
 PHASES = ("settle", "surge", "square", "climb")
@@ -37,7 +37,7 @@ class ClimbStep(Action):
     """``climb_step(surge, surge_time, low, climb, stall, climb_time)``."""
 
     __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase",
-                 "_stall", "_reblock", "_t0", "_s0", "_l0", "_r0")
+                 "_stall", "_reblock", "_t0", "_l0", "_r0")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.surge = num(args, "surge", 100.0)
@@ -49,7 +49,7 @@ class ClimbStep(Action):
                                   "min_power": min(10.0, self.low)})
         self._reblock = WheelStall({"for": REBLOCK_S, "min_power": min(10.0, self.climb)})
         self.phase = SETTLE
-        self._t0 = self._s0 = self._l0 = self._r0 = 0.0
+        self._t0 = self._l0 = self._r0 = 0.0
 
     def start(self, tick: Tick) -> None:
         self.done = False
@@ -59,7 +59,6 @@ class ClimbStep(Action):
     def _enter(self, phase: int, tick: Tick) -> None:
         self.phase = phase
         self._t0 = tick.t_s
-        self._s0 = travel_mm(tick)
         self._l0, self._r0 = tick.odo.left_mm, tick.odo.right_mm
         self._stall.reset(tick)
         self._reblock.reset(tick)
