@@ -85,7 +85,7 @@ class TraceRecorder:
         return Trace(self.columns(), list(self.events), list(self.labels), dict(self.meta))
 
     def save(self, path: str | Path) -> Path:
-        """Write the trace to ``path`` (``.npz`` is appended when missing)."""
+        """Write the trace to exactly ``path`` (an ``.npz`` archive whatever its name)."""
         return self.to_trace().save(path)
 
 
@@ -115,13 +115,14 @@ class Trace:
         return pd.DataFrame(self.columns)
 
     def save(self, path: str | Path) -> Path:
+        """Write to exactly ``path``: ``sim --trace r.trace`` makes ``r.trace``, which is
+        what ``plot r.trace`` then reads (no ``.npz`` is appended)."""
         p = Path(path)
-        if p.suffix != ".npz":
-            p = p.with_name(p.name + ".npz")
         meta = {"format": "etrobo-dsl-trace", "version": FORMAT_VERSION, "meta": self.meta,
                 "labels": self.labels,
                 "events": [[e.t_s, e.kind, e.text, e.source] for e in self.events]}
         with atomic_output(p, "trace") as tmp:
+            # a file object, not a name: numpy appends ".npz" to a name that lacks it
             with open(tmp, "wb") as fh:
                 np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)),
                                     **{k: np.asarray(v, dtype=np.float64) for k, v in self.columns.items()})
@@ -135,8 +136,11 @@ def load_trace(path: str | Path) -> Trace:
         raise UsageError(f"{p}: is a directory, not a trace file",
                          hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
     if not p.is_file():
-        raise UsageError(f"trace file {str(p)!r} not found",
-                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
+        old = p.with_name(p.name + ".npz")
+        # earlier versions appended ".npz" to the name given to --trace
+        hint = f"there is {str(old)!r}: pass that name" if p.suffix != ".npz" and old.is_file() \
+            else "trace files are written by 'etrobo-dsl sim --trace FILE'"
+        raise UsageError(f"trace file {str(p)!r} not found", hint=hint)
     try:
         with np.load(p, allow_pickle=False) as npz:
             meta = json.loads(str(npz["meta_json"]))

@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     if args.trace:  # a typo in the trace path is refused before anything moves
         from etrobo_dsl.fileio import check_output_path
 
-        check_output_path(args.trace if args.trace.endswith(".npz") else args.trace + ".npz", "trace")
+        check_output_path(args.trace, "trace")  # the trace is written to exactly this name
     strategy, parsed = _checked(path, args.overrides)
     profile = load_robot(args.robot or strategy.robot or DEFAULT_ROBOT[args.device])
     if args.device not in profile.section("devices"):

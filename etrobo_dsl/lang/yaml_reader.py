@@ -98,6 +98,12 @@ def read_yaml(text: str, path: str) -> tuple[YNode | None, list[Diagnostic]]:
         hint = next((h for k, h in _YAML_HINTS.items() if k in problem + context), None)
         if mark is not None and 0 <= mark.index < len(text) and text[mark.index] == "\t":
             hint = _TAB_HINT
+        if "maximum nesting depth" in problem:
+            # newer libyaml stops deep nesting itself, before our own depth check sees it
+            diags.append(diag("E008", f"the YAML is nested more than {MAX_YAML_DEPTH} levels deep",
+                              Span(path, line, col, line, col + 1),
+                              "a strategy needs only a few levels; flatten it"))
+            return None, diags
         diags.append(diag("E002", f"YAML syntax error: {problem}{context}",
                           Span(path, line, col, line, col + 1), hint))
         return None, diags

@@ -96,7 +96,7 @@ def step(s: "Simulator") -> None:
     f_enc, mat_w, mat_h, reach, t_end, zcells, znx, zsize = s._k2
     zi = (int(ny * 0.004) + 1) * znx + int(nx * 0.004) + 1  # Zones: 250 mm cells, one border
     zone = zcells[zi] if 0 <= zi < zsize else 0
-    blocked = False
+    blocked = 0  # a bit mask of blocked wheels (see _boards), or 1 for an obstacle
     lv = s.levels
     phi = 0.0
     if zone & Z_BOARD or lv[0] >= 0 or lv[1] >= 0 or lv[2] >= 0:
@@ -123,7 +123,7 @@ def step(s: "Simulator") -> None:
                 s.mark(t, "contact", m, "sim")
             s.scorer.contact(t, names, train)
         if names:
-            blocked = True  # an obstacle stops the robot (and counts as moved)
+            blocked = 1  # an obstacle stops the robot (and counts as moved)
     if blocked:
         s.v = s.om = 0.0  # wheels stall against the step or block: encoders stop
     else:

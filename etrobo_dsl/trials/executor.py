@@ -151,19 +151,8 @@ class DaskExecutor(Executor):
         distributed = _import_distributed()
         self._cluster: Any = None
         if scheduler:
-            try:
-                self._client = distributed.Client(scheduler, timeout=connect_timeout_s,
-                                                  set_as_default=False)
-            except (OSError, TimeoutError, ValueError) as exc:
-                raise UsageError(
-                    f"cannot reach the Dask scheduler at {scheduler} "
-                    f"(no answer within {connect_timeout_s:g} s: {type(exc).__name__})",
-                    hint="start it with `dask scheduler` and workers with "
-                         "`dask worker tcp://HOST:8786`, or drop --scheduler for a local cluster",
-                ) from None
-            info = self._client.scheduler_info()
-            self.workers = max(1, sum(int(w.get("nthreads", 1)) for w in
-                                      info.get("workers", {}).values()))
+            self._client = None
+            self._client, self.workers = self._connect(distributed, scheduler, connect_timeout_s)
         else:
             n = default_workers() if workers is None else int(workers)
             if n < 1:
@@ -181,6 +170,37 @@ class DaskExecutor(Executor):
                     hint="try --engine local, or start `dask scheduler` and pass --scheduler",
                 ) from None
             self.workers = n
+
+    @staticmethod
+    def _connect(distributed: Any, scheduler: str, timeout_s: float) -> tuple[Any, int]:
+        """A client of the scheduler at ``scheduler`` and its worker threads, or a
+        :class:`UsageError` within a few seconds, whatever is (or is not) listening."""
+        from etrobo_dsl.trials.scheduler_probe import SchedulerUnreachable, probe_scheduler, within
+
+        if timeout_s <= 0:
+            raise UsageError(f"the scheduler connect timeout must be positive, got {timeout_s:g} s")
+        made: list[Any] = []
+
+        def client() -> tuple[Any, int]:
+            c = distributed.Client(scheduler, timeout=timeout_s, set_as_default=False)
+            made.append(c)
+            info = c.scheduler_info()
+            threads = sum(int(w.get("nthreads", 1)) for w in info.get("workers", {}).values())
+            return c, max(1, threads)
+
+        try:
+            # the probe proves a scheduler answers; the client's own handshake then has
+            # a deadline too, in case the peer stops answering in between
+            probe_scheduler(scheduler, timeout_s)
+            return within(timeout_s + 2.0, client, "scheduler client")
+        except SchedulerUnreachable as exc:
+            for c in made:  # a client made before a deadline passed is not kept
+                threading.Thread(target=c.close, daemon=True).start()
+            raise UsageError(
+                f"cannot reach the Dask scheduler at {scheduler} ({exc.why})",
+                hint="start it with `dask scheduler` and workers with "
+                     "`dask worker tcp://HOST:8786`, or drop --scheduler for a local cluster",
+            ) from None
 
     def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
         from distributed import as_completed
@@ -211,12 +231,14 @@ class DaskExecutor(Executor):
 
 
 def make_executor(engine: str = "local", *, workers: int | None = None,
-                  scheduler: str | None = None) -> Executor:
-    """The executor the CLI options name (``--engine``, ``--workers``, ``--scheduler``)."""
+                  scheduler: str | None = None,
+                  connect_timeout_s: float = DASK_CONNECT_TIMEOUT_S) -> Executor:
+    """The executor the CLI options name (``--engine``, ``--workers``, ``--scheduler``);
+    ``connect_timeout_s`` bounds the wait for a scheduler."""
     if scheduler and engine == "local":
         engine = "dask"  # an address only makes sense for the cluster engine
     if engine == "local":
         return LocalExecutor(workers)
     if engine == "dask":
-        return DaskExecutor(scheduler, workers)
+        return DaskExecutor(scheduler, workers, connect_timeout_s=connect_timeout_s)
     raise UsageError(f"unknown engine '{engine}'", hint="use --engine local or --engine dask")

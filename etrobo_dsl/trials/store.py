@@ -41,6 +41,14 @@ class LoadedResults:
         return {k for k, r in self.records.items() if r.get("status") == "ok"}
 
 
+def _json_reason(exc: json.JSONDecodeError) -> str:
+    """``not JSON: Expecting value at column 1``.  Some of json's messages already end
+    in "at" ("Unterminated string starting at"): the column then follows directly."""
+    msg = exc.msg.rstrip()
+    joiner = " " if msg.endswith(" at") else " at "
+    return f"not JSON: {msg}{joiner}column {exc.colno}"
+
+
 def load_results(path: str | Path) -> LoadedResults:
     """Read a results file; a missing file is an empty result."""
     loaded = LoadedResults()
@@ -57,7 +65,7 @@ def load_results(path: str | Path) -> LoadedResults:
         try:
             record = json.loads(line)
         except json.JSONDecodeError as exc:
-            loaded.bad_lines.append(BadLine(str(p), number, f"not JSON: {exc.msg} at column {exc.colno}"))
+            loaded.bad_lines.append(BadLine(str(p), number, _json_reason(exc)))
             continue
         if not isinstance(record, dict) or not isinstance(record.get("key"), str):
             loaded.bad_lines.append(BadLine(str(p), number, "not a trial record (no 'key')"))

@@ -85,6 +85,21 @@ def test_t_junction_needs_deep_black_over_the_length() -> None:
     assert first_true(det, Tick(threshold=0.5), crossbar) == 10 + 29
 
 
+def test_t_junction_ignores_the_line_it_starts_on() -> None:
+    """A reset with the sensor already on deep black (a start on the line) does not
+    count that black: the detector arms only once the light has left it."""
+    det = TJunction({"length": 10.0})
+    on_line = [(1.0, 0.2)] * 50  # 50 mm inside the line from the reset on
+    assert first_true(det, Tick(threshold=0.5), on_line) is None
+    # leaving the line arms it; the crossbar after that is found over its length
+    leave_then_bar = [(1.0, 0.2)] * 20 + [(1.0, 0.6)] * 5 + [(1.0, 0.3)] * 20
+    assert first_true(det, Tick(threshold=0.5), leave_then_bar) == 20 + 5 + 9
+    # a second reset while on black disarms it again
+    tick = Tick(threshold=0.5, light=0.2)
+    assert first_true(det, tick, [(1.0, 0.6), (1.0, 0.2)] + [(1.0, 0.2)] * 12) == 10
+    assert first_true(det, tick, [(1.0, 0.2)] * 30) is None
+
+
 def test_line_lost_and_found() -> None:
     lost = LineLost({"length": 40.0})
     steps = [(1.0, 0.3)] * 5 + [(1.0, 0.95)] * 60

@@ -42,6 +42,17 @@ def test_corrupt_line_reported_with_its_number_and_others_kept(tmp_path: Path) -
     assert sorted(loaded.records) == ["a", "c"]
     assert [b.line for b in loaded.bad_lines] == [2, 3]
     assert str(loaded.bad_lines[0]).startswith(f"{out}:2: corrupt record")
+    # json's own message ends in "at" here: the reason must not read "starting at at"
+    assert loaded.bad_lines[0].reason == "not JSON: Unterminated string starting at column 14"
+    assert loaded.bad_lines[1].reason == "not a trial record (no 'key')"
+    assert all(" at at " not in str(b) for b in loaded.bad_lines)
+
+
+def test_a_json_message_without_at_gets_its_column(tmp_path: Path) -> None:
+    out = tmp_path / "r.jsonl"
+    out.write_text('{"key": "a", "status": "ok"}\n}{\n')
+    reason = load_results(out).bad_lines[0].reason
+    assert reason == "not JSON: Expecting value at column 1"
 
 
 def test_a_half_written_last_line_does_not_swallow_the_next_record(tmp_path: Path) -> None:
