@@ -21,6 +21,7 @@ imports the simulator (lazily, when a rehearsal is built).
 from __future__ import annotations
 
 import shutil
+import time
 import weakref
 from typing import Any
 
@@ -130,15 +131,37 @@ class RehearsalDevice:
         self.rehearsal = rehearsal
         self.period_s = ev3.period_s
         self.timer = ev3.timer
+        # Wall-clock loop accounting. The adapter's own timer runs on the fake's
+        # simulated clock, which only moves inside ``sleep`` (where the simulator
+        # steps), so its loop time is always 0. The work of a tick -- adapter reads,
+        # interpreter, adapter writes -- is the wall time from the end of one
+        # ``sync`` to the start of the next; the simulator's physics is left out.
+        self._mark: float | None = None
+        self._ticks = 0
+        self._total_s = 0.0
+        self._max_s = 0.0
+        self._over = 0
 
     def read(self) -> Reading:
+        if self._mark is None:
+            self._mark = time.perf_counter()  # the first tick starts at its first read
         return self.ev3.read()
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
         self.ev3.write(left_pct, right_pct, steer_deg)
 
     def sync(self) -> bool:
-        return self.ev3.sync() and self.rehearsal.alive
+        now = time.perf_counter()
+        if self._mark is not None:
+            loop = now - self._mark
+            self._ticks += 1
+            self._total_s += loop
+            self._max_s = max(self._max_s, loop)
+            self._over += loop > self.period_s
+        try:
+            return self.ev3.sync() and self.rehearsal.alive
+        finally:
+            self._mark = time.perf_counter()
 
     def stop_all(self) -> None:
         self.ev3.stop_all()
@@ -149,12 +172,21 @@ class RehearsalDevice:
         try:
             return self.ev3.calibration_sample(surface)
         finally:
+            self._mark = None  # the prompts are not a control tick
             r.calibrating = None
             r._publish(r._reading)  # the robot is back at the start: show the course again
             r.fake.publish()
 
     def timing(self) -> dict[str, float | int]:
-        return self.ev3.timing()
+        """The adapter's schedule (ticks, deadlines on the simulated clock) with the
+        measured wall-clock loop time of the adapter code path; ``over_period_ticks``
+        counts ticks whose work alone took longer than the period on this machine."""
+        timing = dict(self.ev3.timing())
+        if self._ticks:
+            timing["mean_loop_ms"] = round(self._total_s / self._ticks * 1000.0, 3)
+            timing["max_loop_ms"] = round(self._max_s * 1000.0, 3)
+        timing["over_period_ticks"] = self._over
+        return timing
 
     def close(self) -> None:
         self.ev3.close()

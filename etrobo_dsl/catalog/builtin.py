@@ -40,7 +40,8 @@ ACTIONS: tuple[Primitive, ...] = (
          P("time", Dim.TIME, None, min=0.0, doc="stop after this long")),
         "Open-loop drive: fixed steering and wheel powers, for a distance or a time "
         "(seed Figure L: back up 0 deg, -30/-30 for 15 mm; turn 55 deg, 80/0 for 50 mm).",
-        completes=True, technology="running mechanism"),
+        # mechanisms/running/drive.py stops only on one of them: without both it runs on
+        completes=True, completes_when=("distance", "time"), technology="running mechanism"),
     Primitive(
         "straight", Kind.ACTION,
         (P("distance", Dim.LENGTH, None, True, doc="signed: negative drives backwards"),

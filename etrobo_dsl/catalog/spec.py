@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import Iterable
 
 from etrobo_dsl.units import Dim
 
@@ -61,6 +62,9 @@ class Primitive:
     events: tuple[str, ...] = ()
     #: whether the action completes by itself (raises `done`)
     completes: bool = False
+    #: when not empty, a completing action completes only if at least one of these
+    #: arguments is given (`drive` without `distance` or `time` runs for ever)
+    completes_when: tuple[str, ...] = ()
     #: for a condition: "bool" (a detector) or a Dim (a reading to compare: distance)
     value: Dim | str | None = None
     #: for an action: the type of the value it produces (`-> layout`), if any
@@ -72,6 +76,12 @@ class Primitive:
     #: requirement ids / element technologies this primitive realises (traceability)
     technology: str = ""
     tags: tuple[str, ...] = field(default=())
+
+    def completes_with(self, given: Iterable[str]) -> bool:
+        """Whether the action completes when called with the arguments named ``given``."""
+        if not self.completes:
+            return False
+        return not self.completes_when or any(n in self.completes_when for n in given)
 
     def param(self, name: str) -> ParamSpec | None:
         for p in self.params:

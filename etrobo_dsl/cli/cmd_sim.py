@@ -47,7 +47,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategies", nargs="+", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
     parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
     add_common(parser)
-    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to FILE (.npz, for 'etrobo-dsl plot')")
+    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to exactly FILE (an .npz archive, for 'etrobo-dsl plot')")
     parser.add_argument("--plot", metavar="FILE.png",
                         help="draw the run (course, path, signals) to FILE.png")
     parser.add_argument("--events", action="store_true",

@@ -202,9 +202,10 @@ def check_same_meaning(strategy: Strategy, text: str, syntax: str, path: str) ->
 
 def _too_large(path: str, syntax: str, size: int | None) -> LoadResult:
     """E008; ``size`` None when reading stopped at the limit (a device, a growing file)."""
-    amount = f"{size / 1e6:.1f} MB" if size is not None else f"over {MAX_INPUT_BYTES / 1e6:.0f} MB"
-    d = diag("E008", f"the file is {amount}; strategies are limited to "
-                     f"{MAX_INPUT_BYTES / 1e6:.0f} MB", Span(path, 1, 1, 1, 1),
+    limit = f"{MAX_INPUT_BYTES / 1e6:g} MB ({MAX_INPUT_BYTES:,} bytes)"
+    amount = f"{size:,} bytes" if size is not None else f"over {MAX_INPUT_BYTES / 1e6:g} MB"
+    d = diag("E008", f"the file is {amount}; strategies are limited to {limit}",
+             Span(path, 1, 1, 1, 1),
              "is this the right file? a strategy is a few hundred lines")
     return LoadResult(None, (d,), "", path, syntax)
 

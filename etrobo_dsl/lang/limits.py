@@ -6,8 +6,11 @@ strategy (both courses, every section and machine) is a few hundred lines.
 
 from __future__ import annotations
 
-#: bytes; a file above this is refused before it is parsed (E008)
-MAX_INPUT_BYTES = 5 * 1024 * 1024
+#: bytes; a file above this is refused before it is parsed (E008). Lint time is linear
+#: in size; measured with benchmarks/bench_lint_size.py, a strategy of ~10,000 states
+#: fills 1 MB and lints in about 2 s CPU and 70 MB (5 MB would take ~10 s and 250 MB),
+#: while the seed's largest strategy is a few KB: the limit refuses only wrong files.
+MAX_INPUT_BYTES = 1_000_000
 
 #: nesting of YAML mappings/lists. libyaml's scanner slows down quadratically with
 #: flow nesting, so the reader stops at this depth while it streams the events.

@@ -220,18 +220,24 @@ class LintContext:
         """Where ``word`` is written inside ``span`` (for fixes); ``None`` if not found."""
         if span is None or not self.lines:
             return None
-        import re
-
-        pattern = re.compile(rf"(?<![\w]){re.escape(word)}(?![\w])")
+        if not word:
+            return None
+        # str.find, not a compiled pattern per word: many findings with distinct words
+        # would recompile (and evict re's cache) once each
         found: Span | None = None
         for line_no in range(span.line, min(span.end_line, len(self.lines)) + 1):
             text = self.lines[line_no - 1]
             start = span.column - 1 if line_no == span.line else 0
-            stop = span.end_column - 1 if line_no == span.end_line else len(text)
-            for m in pattern.finditer(text, start, max(start, stop)):
-                found = Span(span.file, line_no, m.start() + 1, line_no, m.end() + 1)
-                if not last:
-                    return found
+            stop = max(start, span.end_column - 1 if line_no == span.end_line else len(text))
+            at = text.find(word, start, stop)
+            while at >= 0:
+                end = at + len(word)
+                if not (at > 0 and _word_char(text[at - 1])) and \
+                        not (end < stop and _word_char(text[end])):
+                    found = Span(span.file, line_no, at + 1, line_no, end + 1)
+                    if not last:
+                        return found
+                at = text.find(word, at + 1, stop)
         return found
 
     # ------------------------------------------------------------------ robot, courses
@@ -377,3 +383,8 @@ def course_time_limit(name: str) -> float | None:
                 break
         _TIME_LIMITS[name] = value
     return _TIME_LIMITS[name]
+
+
+def _word_char(ch: str) -> bool:
+    """What the old ``\\w`` boundary meant: letters, digits, underscore."""
+    return ch.isalnum() or ch == "_"

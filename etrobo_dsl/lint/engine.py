@@ -12,6 +12,7 @@ from etrobo_dsl.lint.config import LintConfig, matches, pattern_is_known, severi
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.registry import Rule, rule_from_module, syntax_rules
 from etrobo_dsl.lint.suppress import apply_suppressions, find_suppressions
+from etrobo_dsl.lint.util import suggestion_budget
 from etrobo_dsl.requirements import Requirements
 
 
@@ -102,9 +103,10 @@ def _order(d: Diagnostic) -> tuple[object, ...]:
 def run_rules(ctx: LintContext, config: LintConfig) -> list[Diagnostic]:
     """Raw findings of every enabled per-file rule (no suppression yet)."""
     out: list[Diagnostic] = []
-    for rule in all_rules():
-        if rule.check is not None and _enabled(rule.code, rule.name, config):
-            out.extend(rule.check(ctx))
+    with suggestion_budget():  # keeps many wrong names in a big file linear
+        for rule in all_rules():
+            if rule.check is not None and _enabled(rule.code, rule.name, config):
+                out.extend(rule.check(ctx))
     return out
 
 

@@ -146,9 +146,11 @@ class DaskExecutor(Executor):
         workers: int | None = None,
         *,
         processes: bool = True,
-        connect_timeout_s: float = DASK_CONNECT_TIMEOUT_S,
+        connect_timeout_s: float | None = None,
     ) -> None:
         distributed = _import_distributed()
+        if connect_timeout_s is None:  # read now, so a test (or a caller) can lower it
+            connect_timeout_s = DASK_CONNECT_TIMEOUT_S
         self._cluster: Any = None
         if scheduler:
             self._client = None
@@ -232,9 +234,10 @@ class DaskExecutor(Executor):
 
 def make_executor(engine: str = "local", *, workers: int | None = None,
                   scheduler: str | None = None,
-                  connect_timeout_s: float = DASK_CONNECT_TIMEOUT_S) -> Executor:
+                  connect_timeout_s: float | None = None) -> Executor:
     """The executor the CLI options name (``--engine``, ``--workers``, ``--scheduler``);
-    ``connect_timeout_s`` bounds the wait for a scheduler."""
+    ``connect_timeout_s`` bounds the wait for a scheduler (default
+    :data:`DASK_CONNECT_TIMEOUT_S`)."""
     if scheduler and engine == "local":
         engine = "dask"  # an address only makes sense for the cluster engine
     if engine == "local":

@@ -55,10 +55,13 @@ def within(seconds: float, fn: Callable[[], T], what: str) -> T:
 
 def _describe(exc: BaseException) -> str:
     name = type(exc).__name__
-    if isinstance(exc, MemoryError):  # a garbage frame length asked for terabytes
-        return "the peer's answer is not the Dask protocol (MemoryError decoding it)"
     text = str(exc).strip().splitlines()[0][:160] if str(exc).strip() else ""
-    return f"{name}: {text}" if text else name
+    detail = f"{name}: {text}" if text else name
+    if isinstance(exc, OSError):  # refused, reset, closed, or the connect timed out
+        return detail
+    # MemoryError: a garbage frame length asked for terabytes; ValueError, TypeError,
+    # msgpack's errors...: bytes that do not decode as Dask messages
+    return f"the peer's answer is not the Dask protocol ({detail})"
 
 
 async def _ask_identity(address: str, timeout_s: float) -> dict[str, Any]:

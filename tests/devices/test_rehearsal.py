@@ -37,6 +37,8 @@ def test_line_trace_around_the_oval_through_ev3dev2(tmp_path: Path, capsys: pyte
     assert all(fake.is_stopped(p) for p in ("outA", "outB", "outC"))
     timing = device.timing()
     assert timing["ticks"] == result.ticks and timing["deadlines_missed"] == 0
+    # the loop time is the adapter code path's wall time, not the simulated clock's 0
+    assert 0.0 < timing["mean_loop_ms"] <= timing["max_loop_ms"]
     device.close()
 
 
@@ -48,9 +50,11 @@ def test_run_command_rehearses_and_writes_a_plottable_trace(tmp_path: Path,
     assert code == 0, out
     assert "rehearsal on oval: completed" in out
     assert "deadlines missed" in out
+    assert "mean 0.000 ms" not in out and "max 0.000 ms" not in out
     t = load_trace(trace)
     assert t.meta["device"] == "ev3dev" and t.meta["rehearsal"] is True
     assert t.meta["timing"]["ticks"] == len(t)
+    assert t.meta["timing"]["mean_loop_ms"] > 0.0
     assert t.meta["end_reason"] == "plan_complete"
     # odometry went round: the path spans the oval and heading turned a full lap
     assert t["x_mm"].max() - t["x_mm"].min() > 1000

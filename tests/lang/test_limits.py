@@ -78,4 +78,4 @@ def test_a_device_behind_a_strategy_name_is_read_only_up_to_the_limit(tmp_path) 
     link = tmp_path / "zero.etr"
     link.symlink_to("/dev/zero")
     r = load_file(link)
-    assert [d.code for d in r.diagnostics] == ["E008"] and "over 5 MB" in r.diagnostics[0].message
+    assert [d.code for d in r.diagnostics] == ["E008"] and "over 1 MB" in r.diagnostics[0].message

@@ -40,25 +40,26 @@ from __future__ import annotations
 from typing import Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
-from etrobo_dsl.ir import Section
+from etrobo_dsl.ir import Call, Section
 from etrobo_dsl.lint.context import LintContext
+from etrobo_dsl.lint.util import given_args
 
 CODE = "E502"
 NAME = "section-without-until"
 SEVERITY = Severity.ERROR
 
 
-def _completes(ctx: LintContext, func: str) -> bool:
-    if func in ctx.machines:
+def _completes(ctx: LintContext, call: Call) -> bool:
+    if call.func in ctx.machines:
         return True
-    prim = ctx.catalog.get(func)
+    prim = ctx.catalog.get(call.func)
     # an unknown primitive is E101's finding, not this rule's
-    return prim is None or prim.completes
+    return prim is None or prim.completes_with(given_args(prim, call))
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for item in ctx.strategy.plan:
-        if isinstance(item, Section) and item.until is None and not _completes(ctx, item.do.call.func):
+        if isinstance(item, Section) and item.until is None and not _completes(ctx, item.do.call):
             yield Diagnostic(CODE, NAME, SEVERITY, f"section '{item.name}' has no `until` "
                              f"condition and '{item.do.call.func}' never completes, so it never ends", item.span,
                              "add e.g. `until course_distance >= 3900 mm`")

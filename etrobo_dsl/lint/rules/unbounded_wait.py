@@ -1,7 +1,10 @@
 """A state waits on a sensor event that may never come, with no time or distance bound.
 
 Detectors such as `t_junction`, `wheel_stall` or `train_passed` depend on the world:
-if the robot misses the junction, the state waits until the course's time limit.
+if the robot misses the junction, the state waits until the course's time limit. So do
+sensor readings compared with a threshold (`on sonar < 10 cm`, `on light < 20 %`): the
+obstacle may never come that close. Readings of time and travel (`elapsed`,
+`distance`, `heading`, the encoders) are bounds, not such waits.
 A state that leaves only on such events should also have a bound: a `timeout`, a
 transition on `elapsed` or `distance` (or another odometry reading), `done` of an
 action that completes, or a machine-level escape transition.
@@ -12,7 +15,8 @@ Failing example (etr):
     plan { run m() }
     machine m {
       initial a
-      state a { do line_trace(edge=left) on t_junction -> finish }
+      state a { do line_trace(edge=left) on t_junction -> near }
+      state near { do line_trace(edge=left) on sonar < 10 cm -> finish }
       final finish
     }
 
@@ -24,8 +28,12 @@ Passing example (etr):
       initial a
       state a {
         do line_trace(edge=left)
-        on t_junction -> finish
-        timeout 10 s -> finish
+        on t_junction -> near
+        timeout 10 s -> near
+      }
+      state near {
+        do line_trace(edge=left)
+        on sonar < 10 cm or distance >= 500 mm -> finish
       }
       final finish
     }
@@ -41,7 +49,10 @@ Failing example (yaml):
         states:
           a:
             do: line_trace(edge=left)
-            transitions: [{when: t_junction, goto: finish}]
+            transitions: [{when: t_junction, goto: near}]
+          near:
+            do: line_trace(edge=left)
+            transitions: [{when: sonar < 10 cm, goto: finish}]
           finish: final
 
 Passing example (yaml):
@@ -55,8 +66,11 @@ Passing example (yaml):
         states:
           a:
             do: line_trace(edge=left)
-            transitions: [{when: t_junction, goto: finish}]
-            timeout: {after: 10 s, goto: finish}
+            transitions: [{when: t_junction, goto: near}]
+            timeout: {after: 10 s, goto: near}
+          near:
+            do: line_trace(edge=left)
+            transitions: [{when: sonar < 10 cm or distance >= 500 mm, goto: finish}]
           finish: final
 """
 
@@ -64,11 +78,11 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.catalog import Kind
+from etrobo_dsl.catalog import Kind, Primitive
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Binary, Call, Expr, Name, State, Unary
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import walk_expr
+from etrobo_dsl.lint.util import given_args, walk_expr
 from etrobo_dsl.units import Dim
 
 CODE = "W211"
@@ -93,6 +107,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
 
 
 def _sensor_event(ctx: LintContext, state: State) -> str | None:
+    """The first sensor event or sensor reading a transition of ``state`` waits on."""
     for t in state.transitions:
         for node in walk_expr(t.event):
             name = node.id if isinstance(node, Name) else node.func if isinstance(node, Call) \
@@ -100,7 +115,17 @@ def _sensor_event(ctx: LintContext, state: State) -> str | None:
             prim = ctx.catalog.get(name) if name else None
             if prim is not None and prim.kind is Kind.CONDITION and prim.sensor_event:
                 return prim.name
+            if prim is not None and _is_sensor_reading(prim):
+                return f"a `{prim.name}` reading"
     return None
+
+
+def _is_sensor_reading(prim: Primitive) -> bool:
+    """A reading that depends on the world (`sonar`, `light`): compared with a threshold,
+    it may never cross it. Time and encoder readings (`elapsed`, `distance`, `heading`,
+    the encoders) are bounds or progress instead: see :func:`_is_clock`."""
+    return (prim.kind is Kind.CONDITION and isinstance(prim.value, Dim) and bool(prim.sensors)
+            and "encoders" not in prim.sensors)
 
 
 def _bounded(ctx: LintContext, expr: Expr, state: State) -> bool:
@@ -117,7 +142,8 @@ def _bounded(ctx: LintContext, expr: Expr, state: State) -> bool:
     if name == "done":
         prim = ctx.catalog.get(state.do.call.func) if state.do is not None else None
         sub = state.do is not None and state.do.call.func in ctx.machines
-        return sub or (prim is not None and prim.completes)
+        return sub or (prim is not None and state.do is not None
+                       and prim.completes_with(given_args(prim, state.do.call)))
     return False
 
 
