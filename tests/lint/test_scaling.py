@@ -15,7 +15,6 @@ import pytest
 
 from etrobo_dsl.lang.limits import MAX_INPUT_BYTES
 from etrobo_dsl.lint import lint_file, lint_text
-from etrobo_dsl.lint import util
 from etrobo_dsl.lint.util import MAX_LISTED, SUGGEST_BUDGET, suggestion
 
 
@@ -36,7 +35,7 @@ def _count_comparisons(monkeypatch: pytest.MonkeyPatch) -> list[int]:
         seen[0] += len(pool)
         return real(word, pool, n=n, cutoff=cutoff)
 
-    monkeypatch.setattr(util.difflib, "get_close_matches", counting)
+    monkeypatch.setattr(difflib, "get_close_matches", counting)  # util calls it as difflib.*
     return seen
 
 
@@ -49,7 +48,7 @@ def test_did_you_mean_work_is_bounded_per_file(monkeypatch: pytest.MonkeyPatch,
     assert len(e104) == states  # every wrong name is still reported
     assert e104[0].hint == "did you mean 's1'?"  # and the first ones keep their hints
     # unbounded, this is states x states comparisons (160,000 at 400 states)
-    assert seen[0] <= SUGGEST_BUDGET
+    assert 0 < seen[0] <= SUGGEST_BUDGET
 
 
 def test_the_budget_is_per_file(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -57,9 +56,9 @@ def test_the_budget_is_per_file(monkeypatch: pytest.MonkeyPatch) -> None:
     hints = [d.hint or "" for d in big.diagnostics if d.code == "E104"]
     assert not hints[-1].startswith("did you mean")  # spent: the listing fallback
     assert hints[-1].startswith("states: s0, s1,") and hints[-1].endswith("more)")
-    small = lint_text(_wrong_targets(3), "small.etr")
-    assert all((d.hint or "").startswith("did you mean")
-               for d in small.diagnostics if d.code == "E104")
+    small = lint_text(_wrong_targets(3), "small.etr")  # s1x, s2x and s3x (no s3)
+    assert [d.hint for d in small.diagnostics if d.code == "E104"][:2] == [
+        "did you mean 's1'?", "did you mean 's2'?"]
 
 
 def test_a_listing_hint_is_capped() -> None:
