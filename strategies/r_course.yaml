@@ -140,22 +140,23 @@ machines:
         do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=back)
         transitions:
           - when: done
-            goto: ahead
-        req: [REQ01-11]
-      ahead:
-        do: straight(distance=160 mm, speed=30 %)
-        transitions:
-          - when: done
             goto: turn
         req: [REQ01-11]
       turn:
-        do: turn(angle=80 deg, speed=25 %)
+        do: drive(steer=55 deg, left=80 %, right=0 %, distance=50 mm)
+        transitions:
+          - when: done
+            goto: reacquire
+        req: [REQ01-12]
+      reacquire:
+        do: circle_turn(angle=66 deg, radius=290 mm, speed=30 %)
         transitions:
           - when: done
             goto: descend
         req: [REQ01-12]
       descend:
-        do: line_trace(edge=right, profile=on_board)
+        entry: [reanchor(course_distance=13550 mm)]
+        do: line_trace(edge=left, profile=on_board)
         transitions:
           - when: course_distance >= 13590 mm
             goto: step_down

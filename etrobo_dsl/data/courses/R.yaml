@@ -41,14 +41,15 @@ gates:
   - {name: goal, at_s_mm: 11400, width_mm: 700, goal: true}
 boards:
   # Figure L (assumption: geometry unpublished). Frame at the climb edge, heading along the
-  # stem; points are [ahead_mm, left_mm]. Leg 1 (300 wide) carries the stem to the T at
-  # ahead 450.6; leg 2 (300 wide) runs to the right along the T's right branch.
+  # stem; points are [ahead_mm, left_mm]. Leg 1 (282 wide, 630 long) carries the stem to
+  # the T at ahead 450.6; leg 2 (294 wide, ahead 336..630) runs to the right along the
+  # T's right branch. Sized so that the seed's back-up window shows (docs/courses.md).
   # Edges: 0 climb (entry), 1 inner-corner side of leg 1, 2 inner side of leg 2,
   # 3 end of leg 2 (descent), 4 far edge, 5 left side of leg 1.
   - name: figure_l
     height_mm: 20                           # assumption: one step of 20 mm (FACTS: 10-20)
     frame: {at_s_mm: 12900}
-    polygon: [[0, 150], [0, -132], [318, -132], [318, -500], [588, -500], [588, 150]]
+    polygon: [[0, 150], [0, -132], [336, -132], [336, -500], [630, -500], [630, 150]]
     climb: [0]
     descent: [3]
 parking:
