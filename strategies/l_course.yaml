@@ -1,21 +1,31 @@
 # Generated from l_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
-# (equal IR). The reasons behind the numbers are the comments in l_course.etr.
+# (equal IR, the same comments). Edit l_course.etr and run
+# `python -m tests.strategies.twins`.
+# The seed team's L-course strategy (shared/seed/, DIGEST.md "Control strategies").
+# Basic running: straight / curve / sharp-curve sections, each with its own
+# Advanced-PID profile (REQ02-09); the double bridge, the barcode + unspecified area
+# II, the goal gate, then right-angle parking.
 strategy: seed_l_course
 robot: nxtrike
 course: L
 target: 80 s
-req: [REQ02, REQ03-05]
+req: [REQ02, REQ03-05]  # REQ03-05: every motor output is battery-compensated by the runtime
 params:
+  # REQ01-02: the trace on the bridge covers a fixed distance.
   bridge_trace:
     value: 600 mm
     range: [100 mm, 1500 mm]
     doc: trace on the bridge (REQ01-02)
     req: [REQ01-02]
+  # REQ01-04 / REQ01-08 / seed line return: a 60 deg swing found the line within one
+  # back-and-forth in 30/30 runs.
   swing:
     value: 60 deg
     range: [10 deg, 80 deg]
     doc: line-return swing width
     req: [REQ01-04, REQ01-08]
+  # REQ01-21: how far to back into the right-angle space (the seed: 300 mm; the
+  # simulated space, an assumption in L.yaml, needs the rear axle ~350 mm off the line)
   park_depth:
     value: 470 mm
     range: [200 mm, 600 mm]
@@ -27,6 +37,8 @@ calibration:
   threshold: 50 %
   req: [REQ03-01, REQ03-02, REQ03-03, REQ03-04]
 profiles:
+  # Seed table: straight P small I small D 0, max/high/low 100/100/84;
+  # curve P large I medium D medium, 80/80/32; sharp curve P, I, D large, 65/65/26.
   straight:
     controller: advanced_pid(kp=0.8, ki=0.1, kd=0, max=100 %, high=100 %, low=84 %)
     req: [REQ03-06, REQ03-07, REQ02-09]
@@ -57,6 +69,7 @@ plan:
     do: line_trace(edge=left, profile=curve)
     until: course_distance >= 4500 mm
     req: [REQ02-06, REQ02-09]
+  # the sharp-curve profile's lower speed (65 %) to slow down before the bridge
   - section: to_bridge
     do: line_trace(edge=left, profile=sharp)
     until: course_distance >= 4700 mm
@@ -69,10 +82,14 @@ plan:
     as: area_2
     budget: 50 s
     req: [REQ02-07, REQ01-05, REQ01-06, REQ01-07, REQ01-08]
+  # after area II the line return leaves the sensor on the exit line, near the left
+  # curve r 400 (s 8924..9552), but crossing it at up to ~30 deg: pick it up slowly
+  # (a faster trace overshoots and loses it)
   - section: rejoin
     do: line_trace(edge=left, profile=gentle)
     until: distance >= 500 mm
     req: [REQ02-08, REQ02-09]
+  # the goal gate at s 10300
   - section: to_goal
     do: line_trace(edge=left, profile=curve)
     until: course_distance >= 10350 mm
@@ -82,6 +99,8 @@ plan:
     as: right_angle_parking
     req: [REQ01-20, REQ01-21]
 machines:
+  # Line return, the reusable sub-machine (used after the bridge and after area II):
+  # swing left and right until the line is seen.
   line_return:
     params:
       width: 60 deg
@@ -93,11 +112,14 @@ machines:
         transitions:
           - when: done
             goto: found
-        timeout:
+        timeout:  # seed: found within one back-and-forth, 30/30
           after: 6 s
           goto: lost
       found: final
       lost: final
+  # Double bridge: rear-wheel stop -> front-lift climb -> trace a fixed distance ->
+  # step down -> back up to align -> line return if the line is lost. On the L course
+  # (L.yaml) the boards run over s 5091..5891, 10 mm high.
   double_bridge:
     params:
       trace: 600 mm
@@ -109,10 +131,12 @@ machines:
         transitions:
           - when: wheel_stall(for=200 ms)
             goto: square
-        timeout:
+        timeout:  # no stall seen: try the climb anyway
           after: 10 s
           goto: square
         req: [REQ01-01]
+      # the front wheel is against the bridge (s 5091): re-anchor self-position there, and
+      # centre the steering before the surge so that the climb goes straight
       square:
         entry: [reanchor(course_distance=4921 mm)]
         do: drive(steer=0 deg, left=0 %, right=0 %, time=300 ms)
@@ -132,12 +156,14 @@ machines:
           - when: distance >= trace
             goto: step_down
         req: [REQ01-02]
+      # the bridge ends at s 5891: drive the rear wheels well off it
       step_down:
         do: straight(distance=230 mm, speed=30 %)
         transitions:
           - when: done
             goto: align
         req: [REQ01-03]
+      # back up until the rear wheels meet the bridge's end edge (they stall against it)
       align:
         do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=80 mm)
         transitions:
@@ -161,10 +187,16 @@ machines:
             goto: finish
         req: [REQ01-04]
       finish: final
+  # Barcode + unspecified area II: read the barcode, plan the route (sqrt(5) rule, first
+  # two columns trusted, column 1 corrected for an impossible layout), drive it; on
+  # contact (rear-wheel stop) escape at full power; line return afterwards.
   area_2:
     req: [REQ01-05, REQ01-06, REQ01-07, REQ01-08]
     initial: to_curve
     states:
+      # the left curve r 250 (s 6041..6434) is at the limit of what the sensor, 230 mm
+      # ahead of the rear axle, can follow: a stiffer, slower profile on the curve's outer
+      # (right) edge, which also catches the overshoot at the curve's exit
       to_curve:
         do: line_trace(edge=right, profile=tight)
         transitions:
@@ -180,6 +212,7 @@ machines:
           after: 10 s
           goto: square
         req: [REQ01-05]
+      # against the barcode board's edge (s 6734): re-anchor, centre the steering
       square:
         entry: [reanchor(course_distance=6564 mm)]
         do: drive(steer=0 deg, left=0 %, right=0 %, time=300 ms)
@@ -187,12 +220,17 @@ machines:
           - when: done
             goto: climb
         req: [REQ01-05]
+      # the robot arrives ~10 deg to the right of the line (300 mm after a curve it can
+      # barely follow), but the rear-wheel stop squares it on the board's edge (seed), so
+      # it reads straight on from there
       climb:
         do: climb_step()
         transitions:
           - when: done
             goto: read
         req: [REQ01-05]
+      # once the rear wheels are up the sensor is ~20 mm before the start bit (simulated;
+      # L.yaml puts the start bit 280 mm after the climb edge)
       read:
         do: read_barcode(lead=20 mm) -> layout
         transitions:
@@ -218,10 +256,13 @@ machines:
             goto: finish
         req: [REQ01-08]
       finish: final
+  # The obstacle area itself, with the machine-level emergency escape: on contact the
+  # rear wheels stop, so drive straight at full power to escape (seed area II).
   obstacle_run:
     req: [REQ01-07]
     initial: follow
     transitions:
+      # the guard keeps a robot that is already pushing (escape) from re-entering escape
       - when: wheel_stall(for=300 ms)
         if: distance >= 20 mm
         goto: escape
@@ -233,6 +274,7 @@ machines:
           - when: done
             goto: finish
         req: [REQ01-07]
+      # pushing against an obstacle that does not give way must not hold the run
       escape:
         do: escape(power=100 %, distance=100 mm)
         transitions:
@@ -243,19 +285,33 @@ machines:
           goto: finish
         req: [REQ01-07]
       finish: final
+  # Right-angle parking (L.yaml: the space is at s 11900..12250, 60..460 mm right of the
+  # line, open towards it). The seed turns with steering 67 deg until the encoders read
+  # 455/100, backs up 300 mm and turns again. With this robot's 150 mm tread that
+  # encoder ratio is a 55 deg front angle, and the space lies to the right: turn left
+  # 90 deg away from it (the outer right encoder ends the turn at 430 deg, as on the R
+  # course), then back straight into it, deep enough that the whole footprint (60 mm
+  # behind to 250 mm ahead of the rear axle) is inside; a second turn would drive it
+  # out again, so the robot stops there.
   right_angle_parking:
     params:
       depth: 470 mm
     req: [REQ01-20, REQ01-21]
     initial: approach
     states:
+      # REQ01-20: know the running position. The left curve r 300 before the space
+      # (s 10952..11423) turns the robot 90 deg; the trace turns a little ahead of the
+      # line (the sensor leads by 230 mm), so the odometry heading reads -85 deg with the
+      # rear axle at s ~11690 (simulated): re-anchor self-position there
       approach:
+        # the stiffer, slower profile: `slow` lost the curve's inner edge in some runs
         do: line_trace(edge=left, profile=tight)
         transitions:
           - when: heading <= -85 deg
             goto: to_space
             effect: [reanchor(course_distance=11690 mm)]
         req: [REQ01-20]
+      # the turn should start with the rear axle at s ~11960
       to_space:
         do: line_trace(edge=left, profile=slow)
         transitions:

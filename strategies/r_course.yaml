@@ -1,21 +1,32 @@
 # Generated from r_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
-# (equal IR). The reasons behind the numbers are the comments in r_course.etr.
+# (equal IR, the same comments). Edit r_course.etr and run
+# `python -m tests.strategies.twins`.
+# The seed team's R-course strategy (shared/seed/, DIGEST.md "Control strategies").
+# Basic running: straight / curve / sharp-curve sections, each with its own
+# Advanced-PID profile (REQ02-05); turn back right after the first goal gate R to keep
+# the 45 s budget (REQ02-02); then the difficult sections after the goal gate:
+# Figure L, Shinkansen, parallel parking.
 strategy: seed_r_course
 robot: nxtrike
 course: R
 target: 45 s
-req: [REQ02, REQ03-05]
+req: [REQ02, REQ03-05]  # REQ03-05: every motor output is battery-compensated by the runtime
 params:
+  # REQ01-11: back-up before the Figure L turn; 0 mm and 30 mm gave 24/30, outside
+  # 0..30 mm the robot fell off the board, 15 mm was best (seed experiment, 30 runs each).
   back_up:
     value: 15 mm
     range: [0 mm, 30 mm]
     doc: Figure L back-up before the turn (REQ01-11)
     req: [REQ01-11]
+  # REQ01-18: train seen at half its length (20 cm); 25..40 cm/s, so 1 s moves it 25..40 cm.
   train_wait:
     value: 1 s
     range: [0 s, 3 s]
     doc: stand still after the train has passed (REQ01-18)
     req: [REQ01-18]
+  # REQ01-21: the seed backs up 49 mm between the two turns; on the simulated space (an
+  # assumption, R.yaml) 49 mm leaves the footprint over the space's near side.
   park_back:
     value: 10 mm
     range: [0 mm, 60 mm]
@@ -27,6 +38,8 @@ calibration:
   threshold: 50 %
   req: [REQ03-01, REQ03-02, REQ03-03, REQ03-04]
 profiles:
+  # Seed table: straight P small I small D 0, max/high/low 100/100/84;
+  # curve P large I medium D medium, 80/80/32; sharp curve P, I, D large, 65/65/26.
   straight:
     controller: advanced_pid(kp=0.8, ki=0.1, kd=0, max=100 %, high=100 %, low=84 %)
     req: [REQ03-06, REQ03-07, REQ02-05]
@@ -42,6 +55,13 @@ profiles:
   on_board:
     controller: pid(kp=0.6, ki=0, kd=0.05, speed=15 %)
     req: [REQ03-06]
+# Sections on the R course (etrobo_dsl/data/courses/R.yaml, docs/courses.md): straight
+# s 0..3900, curve r 446 to 4600, straight to 5800, curves r 573 + r 859 to 6850,
+# straight to 9000 (first goal gate R at 8800), the return curve r 210 to 9660 (the
+# turn back right), straight to 11660 (goal gate at 11400), left half circle r 300,
+# straight to Figure L (climb edge 12900). course_distance is the rear axle's; the
+# light sensor is 230 mm ahead of it, so each profile switches ~250 mm before the
+# sensor reaches the next kind of line.
 plan:
   - section: start_straight
     do: line_trace(edge=left, profile=straight)
@@ -66,12 +86,19 @@ plan:
   - section: gate_r
     do: line_trace(edge=left, profile=curve)
     until: course_distance >= 8960 mm
-    budget: 20 s
+    budget: 20 s  # REQ02-01: first goal gate R (s 8800) within 20 s
     req: [REQ02-01, REQ02-05]
+  # REQ02-02: turn back right after the first goal gate R. The return curve (r 210 mm)
+  # is tighter than the light sensor, 230 mm ahead of the rear axle, can follow, so
+  # the turn is a steady-circle turn of the rear axle on the curve's radius; it ends
+  # when the sensor meets the return line again, the robot then heading along it.
   - section: turn_back
     do: circle_turn(angle=200 deg, radius=210 mm, speed=50 %)
     until: line_found and distance >= 400 mm
     req: [REQ02-02]
+  # out of the turn the robot overshoots the line to its right side; trace the return
+  # straight on the line's right edge, slowly (15 %) until it has settled: faster, the
+  # trace overshoots again in some randomized runs
   - section: settle
     do: line_trace(edge=right, profile=on_board)
     until: course_distance >= 10100 mm
@@ -79,15 +106,17 @@ plan:
   - section: to_goal
     do: line_trace(edge=right, profile=straight)
     until: course_distance >= 11450 mm
-    budget: 20 s
+    budget: 20 s  # REQ02-03: goal gate (s 11400) within 20 s of the turn
+    goal: true  # the run time (target 45 s) ends at this item
     req: [REQ02-03, REQ02-05]
   - section: after_goal
     do: line_trace(edge=right, profile=sharp)
-    until: course_distance >= 12200 mm
+    until: course_distance >= 12200 mm  # odometry runs ~250 mm short after the turn back
     req: [REQ02-04, REQ02-05]
+  # counted after the goal (REQ02-04), so not part of the 45 s target
   - run: figure_l(back=back_up)
     as: figure_l
-    budget: 30 s  # etrobo: ignore[E401] counted after the goal gate, not part of the 45 s run time
+    budget: 30 s
     req: [REQ02-04]
   - run: shinkansen(wait_after=train_wait)
     as: shinkansen
@@ -96,21 +125,30 @@ plan:
     as: parallel_parking
     req: [REQ01-20, REQ01-21]
 machines:
+  # Figure L: the seed's five steps with its numbers (numbered below), with the states
+  # this robot and board need around them: centre the steering before the climb, and
+  # finish the seed's turn on a steady circle before the trace down the step.
   figure_l:
     params:
       back: 15 mm
     req: [REQ01-09, REQ01-10, REQ01-11, REQ01-12, REQ01-13]
     initial: approach
     states:
+      # 1: trace up to the step until the wheels stop against it, then climb. The seed
+      # traces the left edge here; this run has traced the right edge since the turn
+      # back, so it stays on it and climbs on the right side of the line (REQ01-09).
       approach:
         do: line_trace(edge=right, profile=board)
         transitions:
           - when: wheel_stall(for=200 ms)
             goto: square
-        timeout:
+        timeout:  # no stall seen: try the climb anyway
           after: 10 s
           goto: square
         req: [REQ01-09]
+      # the front wheel is against the climb edge (s 12900): a known place, so re-anchor
+      # self-position there (seed: corrected at each difficult section); centre the
+      # steering before the surge so that the climb goes straight
       square:
         entry: [reanchor(course_distance=12730 mm)]
         do: drive(steer=0 deg, left=0 %, right=0 %, time=300 ms)
@@ -118,15 +156,24 @@ machines:
           - when: done
             goto: climb
         req: [REQ01-09]
+      # the robot arrives ~10 deg to the right of the line (300 mm of straight after the
+      # r 300 curve), but the rear-wheel stop squares it on the climb edge (seed)
       climb:
         do: climb_step()
         transitions:
           - when: done
             goto: find_t
         req: [REQ01-09]
+      # 2: on the board, trace to the T-junction and stop. The seed traces the right edge
+      # here; after the turn back the sensor sits just left of the line, and the left edge
+      # fell off the board far less often in randomized trials (15/16 against 13/16
+      # with sensor noise, simulated)
       find_t:
         do: line_trace(edge=left, profile=on_board)
         transitions:
+          # the crossbar is one line width (20 mm) deep, so a short run of deep black; the
+          # sensor reaches it ~200 mm after the climb, and crossing the line at an angle
+          # before that can look like a T, hence the guard
           - when: t_junction(length=10 mm)
             if: distance >= 150 mm
             goto: back
@@ -135,26 +182,49 @@ machines:
             goto: back
             effect: [stop()]
         req: [REQ01-10]
+      # 3: back up 0 deg, -30/-30 for the back-up distance (seed)
       back:
+        # the T is a known place (the sensor on the crossbar, the rear axle 230 mm behind):
+        # re-anchor self-position there, so what follows does not depend on the climb
         entry: [reanchor(course_distance=13118 mm)]
         do: drive(steer=0 deg, left=-30 %, right=-30 %, distance=back)
         transitions:
           - when: done
             goto: turn
         req: [REQ01-11]
+      # 4: the seed's turn: steering 55 deg, L 80 % / R 0 % for 50 mm of travel. Here it
+      # changes the heading by only ~20 deg (simulated: the steering is still slewing up
+      # from 0 deg), with the rear axle ~190 mm short of leg 2's line (the sensor is 230 mm
+      # ahead of it), and a trace cannot bring the axle onto the line in leg 2's 490 mm
+      # (it left ~10 deg off, too skewed for the Shinkansen's curve; docs/courses.md)
       turn:
         do: drive(steer=55 deg, left=80 %, right=0 %, distance=50 mm)
         transitions:
           - when: done
             goto: reacquire
         req: [REQ01-12]
+      # added between the seed's 4 and 5: finish the turn on a steady circle that ends with
+      # the rear axle on leg 2's line heading down it (r 290 from where the seed's turn
+      # ends). 66 deg, not the remaining ~70: a fixed angle after the seed's open-loop turn
+      # overshoots by the turn's spread, and ending a few degrees short of the line's
+      # heading (towards the r 200 curve) gave 20/20 where 70 deg left 4/20 runs too
+      # skewed for the Shinkansen's curve (trials -n 20 --randomize all, seeds 0-2).
+      # Too little back-up and the front wheel leaves the far edge (edge 4) in this
+      # circle, too much and the rear-right wheel leaves leg 1's inner side (edge 1): the
+      # seed's back-up window (docs/courses.md, Figure L)
       reacquire:
         do: circle_turn(angle=66 deg, radius=290 mm, speed=30 %)
         transitions:
           - when: done
             goto: descend
         req: [REQ01-12]
+      # 5: trace the left edge down leg 2 (seed), then straight over the descent edge
+      # (s 13846) so that no wheel is still up when the line bends left
       descend:
+        # the circle ends at a known place (rear axle ~245 mm down leg 2, s ~13600): re-anchor
+        # there. 13550 keeps the odometry reading ~45 mm short, as the Shinkansen's positions
+        # below assume (13545..13555 gave 19-20/20 with --randomize all; 10 mm either side
+        # of that already loses Shinkansen runs: they hang on these course distances)
         entry: [reanchor(course_distance=13550 mm)]
         do: line_trace(edge=left, profile=on_board)
         transitions:
@@ -168,12 +238,22 @@ machines:
             goto: finish
         req: [REQ01-13]
       finish: final
+  # Shinkansen: wait before the first track for the sonar to see the train go by, wait
+  # 1 s more (seed: 30/30), cross; trace on the platform and stop at the detection
+  # position; cross the second track the same way. Positions are the rear axle's on the
+  # R course (tracks at s 14732 and 15232, the train 80 mm wide; the front wheel is
+  # 170 mm ahead of the rear axle).
+  # Re-anchored at the Figure L T, the odometry reads ~50 mm short here (the trace
+  # cuts the T's corner and the r 200 curve), hence the thresholds below (stops at
+  # s ~14404 and ~14884, the turn-in at ~16236; simulated).
   shinkansen:
     params:
       wait_after: 1 s
     req: [REQ01-18, REQ01-19]
     initial: curve
     states:
+      # the left curve r 200 after Figure L is tighter than the sensor can follow:
+      # steady-circle turn until the sensor meets the line again
       curve:
         do: circle_turn(angle=-120 deg, radius=200 mm, speed=40 %)
         transitions:
@@ -231,6 +311,8 @@ machines:
           - when: done
             goto: cross_2
         req: [REQ01-18]
+      # over the second track and on past the grey marker at s 15700, which an edge trace
+      # would take for the line's edge
       cross_2:
         do: straight(distance=650 mm, speed=60 %)
         transitions:
@@ -238,6 +320,15 @@ machines:
             goto: finish
         req: [REQ01-18]
       finish: final
+  # Parallel parking: turn with steering 67 deg until the encoders read 455/100, back up,
+  # repeat the turn (seed: 27/30). On this course the space is on the left of the line
+  # (R.yaml: s 15900..16500, 110..460 mm left), so the turn is mirrored (-67 deg, the
+  # right wheel the outer one). Two such turns leave the robot facing back along the
+  # line, ~230 mm to its left, minus the back-up. With this robot's 150 mm tread the
+  # seed's 455/100 encoder ratio is a 117 mm radius, i.e. a 55 deg front angle (67 deg
+  # would make the inner wheel stand still), so the front angle follows the ratio; the
+  # outer (right) encoder ends each turn, at 430 deg: the steering keeps turning while it
+  # slews back, and 455 deg overturned the pair by ~10 deg (simulated, default seed).
   parallel_parking:
     params:
       back: 10 mm

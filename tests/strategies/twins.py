@@ -2,42 +2,32 @@
 
 ``python -m tests.strategies.twins`` rewrites ``strategies/*.yaml`` after an edit of
 the ``.etr`` files; ``test_strategies.py`` checks the committed twins are up to date.
-The ``.etr`` files carry the comments (the reasons behind the numbers); the converter
-does not carry comments, so the twin gets a header pointing there and the one inline
-suppression the linter needs.
+The twin is exactly what ``etrobo-dsl convert --to yaml`` writes (comments carried
+over), under a header saying where it comes from.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from etrobo_dsl.lang import load_file, to_yaml
+from etrobo_dsl.lang import convert_source, load_file
 
 STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
 COURSES = ("r_course", "l_course")
 
 HEADER = ("# Generated from {name}.etr by `etrobo-dsl convert --to yaml`: the same strategy\n"
-          "# (equal IR). The reasons behind the numbers are the comments in {name}.etr.\n")
-#: the Figure L budget is counted after the goal gate, so it does not add to the run
-#: time the target limits (see r_course.etr)
-SUPPRESS = "  # etrobo: ignore[E401] counted after the goal gate, not part of the 45 s run time"
+          "# (equal IR, the same comments). Edit {name}.etr and run\n"
+          "# `python -m tests.strategies.twins`.\n")
 
 
 def yaml_twin(name: str) -> str:
     """The YAML text for ``strategies/<name>.yaml``."""
-    result = load_file(STRATEGIES / f"{name}.etr")
+    path = STRATEGIES / f"{name}.etr"
+    result = load_file(path)
     if result.strategy is None:
         raise SystemExit(f"{name}.etr does not load: {result.diagnostics}")
-    lines = to_yaml(result.strategy).splitlines()
-    out: list[str] = []
-    in_figure_l_run = False
-    for line in lines:
-        if line.startswith("  - "):
-            in_figure_l_run = line.strip().startswith("- run: figure_l(")
-        if in_figure_l_run and line.strip().startswith("budget:"):
-            line += SUPPRESS
-        out.append(line)
-    return HEADER.format(name=name) + "\n".join(out) + "\n"
+    text = convert_source(result.strategy, result.source, "etr", "yaml", str(path))
+    return HEADER.format(name=name) + text
 
 
 def main() -> None:
