@@ -61,13 +61,25 @@ profiles:
     controller: pid(kp=1.2, ki=0, kd=0.03, speed=35 %)
     req: [REQ03-06]
 plan:
+  # the robot starts with the sensor on the line's middle, up to 5 mm and 2 deg off
+  # (sim pose randomization): at full speed the weak straight profile let the sensor
+  # drift across the line's right edge before it reacted (1/20); pick the left edge
+  # up slowly first
+  - section: start_edge
+    do: line_trace(edge=left, profile=gentle)
+    until: course_distance >= 250 mm
+    req: [REQ02-06, REQ02-09]
   - section: start_straight
     do: line_trace(edge=left, profile=straight)
     until: course_distance >= 3000 mm
     req: [REQ02-06, REQ02-09]
+  # the sharp profile takes over well inside the curve (s 3000..4765): a profile
+  # change resets the trace's integral, which holds the turn; taking over at 4500, just
+  # before the exit, the robot went straight on, the sensor crossed the line onto the
+  # white beyond it and the robot circled there (2/20 randomized runs, simulated)
   - section: curve_1
     do: line_trace(edge=left, profile=curve)
-    until: course_distance >= 4500 mm
+    until: course_distance >= 3900 mm
     req: [REQ02-06, REQ02-09]
   # the sharp-curve profile's lower speed (65 %) to slow down before the bridge
   - section: to_bridge
@@ -237,8 +249,10 @@ machines:
           - when: done
             goto: plan
         req: [REQ01-05]
+      # the route starts on the barcode board (L.yaml: 300 mm wide, its far end 150 mm
+      # before the grid): the first side-step waits until no wheel can drive off its side
       plan:
-        do: plan_route(layout=layout) -> route
+        do: plan_route(layout=layout, board_width=300 mm, board_gap=150 mm) -> route
         transitions:
           - when: done
             goto: drive
@@ -289,8 +303,8 @@ machines:
   # line, open towards it). The seed turns with steering 67 deg until the encoders read
   # 455/100, backs up 300 mm and turns again. With this robot's 150 mm tread that
   # encoder ratio is a 55 deg front angle, and the space lies to the right: turn left
-  # 90 deg away from it (the outer right encoder ends the turn at 430 deg, as on the R
-  # course), then back straight into it, deep enough that the whole footprint (60 mm
+  # 90 deg away from it (the outer right encoder ends the turn at 470 deg; the R course
+  # uses 430), then back straight into it, deep enough that the whole footprint (60 mm
   # behind to 250 mm ahead of the rear axle) is inside; a second turn would drive it
   # out again, so the robot stops there.
   right_angle_parking:
@@ -304,25 +318,31 @@ machines:
       # line (the sensor leads by 230 mm), so the odometry heading reads -85 deg with the
       # rear axle at s ~11690 (simulated): re-anchor self-position there
       approach:
-        # the stiffer, slower profile: `slow` lost the curve's inner edge in some runs
-        do: line_trace(edge=left, profile=tight)
+        # the slow, damped board profile: `slow` lost the curve's inner edge in some runs,
+        # and `tight` (30 %) let the sensor cut across the line at the curve's exit, onto
+        # the white on its far side, in 2/20 randomized runs (simulated)
+        do: line_trace(edge=left, profile=board)
         transitions:
           - when: heading <= -85 deg
             goto: to_space
             effect: [reanchor(course_distance=11690 mm)]
         req: [REQ01-20]
-      # the turn should start with the rear axle at s ~11960
+      # the turn should start with the rear axle at s ~11955 (simulated): with the turn
+      # below the body then stands square in the middle of the space
       to_space:
         do: line_trace(edge=left, profile=slow)
         transitions:
-          - when: course_distance >= 11960 mm
+          - when: course_distance >= 11955 mm
             goto: turn_in
             effect: [stop()]
         req: [REQ01-20]
+      # the outer right encoder ends the turn at 470 deg: at 430 the robot stood ~9 deg
+      # short of square and its tilted footprint overhung the space in 5/20 randomized
+      # runs (simulated)
       turn_in:
         do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: right_encoder >= 430 deg
+          - when: right_encoder >= 470 deg
             goto: back
         req: [REQ01-21]
       back:

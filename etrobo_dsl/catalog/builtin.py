@@ -99,7 +99,11 @@ ACTIONS: tuple[Primitive, ...] = (
          P("exit_side", kind="enum", choices=("left", "right"), default="right",
            doc="side of the area where the exit line is"),
          P("approach", Dim.LENGTH, 520.0, min=390.0,
-           doc="from the rear axle where follow_route starts to the area's entry side")),
+           doc="from the rear axle where follow_route starts to the area's entry side"),
+         P("board_width", Dim.LENGTH, 0.0, min=0.0,
+           doc="width of a board the route starts on (0: none); the wheels stay on it"),
+         P("board_gap", Dim.LENGTH, 0.0, min=0.0,
+           doc="from that board's far end to the area's entry side")),
         "Plan the path through the 4 x 4 grid: the sqrt(5) rule, first two columns "
         "trusted, column 1 corrected for an impossible layout; produces the route.",
         completes=True, produces="route", technology="route planning"),

@@ -9,7 +9,7 @@ import pytest
 
 from etrobo_dsl.mechanisms.running.follow_route import path_points
 from etrobo_dsl.mechanisms.running.route import (
-    APPROACH_CELLS, CELL_MM, EXIT_CELLS, HALF_WIDTH_MM, OBSTACLE_MM, REAR_CELLS, Leg, bend_shape,
+    APPROACH_CELLS, CELL_MM, EXIT_CELLS, HALF_WIDTH_MM, OBSTACLE_MM, REAR_CELLS, Board, Leg, bend_shape,
     passable, plan_route)
 
 LAYOUTS = list(itertools.product(range(4), repeat=4))
@@ -117,3 +117,58 @@ def test_route_starts_the_given_approach_before_the_grid(approach_mm: float) -> 
 def test_path_points_follow_the_legs() -> None:
     pts = path_points([Leg("straight", 100.0), Leg("arc", angle_deg=90.0, radius_mm=200.0)], 0, 0, 0)
     assert pts[-1][0] == pytest.approx(300.0, abs=0.5) and pts[-1][1] == pytest.approx(200.0, abs=0.5)
+
+
+# the L course's barcode board (L.yaml): 300 mm wide, its far end 150 mm before the grid
+L_BOARD = Board(width_mm=300.0, gap_mm=150.0, wheelbase_mm=170.0, tread_mm=150.0)
+
+
+def _wheels_off_board(x: float, y: float, h: float, board: Board) -> bool:
+    """Independent check in mm: a wheel still short of the board's far end is outside
+    its sides (the board centred on the grid's middle, y = 2 cells)."""
+    end, mid = -board.gap_mm, 2.0 * CELL_MM
+    c, s = math.cos(h), math.sin(h)
+    for ahead, left in ((board.wheelbase_mm, 0.0), (0.0, board.tread_mm / 2), (0.0, -board.tread_mm / 2)):
+        wx, wy = x + ahead * c - left * s, y + ahead * s + left * c
+        if wx < end and abs(wy - mid) > board.width_mm / 2:
+            return True
+    return False
+
+
+@pytest.mark.parametrize("layout", LAYOUTS[::11] + [(1, 1, 2, 3), (2, 1, 0, 0), (1, 3, 0, 2)])
+def test_routes_from_a_board_keep_the_wheels_on_it(layout: tuple[int, ...]) -> None:
+    # without the board the planner side-steps from the route's first millimetre: on
+    # the L course the wheels then drove off the barcode board's side (a fall)
+    route = plan_route(layout, "right", OVERHANG_MM, board=L_BOARD)
+    pts = path_points(route.legs, -APPROACH_CELLS * CELL_MM, 2.0 * CELL_MM, 0.0)
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        h = math.atan2(y1 - y0, x1 - x0)
+        assert not _wheels_off_board(x1, y1, h, L_BOARD)
+        assert not _body_hits(x1, y1, h, route.layout)
+    assert pts[-1][1] == pytest.approx(3.0 * CELL_MM, abs=2.0)
+
+
+def test_board_delays_the_first_side_step() -> None:
+    free = plan_route((1, 1, 2, 3), "right", OVERHANG_MM)
+    assert free.legs[0].kind == "arc"  # side-steps at once: off the board's side
+    path = path_points(free.legs, -APPROACH_CELLS * CELL_MM, 2.0 * CELL_MM, 0.0)
+    assert any(_wheels_off_board(x, y, 0.0, L_BOARD) for x, y in path)
+    held = plan_route((1, 3, 0, 2), "right", OVERHANG_MM, board=L_BOARD)
+    assert held.legs[0].kind == "straight" and not held.corrected
+
+
+def test_board_leaves_most_layouts_passable() -> None:
+    sample = LAYOUTS[::4]
+    corrected = [lay for lay in sample if plan_route(lay, "right", OVERHANG_MM, board=L_BOARD).corrected]
+    # only layouts whose first columns need a side-step longer than the 150 mm between
+    # the board and the grid allows, and the two diagonal walls (all 256: 14 of them)
+    assert len(corrected) <= len(sample) // 10
+    assert all(lay[0] in (1, 2) or lay in ((0, 1, 2, 3), (3, 2, 1, 0)) for lay in corrected)
+
+
+def test_plan_route_action_reads_the_board() -> None:
+    from etrobo_dsl.mechanisms.running.route import PlanRoute
+    action = PlanRoute({"layout": (1, 1, 2, 3), "board_width": 300.0, "board_gap": 150.0},
+                       {"wheelbase_mm": 170.0, "tread_mm": 150.0, "sensor_offset_mm": 60.0})
+    assert action.board == L_BOARD
+    assert PlanRoute({"layout": (1, 3, 0, 2)}, {}).board is None

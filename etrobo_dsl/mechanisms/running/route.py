@@ -23,6 +23,9 @@ The seed's rules [interpreted, DIGEST.md "Area II"]:
   middle (as the L course lays it out): the route ends on it, at most ``EXIT_CELLS``
   past the last column; among the feasible routes the one with the fewest and then
   the smallest sideways moves wins;
+* the route may start on a board before the area (the L course's barcode board,
+  ``Board``): until a wheel has left the board's far end it must stay on the board,
+  so the first sideways move is placed where no wheel drives off the board's side;
 * the first two columns are trusted (read first, least odometry drift); when no route
   exists the layout is taken as misread and column 1 is corrected first (the seed), by
   the fewest bit flips, then columns 3 and 2; ``Route.corrected`` says so.
@@ -71,6 +74,21 @@ STEP_CELLS = 0.1
 EXIT_CELLS = 1.5
 #: the exit line leaves the far side one cell to the side of its middle (L course)
 EXIT_OFFSET_CELLS = 1.0
+#: a wheel on the start board keeps this far inside the board's side (mm): the
+#: route's tracking error, not a measured number
+BOARD_MARGIN_MM = 8.0
+
+
+@dataclass(frozen=True, slots=True)
+class Board:
+    """The board the route starts on, centred on the entry line: ``width_mm`` across,
+    its far end ``gap_mm`` before the area's entry side; the robot's wheels: the front
+    one ``wheelbase_mm`` ahead of the rear axle, the rear ones ``tread_mm`` apart."""
+
+    width_mm: float
+    gap_mm: float
+    wheelbase_mm: float = 170.0
+    tread_mm: float = 150.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -130,8 +148,9 @@ class _Plan:
     """
 
     def __init__(self, layout: Sequence[int], overhang: float,
-                 approach: float = APPROACH_CELLS) -> None:
+                 approach: float = APPROACH_CELLS, board: Board | None = None) -> None:
         self.layout = tuple(layout)
+        self.board = board
         self.approach = approach
         self.n = len(self.layout)
         self.front = overhang
@@ -147,6 +166,21 @@ class _Plan:
                              for i in range(int((self.n - 1) / LANE_STEP_CELLS) + 1))
         self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[float, ...],
                                                          tuple[tuple[float, float, float], ...]] | None] = {}
+
+    def off_board(self, x: float, y: float, h: float) -> bool:
+        """Does a wheel at rear-axle pose (x, y, h) leave the start board by its side?"""
+        b = self.board
+        if b is None:
+            return False
+        end, mid = -b.gap_mm / CELL_MM, self.n / 2.0
+        half = (b.width_mm / 2.0 - BOARD_MARGIN_MM) / CELL_MM
+        c, s = math.cos(h), math.sin(h)
+        for ahead, left in ((b.wheelbase_mm, 0.0), (0.0, b.tread_mm / 2.0), (0.0, -b.tread_mm / 2.0)):
+            a, l = ahead / CELL_MM, left / CELL_MM
+            wx, wy = x + a * c - l * s, y + a * s + l * c
+            if wx < end and abs(wy - mid) > half + 1e-9:
+                return True
+        return False
 
     def hits(self, x: float, y: float, h: float) -> bool:
         """Does the body at rear-axle pose (x, y, heading h rad, + right) touch an obstacle?"""
@@ -190,6 +224,8 @@ class _Plan:
         Exact for the swept rectangle: an obstacle circle at lateral excess e beyond
         the body's side reaches m = sqrt(clear^2 - e^2) past its ends.
         """
+        if self.off_board(x0, y, 0.0):
+            return False  # a lane off the middle while a wheel is still on the board
         hw, c2 = self.hw, self.clear2
         for ox, oy in self.centres:
             e = abs(oy - y) - hw
@@ -207,7 +243,7 @@ class _Plan:
         if not self.straight_clear(earliest, x0, y0):
             return False
         for dx, dy, h in self.bend_poses(y1 - y0):
-            if self.hits(x0 + dx, y0 + dy, h):
+            if self.hits(x0 + dx, y0 + dy, h) or self.off_board(x0 + dx, y0 + dy, h):
                 return False
         end = x0 + bend_shape(y1 - y0)[2]
         return end >= until or self.straight_clear(end, until, y1)
@@ -289,8 +325,9 @@ class _Plan:
         return tuple(legs)
 
 
-def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float) -> Route | None:
-    plan = _Plan(layout, overhang, approach)
+def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float,
+          board: Board | None = None) -> Route | None:
+    plan = _Plan(layout, overhang, approach, board)
     found = plan.best(0, plan.n / 2.0, -approach, exit_y)
     if found is None:
         return None
@@ -310,19 +347,19 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
 
 
 def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
-               approach_mm: float = APPROACH_CELLS * CELL_MM) -> Route:
+               approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None) -> Route:
     """The route through the grid for ``layout`` (a row per column), starting
-    ``approach_mm`` before the entry side."""
+    ``approach_mm`` before the entry side, on ``board`` when given."""
     lay = tuple(int(v) for v in layout)
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
     overhang = overhang_mm / CELL_MM
     approach = approach_mm / CELL_MM
-    route = _best(lay, exit_y, overhang, approach)
+    route = _best(lay, exit_y, overhang, approach, board)
     if route is not None:
         return route
     for alt in _corrections(lay):
-        route = _best(alt, exit_y, overhang, approach)
+        route = _best(alt, exit_y, overhang, approach, board)
         if route is not None:
             return Route(route.legs, route.lanes, alt, corrected=True)
     # nothing passes: go straight along the middle and let the contact escape act
@@ -330,9 +367,10 @@ def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: flo
 
 
 class PlanRoute(Action):
-    """``plan_route(layout, exit_side, approach) -> route``; completes at once."""
+    """``plan_route(layout, exit_side, approach, board_width, board_gap) -> route``;
+    completes at once."""
 
-    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm")
+    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.args = args  # the layout is produced by an earlier state: read it at start
@@ -341,13 +379,18 @@ class PlanRoute(Action):
         # the body's front: light sensor ahead of the front axle, plus a bumper margin
         self.overhang_mm = (robot_value(robot, "wheelbase_mm", 170.0)
                             + robot_value(robot, "sensor_offset_mm", 60.0) + 20.0)
+        width = num(args, "board_width", 0.0)
+        self.board = (Board(width, num(args, "board_gap", 0.0),
+                            robot_value(robot, "wheelbase_mm", 170.0),
+                            robot_value(robot, "tread_mm", 150.0)) if width > 0.0 else None)
 
     def start(self, tick: Tick) -> None:
         layout = value_arg(self.args, "layout")
         if not isinstance(layout, (tuple, list)):
             raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
                                  hint="read the barcode first: read_barcode() -> layout")
-        self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm)
+        self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm,
+                                 self.board)
         finish(self, tick)
 
     def step(self, tick: Tick) -> None:
