@@ -106,6 +106,7 @@ plan:
     do: line_trace(edge=left, profile=curve)
     until: course_distance >= 10350 mm
     budget: 15 s
+    goal: true  # the run time (target 80 s) ends at this item
     req: [REQ02-08, REQ02-09]
   - run: right_angle_parking(depth=park_depth)
     as: right_angle_parking
