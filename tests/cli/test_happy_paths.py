@@ -46,11 +46,6 @@ def test_fmt_prints_rewrites_and_checks(tmp_path: Path, capsys: pytest.CaptureFi
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.etr"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "strategies/*.etr and examples/*.etr (strategies+examples owner; or the formatter in "
-    "etrobo_dsl/lang): `etrobo-dsl fmt --check` says every shipped .etr 'would reformat' "
-    "(aligned '=' and comments collapsed, kp=1.0 -> kp=1, ki=0.0 -> ki=0); the shipped files "
-    "should be in canonical form, or the formatter should keep the author's spelling of numbers"))
 def test_shipped_etr_files_are_in_canonical_form(capsys: pytest.CaptureFixture[str]) -> None:
     files = sorted(str(p.relative_to(ROOT)) for d in ("strategies", "examples") for p in (ROOT / d).glob("*.etr"))
     got = run_cli(["fmt", "--check", *files], capsys)
