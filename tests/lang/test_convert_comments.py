@@ -168,13 +168,29 @@ def _lint_same(original: Path, converted: Path) -> None:
         (d.code, d.message) for d in before.diagnostics]
 
 
+def _suppressed_r_course(tmp_path: Path) -> Path:
+    """A copy of the shipped R strategy (others edit strategies/) whose goal mark is
+    replaced by an `ignore[E401]` suppression on the Figure L run: a clean file whose
+    cleanness depends on a suppression staying on its element."""
+    for f in ("r_course.etr", "requirements.yaml"):
+        shutil.copy(ROOT / "strategies" / f, tmp_path / f)
+    path = tmp_path / "r_course.etr"
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    lines = [ln for ln in lines if ln.strip().split("#")[0].strip() != "goal"]
+    run = next(i for i, ln in enumerate(lines) if ln.lstrip().startswith("run figure_l("))
+    lines[run] = lines[run].rstrip("\n") + "  # etrobo: ignore[E401]\n"
+    path.write_text("".join(lines), encoding="utf-8")
+    assert lint_file(str(path)).diagnostics == ()
+    return path
+
+
 @pytest.mark.parametrize("name, target", [("r_course.etr", "yaml"), ("r_course.yaml", "etr")])
 def test_suppressions_lint_the_same_after_conversion(tmp_path: Path, name: str, target: str) -> None:
-    """The shipped strategies (copied: others edit strategies/) keep `ignore[E401]` on
-    the element it suppresses, so the converted file lints exactly as its source."""
-    for f in ("r_course.etr", "r_course.yaml", "requirements.yaml"):
-        if (ROOT / "strategies" / f).exists():
-            shutil.copy(ROOT / "strategies" / f, tmp_path / f)
+    """A suppression stays on the element it suppresses, so the converted file lints
+    exactly as its source, in both directions."""
+    etr = _suppressed_r_course(tmp_path)
+    if name.endswith(".yaml"):
+        assert main(["convert", str(etr), "--to", "yaml", "-o", str(tmp_path / name)]) == 0
     source = tmp_path / name
     out = tmp_path / f"converted.{target}"
     assert main(["convert", str(source), "--to", target, "-o", str(out)]) == 0
