@@ -19,7 +19,7 @@ from typing import Iterator
 
 from etrobo_dsl.errors import UsageError
 
-__all__ = ["OutputError", "atomic_output", "check_output_path", "write_text_atomic"]
+__all__ = ["OutputError", "atomic_output", "cache_dir", "check_output_path", "write_text_atomic"]
 
 _EXAMPLE_NAME = {"plot": "run.png", "trace": "run.npz", "schema": "schema.json", "matrix": "matrix.md"}
 
@@ -98,3 +98,22 @@ def write_text_atomic(path: str | Path, text: str, what: str = "output") -> Path
         with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
     return p
+
+
+def cache_dir(*sub: str) -> Path | None:
+    """The user's etrobo-dsl cache folder, ``$XDG_CACHE_HOME/etrobo-dsl[/sub...]``
+    (``~/.cache/etrobo-dsl`` by default), created private to the user; ``None`` when
+    ``ETROBO_DSL_NO_CACHE`` is set or the folder cannot be written (then nothing is cached).
+
+    The language layer keeps its parser tables here and the simulator its course
+    images (``cache_dir("rasters")``): one convention, in a module both layers may import.
+    """
+    if os.environ.get("ETROBO_DSL_NO_CACHE"):
+        return None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base, "etrobo-dsl", *sub)
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return folder if os.access(folder, os.W_OK) else None

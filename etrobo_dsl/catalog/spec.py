@@ -8,7 +8,7 @@ stays light.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
 from typing import Iterable
 
@@ -75,7 +75,6 @@ class Primitive:
     sensors: tuple[str, ...] = ()
     #: requirement ids / element technologies this primitive realises (traceability)
     technology: str = ""
-    tags: tuple[str, ...] = field(default=())
 
     def completes_with(self, given: Iterable[str]) -> bool:
         """Whether the action completes when called with the arguments named ``given``."""

@@ -18,8 +18,6 @@ from etrobo_dsl.errors import UsageError
 if TYPE_CHECKING:
     from etrobo_dsl.lint.suppress import Suppression
 
-HELP = "convert a strategy between YAML and .etr"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="a strategy (.etr, .yaml or .yml)")

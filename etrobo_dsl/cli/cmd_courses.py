@@ -7,10 +7,10 @@ from importlib import resources
 
 from etrobo_dsl.robot import shipped_robots
 
-HELP = "list the shipped courses and robot profiles"
-
 
 def shipped_courses() -> list[str]:
+    # the same list as etrobo_dsl.sim.shipped_courses, read here because importing
+    # the simulator's course module pulls in numpy, and this command should stay light
     root = resources.files("etrobo_dsl") / "data" / "courses"
     return sorted(p.name[:-5] for p in root.iterdir() if p.name.endswith(".yaml"))
 

@@ -16,8 +16,6 @@ import sys
 
 from etrobo_dsl.errors import StrategyError, UsageError
 
-HELP = "print or rewrite the canonical text form"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE", help=".etr strategy files, or directories (every .etr file under them)")

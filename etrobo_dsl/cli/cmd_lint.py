@@ -10,8 +10,6 @@ import argparse
 import os
 import sys
 
-HELP = "check strategy files: every problem at once"
-
 
 def _codes(values: list[str] | None) -> list[str]:
     return [c.strip() for v in values or () for c in v.split(",") if c.strip()]

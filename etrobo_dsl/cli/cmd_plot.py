@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-HELP = "draw a run from its trace file"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("trace", metavar="TRACE", help="trace file (.npz) written by 'etrobo-dsl sim --trace'")

@@ -7,8 +7,6 @@ import json
 import sys
 from typing import Any
 
-HELP = "list the primitive catalog"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--kind", choices=("action", "condition", "controller"),

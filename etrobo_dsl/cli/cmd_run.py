@@ -27,8 +27,6 @@ import yaml
 from etrobo_dsl.errors import DeviceError, StrategyError, UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
 
-HELP = "run a strategy on a robot through a device backend"
-
 #: the profile a backend uses when neither --robot nor the strategy names one
 DEFAULT_ROBOT = {"ev3dev": "ev3", "nxt": "nxtrike"}
 

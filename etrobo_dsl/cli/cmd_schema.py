@@ -6,8 +6,6 @@ import argparse
 import json
 import sys
 
-HELP = "print the JSON Schema of the YAML syntax"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")

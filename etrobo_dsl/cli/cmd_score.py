@@ -6,8 +6,6 @@ from __future__ import annotations
 import argparse
 import json
 
-HELP = "simulate the L and R strategies and print the combined score"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from etrobo_dsl.cli.cmd_sim import add_common

@@ -18,8 +18,6 @@ from rich.table import Table
 
 from etrobo_dsl.errors import StrategyError
 
-HELP = "simulate a strategy and print its score"
-
 
 def seed_value(text: str) -> int:
     """``--seed``: a whole number 0 or more (the simulator's random generator takes no other)."""

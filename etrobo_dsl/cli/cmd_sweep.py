@@ -10,8 +10,6 @@ from etrobo_dsl.cli.cmd_trials import (EXIT_CODES_TEXT, add_common_arguments, ch
                                        exit_status, lint_or_report, prepare)
 from etrobo_dsl.errors import UsageError
 
-HELP = "run trials over a parameter grid"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_common_arguments(parser)

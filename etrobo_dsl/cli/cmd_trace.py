@@ -15,8 +15,6 @@ from typing import Any
 
 from etrobo_dsl.errors import UsageError
 
-HELP = "print the requirements traceability matrix"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategies", nargs="+", metavar="STRATEGY",

@@ -14,8 +14,6 @@ from typing import Any, Callable, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
 
-HELP = "run many randomized trials and summarise success rates"
-
 #: the exit codes, shown by ``--help`` (``sweep`` shares them)
 EXIT_CODES_TEXT = (
     "Exit codes: 0 the trials ran (a trial that raised is recorded with its cause, left out "

@@ -1,7 +1,8 @@
 """``etrobo-dsl`` entry point.
 
-Each command is a module ``etrobo_dsl.cli.cmd_<name>`` with ``HELP`` (one line),
-``add_arguments(parser)`` and ``run(args) -> int``. Modules are imported only when
+Each command is a module ``etrobo_dsl.cli.cmd_<name>`` with ``add_arguments(parser)``
+and ``run(args) -> int``; its one-line help lives only in ``COMMANDS`` below, so
+``etrobo-dsl --help`` imports no command module. Modules are imported only when
 their command runs, so ``etrobo-dsl lint`` never imports the simulator.
 """
 

@@ -103,7 +103,6 @@ class EV3DevDevice(PacedAdapter):
         period_s: float | None = None,
     ) -> None:
         self._init_pacing(profile, DEFAULT_PORTS, clock=clock, sleep=sleep, prompt=prompt, period_s=period_s)
-        self._steer_target = 0.0
         self._steer_now = 0.0  # last measured steering angle, for the position control
         self._running = False
         self._last_sonar = (float("-inf"), 255.0)
@@ -202,7 +201,6 @@ class EV3DevDevice(PacedAdapter):
         return int(sensor.value(0))
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:
-        self._steer_target = steer_deg
         m = self._m
         m["left_motor"].duty_cycle_sp = motor_power(left_pct)
         m["right_motor"].duty_cycle_sp = motor_power(right_pct)

@@ -18,6 +18,8 @@ import os
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from etrobo_dsl.fileio import cache_dir as _user_cache_dir
+
 #: bump when the cached layout or the builder's method names change
 FORMAT = 1
 
@@ -62,15 +64,8 @@ def grammar_hash(grammar: str) -> str:
 
 def cache_dir() -> str | None:
     """The user's own cache folder for etrobo-dsl, or ``None`` (no caching)."""
-    if os.environ.get("ETROBO_DSL_NO_CACHE"):
-        return None
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = os.path.join(base, "etrobo-dsl")
-    try:
-        os.makedirs(folder, mode=0o700, exist_ok=True)
-    except OSError:
-        return None
-    return folder if os.access(folder, os.W_OK) else None
+    folder = _user_cache_dir()
+    return None if folder is None else str(folder)
 
 
 def load_cached(grammar: str) -> Tables | None:

@@ -108,12 +108,6 @@ def names_in(expr: Expr | None) -> Iterator[Name]:
             yield node
 
 
-def calls_in(expr: Expr | None) -> Iterator[Call]:
-    for node in walk_expr(expr):
-        if isinstance(node, Call):
-            yield node
-
-
 def given_args(prim: Primitive, call: Call) -> list[str]:
     """Parameter names ``call`` gives: named ones, and positional ones by position."""
     out: list[str] = []

@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from etrobo_dsl.fileio import cache_dir as _user_cache_dir
+
 #: bump when the drawing changes in a way the hashed source text would not show
 RENDERER_VERSION = 1
 
@@ -40,15 +42,7 @@ _code_digest: str | None = None
 def cache_dir() -> Path | None:
     """``$XDG_CACHE_HOME/etrobo-dsl/rasters`` (created), or ``None``: caching off or
     the folder cannot be written."""
-    if os.environ.get("ETROBO_DSL_NO_CACHE"):
-        return None
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(base) / "etrobo-dsl" / "rasters"
-    try:
-        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
-    except OSError:
-        return None
-    return folder if os.access(folder, os.W_OK) else None
+    return _user_cache_dir("rasters")
 
 
 def _code() -> str:
