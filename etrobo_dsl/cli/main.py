@@ -32,6 +32,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "trace": ("cmd_trace", "print the requirements traceability matrix"),
     "run": ("cmd_run", "run a strategy on a robot through a device backend"),
     "courses": ("cmd_courses", "list the shipped courses and robot profiles"),
+    "lsp": ("cmd_lsp", "serve the Language Server Protocol for editors (stdio)"),
 }
 
 EXIT_INTERNAL = 3
