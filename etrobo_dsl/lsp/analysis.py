@@ -44,9 +44,18 @@ class Analysis:
     syntax: str  # "etr" or "yaml"
     diagnostics: tuple[Diagnostic, ...] = ()
     strategy: ir.Strategy | None = None  # this version's, if it loaded
-    index: Index | None = None  # of this version, or of the last version that loaded
     stale: bool = False  # the index is of an earlier version
     lines: list[str] = field(default_factory=list)
+    previous: Index | None = None  # the index of the last version that loaded
+    _index: Index | None = None
+
+    @property
+    def index(self) -> Index | None:
+        """The names of this version, or of the last version that loaded (``stale``).
+        Built on first use: diagnostics, which follow every change, do not wait for it."""
+        if self._index is None and self.strategy is not None:
+            self._index = Index(self.strategy, self.text)
+        return self._index if self.strategy is not None else self.previous
 
 
 def syntax_for(path: str, text: str = "") -> str:
@@ -76,10 +85,8 @@ def analyse(path: str, text: str, previous: Analysis | None = None) -> Analysis:
     report = lint_text(text, lint_path, config=config)
     out = Analysis(path, text, syntax, tuple(config_problem) + report.diagnostics,
                    report.strategy, lines=text.splitlines())
-    if report.strategy is not None:
-        out.index = Index(report.strategy, text)
-    elif previous is not None and previous.index is not None:
-        out.index, out.stale = previous.index, True
+    if report.strategy is None and previous is not None and previous.index is not None:
+        out.previous, out.stale = previous.index, True
     return out
 
 

@@ -10,6 +10,7 @@ from lsprotocol import types
 from pytest_lsp import LanguageClient
 
 from etrobo_dsl.lang import load_text
+from etrobo_dsl.lint import lint_text
 from tests.lsp.support import change, open_doc, position_of
 
 pytestmark = pytest.mark.asyncio
@@ -97,6 +98,9 @@ async def test_rename_a_state_across_the_file(client: LanguageClient, workdir: P
     assert [s.name for s in m_after.states] == \
         [("mount" if s.name == "climb" else s.name) for s in m_before.states]
     assert "climb_step()" in new  # the primitive of the same stem is not touched
+    # every use moved with the definition: the renamed file lints as clean as before
+    assert not [d.code for d in lint_text(new, str(path)).diagnostics if d.is_error]
+    assert new.count("mount") == len(edit.changes[uri]) >= 2
     # a clash with an existing state of the same machine is refused with a reason
     with pytest.raises(Exception, match="exists already"):
         await client.text_document_rename_async(types.RenameParams(TD(uri), pos, "approach"))
