@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -27,9 +28,16 @@ RUNS = [(name, seed, rand) for name in ("r_course.etr", "l_course.etr")
 
 
 def record(strategy: str, seed: int, randomize: str) -> dict[str, Any]:
+    """One run, from the repository root with a relative path: the source locations in
+    the events then read ``strategies/r_course.etr:152`` in every checkout."""
     from etrobo_dsl.simulate import simulate
 
-    out = simulate(ROOT / "strategies" / strategy, seed=seed, randomize=randomize or (), events=True)
+    here = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        out = simulate(f"strategies/{strategy}", seed=seed, randomize=randomize or (), events=True)
+    finally:
+        os.chdir(here)
     return {k: v for k, v in out.items() if k not in WALL_KEYS}
 
 
