@@ -94,7 +94,7 @@ plan:
   # when the sensor meets the return line again, the robot then heading along it.
   - section: turn_back
     do: circle_turn(angle=200 deg, radius=210 mm, speed=50 %)
-    until: line_found and distance >= 400 mm
+    until: line_found and distance >= 400 mm  # etrobo: ignore[W211] a turn that misses the line has left the course
     req: [REQ02-02]
   # out of the turn the robot overshoots the line to its right side; trace the return
   # straight on the line's right edge, slowly (15 %) until it has settled: faster, the

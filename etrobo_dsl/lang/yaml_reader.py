@@ -17,6 +17,7 @@ Scalars keep their text and the tag YAML's resolver gives them (``on`` is a bool
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import re
 from typing import Any
 
 import yaml
@@ -104,6 +105,13 @@ def read_yaml(text: str, path: str) -> tuple[YNode | None, list[Diagnostic]]:
                               Span(path, line, col, line, col + 1),
                               "a strategy needs only a few levels; flatten it"))
             return None, diags
+        missing = _missing_colon(text, line, err.context_mark)
+        if missing is not None:
+            at, key, rest = missing
+            diags.append(diag("E002", f"YAML syntax error: no ':' after the key '{key}'",
+                              Span(path, at[0], at[1], at[0], at[1] + len(key)),
+                              f"a key needs ':' after it: write `{key}: {rest}`"))
+            return None, diags
         diags.append(diag("E002", f"YAML syntax error: {problem}{context}",
                           Span(path, line, col, line, col + 1), hint))
         return None, diags
@@ -113,6 +121,38 @@ def read_yaml(text: str, path: str) -> tuple[YNode | None, list[Diagnostic]]:
         return None, diags
     finally:
         loader.dispose()
+
+
+_KEY_WITHOUT_COLON = re.compile(r"^(\s*)([A-Za-z_][\w-]*)[ \t]+([^\s:#'\"][^:#]*?)\s*(#.*)?$")
+
+
+def _missing_colon(text: str, line: int, context_mark: Any) -> tuple[tuple[int, int], str, str] \
+        | None:
+    """``((line, column), key, value)`` when the syntax error at ``line`` comes from a
+    mapping line written without its colon (``initial go``) just before it: YAML reads
+    that line as a plain scalar and only fails at the next key. ``None`` otherwise."""
+    lines = text.splitlines()
+    candidates = []
+    if context_mark is not None:
+        candidates.append(context_mark.line + 1)
+    before = line - 1
+    while before >= 1 and (not lines[before - 1].strip()
+                           or lines[before - 1].lstrip().startswith("#")):
+        before -= 1
+    candidates.append(before)
+    for number in candidates:
+        if not 1 <= number <= len(lines) or number > line:
+            continue
+        found = _KEY_WITHOUT_COLON.match(lines[number - 1])
+        if found is None or (number < line and line <= len(lines)
+                             and _indent(lines[line - 1]) > len(found.group(1))):
+            continue
+        return (number, len(found.group(1)) + 1), found.group(2), found.group(3)
+    return None
+
+
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip(" "))
 
 
 def _compose(loader: Any, path: str, diags: list[Diagnostic]) -> YNode | None:

@@ -7,7 +7,7 @@ Tarjan pass), so a 2,000-state file lints in milliseconds.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Iterable, Iterator
 
@@ -38,28 +38,54 @@ def exits(state: State) -> list[tuple[str, Span | None]]:
     return out
 
 
+#: the node a state whose exits are already a finding (an unknown target, a dead end)
+#: leads to in the graphs the reachability rules search: it goes to every state, final
+#: ones included, so one mistake is reported once, by its own rule
+ANY = "*"
+
+
+def is_dead_end(machine: Machine, state: State) -> bool:
+    """A non-final state nothing can leave: no transition, no timeout, and no
+    machine-level transition (dead-end-state's finding)."""
+    return not (state.final or state.transitions or state.timeout is not None
+                or machine.transitions)
+
+
 @dataclass
 class MachineGraph:
     machine: Machine
-    edges: dict[str, list[str]]  # state -> targets, machine-level ones included
+    edges: dict[str, list[str]]  # state -> known targets, machine-level ones included
     states: set[str]
     finals: set[str]
+    #: states with an exit to an unknown state, or no exit at all (E104, E204 findings):
+    #: the author meant them to go somewhere, so reachability treats them as going anywhere
+    open: set[str] = field(default_factory=set)
+
+    def _meant(self) -> dict[str, list[str]]:
+        if not self.open:
+            return self.edges
+        meant = {src: list(targets) for src, targets in self.edges.items()}
+        for src in self.open:
+            meant.setdefault(src, []).append(ANY)
+        meant[ANY] = sorted(self.states)
+        return meant
 
     @cached_property
     def reachable(self) -> set[str]:
+        """States the initial state can lead to, as the author meant the machine."""
         init = self.machine.initial
         if init is None or init not in self.states:
             return set()
-        return bfs([init], self.edges)
+        return bfs([init], self._meant()) - {ANY}
 
     @cached_property
     def reaches_final(self) -> set[str]:
-        """States from which some final state can be reached."""
+        """States from which some final state can be reached (as meant, see ``open``)."""
         reverse: dict[str, list[str]] = {}
-        for src, targets in self.edges.items():
+        for src, targets in self._meant().items():
             for t in targets:
                 reverse.setdefault(t, []).append(src)
-        return bfs(self.finals, reverse)
+        return bfs(self.finals, reverse) - {ANY}
 
 
 class Flow:
@@ -72,14 +98,19 @@ class Flow:
         for m in self.ctx.strategy.machines:
             states = self.ctx.states(m)
             level = [t.target for t in m.transitions if t.target in states]
+            unknown_level = any(t.target not in states for t in m.transitions)
             edges: dict[str, list[str]] = {}
+            open_: set[str] = set()
             for s in m.states:
                 if s.final:
                     continue
-                targets = [target for target, _span in exits(s) if target in states]
+                every = [target for target, _span in exits(s)]
+                targets = [target for target in every if target in states]
                 edges.setdefault(s.name, []).extend(targets + level)
+                if unknown_level or len(targets) < len(every) or is_dead_end(m, s):
+                    open_.add(s.name)
             finals = {s.name for s in m.states if s.final}
-            out[id(m)] = MachineGraph(m, edges, set(states), finals)
+            out[id(m)] = MachineGraph(m, edges, set(states), finals, open_)
         return out
 
     def graph(self, machine: Machine) -> MachineGraph:

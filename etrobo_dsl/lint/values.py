@@ -109,6 +109,18 @@ class Analysis(Typer):
     def _check_param(self, p: Param, owner: Machine | None) -> None:
         """A declaration's own default and range are checked like any value."""
         ty = self.infer(p.default, None)
+        meant = self._range_dim(p)
+        if meant is not None and ty.kind == "quantity" and not ty.bare and ty.dim is not meant:
+            # the range says what the param is: blame the default alone, and type the param
+            # as meant so that its uses are not reported again
+            example = format_quantity(p.default.value, _unit_of(meant)) \
+                if isinstance(p.default, Number) else f"a value in {_unit_of(meant)}"
+            self.report("wrong-dimension", f"the default of '{p.name}' is {ty.describe()}, "
+                        f"but its range is {Ty('quantity', meant).describe()}", p.default.span,
+                        f"write the default in the range's unit, e.g. {example}, or fix the "
+                        "range")
+            self._param_ty[(id(owner), p.name)] = Ty("quantity", meant)
+            return
         for bound in (p.low, p.high):
             if bound is not None and ty.kind == "quantity":
                 self.check_value(bound, ParamSpec(p.name, ty.dim), None, f"range of '{p.name}'")
@@ -119,6 +131,19 @@ class Analysis(Typer):
             if owner is None and p.name in self.ctx.overrides:
                 return  # the override replaces the default; it is checked instead
             self._range(p.default, spec, None, f"'{p.name}'")
+
+    def _range_dim(self, p: Param) -> Dim | None:
+        """The dimension both bounds of ``p``'s range agree on, if they have units."""
+        bounds = [b for b in (p.low, p.high) if b is not None]
+        if not bounds:
+            return None
+        silent = Typer(self.ctx, [])
+        dims = {(t.dim, t.bare) for t in (silent.infer(b, None) for b in bounds)
+                if t.kind == "quantity"}
+        if len(dims) != 1:
+            return None
+        dim, bare = next(iter(dims))
+        return None if bare or dim in (None, Dim.NUMBER) else dim
 
     def _check_overrides(self) -> None:
         from etrobo_dsl.lint.types import param_spec_of

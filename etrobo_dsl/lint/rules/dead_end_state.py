@@ -1,7 +1,9 @@
-"""A non-final state has no transition and no timeout: once entered, it is never left
-(only a machine-level transition could still end it).
+"""A non-final state has no transition and no timeout: once entered, it is never left.
 
-Give it a transition (`on done -> next`), a `timeout`, or make it `final`.
+Give it a transition (`on done -> next`), a `timeout`, or make it `final`. In a machine
+with a machine-level transition (`on elapsed >= 5 s -> finish` before the states) a
+state without transitions is not a dead end: it is the way to write "do this until the
+machine-level transition fires".
 
 Failing example (etr):
 
@@ -65,6 +67,7 @@ from typing import Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
+from etrobo_dsl.lint.flow import is_dead_end
 
 CODE = "E204"
 NAME = "dead-end-state"
@@ -73,8 +76,7 @@ SEVERITY = Severity.ERROR
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for m, s in ctx.each_state():
-        if not s.final and not s.transitions and s.timeout is None:
-            escape = " (only a machine-level transition can leave it)" if m.transitions else ""
+        if is_dead_end(m, s):
             yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' of machine "
-                             f"'{m.name}' has no transition and no timeout{escape}",
+                             f"'{m.name}' has no transition and no timeout",
                              s.span, "add `on done -> NEXT`, a `timeout`, or make it final")

@@ -99,6 +99,9 @@ def _check(ctx: LintContext, expr: Expr, do: ActionRef | None) -> Iterator[Diagn
         return  # unknown or not an action: unknown-primitive reports it
     if prim.completes_with(given_args(prim, do.call)):
         return
+    known = {p.name for p in prim.params}
+    if any(a.name is not None and a.name not in known for a in do.call.args):
+        return  # unknown-argument reports the misspelt argument; it may be the one meant
     if prim.completes:  # completes only with one of completes_when, none given
         wanted = " or ".join(f"`{n}`" for n in prim.completes_when)
         why = f"{prim.name}() without {wanted} never completes"

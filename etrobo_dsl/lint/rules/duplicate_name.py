@@ -69,19 +69,23 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     yield from _dups("profile", ((p.name, p.span) for p in st.profiles))
     yield from _dups("param", ((p.name, p.span) for p in st.params))
     yield from _dups("plan item", ((i.name if isinstance(i, Section) else i.label, i.span)
-                                   for i in st.plan))
+                                   for i in st.plan), "the plan")
     for m in st.machines:
-        yield from _dups(f"state of machine '{m.name}'", ((s.name, s.span) for s in m.states))
-        yield from _dups(f"parameter of machine '{m.name}'", ((p.name, p.span) for p in m.params))
+        yield from _dups("state", ((s.name, s.span) for s in m.states), f"machine '{m.name}'")
+        yield from _dups("parameter", ((p.name, p.span) for p in m.params),
+                         f"machine '{m.name}'")
 
 
-def _dups(what: str, items: Iterable[tuple[str, Span | None]]) -> Iterator[Diagnostic]:
+def _dups(what: str, items: Iterable[tuple[str, Span | None]], owner: str = "the strategy"
+          ) -> Iterator[Diagnostic]:
+    """One finding per later definition: "state 'go' is defined twice in machine 'm'"."""
     first: dict[str, Span | None] = {}
     for name, span in items:
         if name not in first:
             first[name] = span
             continue
         where = first[name]
-        yield Diagnostic(CODE, NAME, SEVERITY, f"duplicate {what} '{name}'", span,
+        yield Diagnostic(CODE, NAME, SEVERITY, f"{what} '{name}' is defined twice in {owner}",
+                         span,
                          f"first defined at line {where.line}; rename one" if where
                          else "rename one")

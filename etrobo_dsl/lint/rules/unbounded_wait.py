@@ -76,11 +76,11 @@ Passing example (yaml):
 
 from __future__ import annotations
 
-from typing import Iterator
+from typing import Iterable, Iterator
 
 from etrobo_dsl.catalog import Kind, Primitive
 from etrobo_dsl.diagnostics import Diagnostic, Severity
-from etrobo_dsl.ir import Binary, Call, Expr, Name, State, Unary
+from etrobo_dsl.ir import ActionRef, Binary, Call, Expr, Name, Section, Transition, Unary
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.util import given_args, walk_expr
 from etrobo_dsl.units import Dim
@@ -95,28 +95,49 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         # m.transitions: a machine-level escape applies in every state, so none waits for ever
         if m.transitions or s.final or s.timeout is not None or not s.transitions:
             continue
-        sensor = _sensor_event(ctx, s)
-        if sensor is None:
+        found = _sensor_event(ctx, s.transitions)
+        if found is None:
             continue
-        if any(_bounded(ctx, t.event, s) and (t.guard is None or _bounded(ctx, t.guard, s))
+        if any(_bounded(ctx, t.event, s.do) and (t.guard is None or _bounded(ctx, t.guard, s.do))
                for t in s.transitions):
             continue
+        sensor, culprit = found
         yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' can wait for ever on "
-                         f"{sensor}: nothing bounds it in time or distance", s.span,
+                         f"{sensor}: nothing bounds it in time or distance",
+                         culprit.span or s.span,
                          "add `timeout 10 s -> NEXT` or an `on distance >= ...` fallback")
+    for item in ctx.strategy.plan:
+        if not isinstance(item, Section) or item.until is None:
+            continue
+        sensor = _sensor_in(ctx, item.until)
+        if sensor is None or _bounded(ctx, item.until, item.do):
+            continue
+        yield Diagnostic(CODE, NAME, SEVERITY, f"section '{item.name}' can wait for ever on "
+                         f"{sensor}: nothing bounds it in time or distance",
+                         item.until.span or item.span,
+                         "add a bound, e.g. `until sonar < 10 cm or distance >= 500 mm`")
 
 
-def _sensor_event(ctx: LintContext, state: State) -> str | None:
-    """The first sensor event or sensor reading a transition of ``state`` waits on."""
-    for t in state.transitions:
-        for node in walk_expr(t.event):
-            name = node.id if isinstance(node, Name) else node.func if isinstance(node, Call) \
-                else None
-            prim = ctx.catalog.get(name) if name else None
-            if prim is not None and prim.kind is Kind.CONDITION and prim.sensor_event:
-                return prim.name
-            if prim is not None and _is_sensor_reading(prim):
-                return f"a `{prim.name}` reading"
+def _sensor_event(ctx: LintContext, transitions: Iterable[Transition]
+                  ) -> tuple[str, Transition] | None:
+    """The first sensor event or sensor reading a transition waits on, with the transition."""
+    for t in transitions:
+        sensor = _sensor_in(ctx, t.event)
+        if sensor is not None:
+            return sensor, t
+    return None
+
+
+def _sensor_in(ctx: LintContext, expr: Expr) -> str | None:
+    """The first sensor event or sensor reading ``expr`` waits on, described."""
+    for node in walk_expr(expr):
+        name = node.id if isinstance(node, Name) else node.func if isinstance(node, Call) \
+            else None
+        prim = ctx.catalog.get(name) if name else None
+        if prim is not None and prim.kind is Kind.CONDITION and prim.sensor_event:
+            return prim.name
+        if prim is not None and _is_sensor_reading(prim):
+            return f"a `{prim.name}` reading"
     return None
 
 
@@ -128,22 +149,23 @@ def _is_sensor_reading(prim: Primitive) -> bool:
             and "encoders" not in prim.sensors)
 
 
-def _bounded(ctx: LintContext, expr: Expr, state: State) -> bool:
-    """Whether ``expr`` becomes true by time or travel alone, without a sensor event."""
+def _bounded(ctx: LintContext, expr: Expr, do: ActionRef | None) -> bool:
+    """Whether ``expr`` becomes true by time or travel alone, without a sensor event
+    (``do``: the action running meanwhile, whose `done` may be the bound)."""
     if isinstance(expr, Binary):
         if expr.op == "or":
-            return _bounded(ctx, expr.left, state) or _bounded(ctx, expr.right, state)
+            return _bounded(ctx, expr.left, do) or _bounded(ctx, expr.right, do)
         if expr.op == "and":
-            return _bounded(ctx, expr.left, state) and _bounded(ctx, expr.right, state)
+            return _bounded(ctx, expr.left, do) and _bounded(ctx, expr.right, do)
         return any(_is_clock(ctx, n) for n in walk_expr(expr))
     if isinstance(expr, Unary):
         return False
     name = expr.id if isinstance(expr, Name) else expr.func if isinstance(expr, Call) else None
     if name == "done":
-        prim = ctx.catalog.get(state.do.call.func) if state.do is not None else None
-        sub = state.do is not None and state.do.call.func in ctx.machines
-        return sub or (prim is not None and state.do is not None
-                       and prim.completes_with(given_args(prim, state.do.call)))
+        prim = ctx.catalog.get(do.call.func) if do is not None else None
+        sub = do is not None and do.call.func in ctx.machines
+        return sub or (prim is not None and do is not None
+                       and prim.completes_with(given_args(prim, do.call)))
     return False
 
 

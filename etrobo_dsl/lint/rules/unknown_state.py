@@ -81,7 +81,8 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         for target, span in targets:
             if target in states:
                 continue
-            hint, fixes = suggestion(target, states, ctx.word_span(span, target, last=True),
-                                     "states")
+            at = ctx.word_span(span, target, last=True)
+            hint, fixes = suggestion(target, states, at, "states")
             yield Diagnostic(CODE, NAME, SEVERITY,
-                             f"machine '{m.name}' has no state '{target}'", span, hint, fixes)
+                             f"machine '{m.name}' has no state '{target}'", at or span, hint,
+                             fixes)
