@@ -8,10 +8,12 @@ from __future__ import annotations
 
 from etrobo_dsl.lint.rules import (bad_config, budget_not_time, budget_over_target,
                                    dead_end_state, done_never_fires, duplicate_name,
+                                   impossible_condition,
                                    initial_state, machine_recursion, missing_argument,
                                    missing_sensor, missing_unit, no_final_state,
                                    no_path_to_final, out_of_range, over_time_limit,
                                    plan_undefined_machine, second_goal, section_without_until,
+                                   shadowed_transition,
                                    unbounded_wait, uncovered_requirement, unknown_argument,
                                    unknown_course, unknown_name, unknown_override,
                                    unknown_primitive, unknown_profile, unknown_requirement,
@@ -26,7 +28,7 @@ RULE_MODULES = (
     # E2xx flow and liveness
     initial_state, no_final_state, no_path_to_final, dead_end_state, done_never_fires,
     machine_recursion, value_never_produced, unreachable_state, unbounded_wait,
-    value_before_produced,
+    value_before_produced, impossible_condition, shadowed_transition,
     # E3xx parameters and units
     missing_argument, wrong_type, missing_unit, wrong_dimension, out_of_range,
     unknown_override,
