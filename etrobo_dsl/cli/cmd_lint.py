@@ -1,7 +1,10 @@
 """``etrobo-dsl lint PATH...``: every problem of the strategies at once.
 
 Exit 0 when no finding is at error level, 1 when one is, 2 for usage errors or
-unreadable files.
+unreadable files. ``--fix`` first applies the findings' "did you mean" fixes to the
+files (atomically; comments and layout kept), then reports what is left; ``--diff``
+prints those edits as a unified diff instead, writes nothing, and exits 1 when there
+are any.
 """
 
 from __future__ import annotations
@@ -28,6 +31,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         metavar="NAME=VALUE", help="override a param (validated like its default)")
     parser.add_argument("--requirements", metavar="FILE",
                         help="requirements file to check `req` ids against")
+    parser.add_argument("--fix", action="store_true",
+                        help="apply the machine-applicable fixes (did-you-mean replacements) "
+                        "in place, then report what is left")
+    parser.add_argument("--diff", action="store_true",
+                        help="show the edits --fix would make as a unified diff; write "
+                        "nothing (exit 1 if there are any)")
     parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
                         help="colour the text output (auto: only on a terminal)")
 
@@ -64,8 +73,35 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.requirements}: no such requirements file")
     config = load_config(os.path.dirname(os.path.abspath(files[0])))
     config = config.merged(select=select, ignore=ignore, requirements=args.requirements)
+    if args.fix or args.diff:
+        status = _fix(files, args, config)
+        if args.diff:
+            return status
     reports = lint_paths(files, overrides=args.overrides, config=config)
     color = args.color == "always" or (args.color == "auto" and args.format == "text"
                                        and sys.stdout.isatty())
     sys.stdout.write(format_diagnostics(reports, args.format, color=color))
     return 1 if any(r.has_errors for r in reports) else 0
+
+
+def _fix(files: list[str], args: argparse.Namespace, config: object) -> int:
+    """Apply (``--fix``) or show (``--diff``) the fixes; 1 when ``--diff`` has edits."""
+    from etrobo_dsl.lint.fix import fix_file, unified_diff, write_fixes
+
+    fixed = changed = 0
+    for path in files:
+        result = fix_file(path, overrides=args.overrides, config=config)  # type: ignore[arg-type]
+        if not result.changed:
+            continue
+        changed += 1
+        fixed += result.fixed
+        if args.diff:
+            sys.stdout.write(unified_diff(result))
+        else:
+            write_fixes(result)
+    if not args.diff:
+        noun = "finding" if fixed == 1 else "findings"
+        out = sys.stdout if args.format == "text" else sys.stderr  # json stays one document
+        out.write(f"Fixed {fixed} {noun} in {changed} file{'' if changed == 1 else 's'}.\n"
+                         if changed else "Nothing to fix.\n")
+    return 1 if args.diff and changed else 0

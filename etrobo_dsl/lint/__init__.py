@@ -3,7 +3,7 @@
 Public API (the binder calls :func:`check_strategy`, so it refuses exactly what the
 linter refuses)::
 
-    lint_file(path, overrides=("back_up=20mm",)) -> LintReport
+    lint_file(path, overrides=("back_up=20mm",), robot="my_robot.yaml") -> LintReport
     lint_paths([paths...]) -> list[LintReport]       # directories, cross-file rules
     check_strategy(strategy, overrides={...}) -> tuple[Diagnostic, ...]
     format_diagnostics(reports, "text" | "json" | "github" | "sarif")
@@ -73,9 +73,10 @@ class _Run:
     """One lint run over several files: shared config, requirements and project rules."""
 
     def __init__(self, overrides: Sequence[str] | Mapping[str, Expr],
-                 config: LintConfig | None) -> None:
+                 config: LintConfig | None, robot: str | None = None) -> None:
         self.overrides, self.override_diags = _overrides(overrides)
         self.config = config
+        self.robot = robot
         self.req_cache: dict[str, Requirements] = {}
         self.contexts: list[tuple[int, LintContext]] = []
         self.reports: list[LintReport] = []
@@ -91,7 +92,8 @@ class _Run:
         diags += config_findings(config)
         if strategy is not None:
             ctx = make_context(strategy, overrides=self.overrides, source=source, path=path,
-                               requirements=_requirements(config, self.req_cache))
+                               requirements=_requirements(config, self.req_cache),
+                               robot=self.robot)
             diags += _after_loader(run_rules(ctx, config), diags)
             self.contexts.append((len(self.reports), ctx))
         self.reports.append(LintReport(path, source,
@@ -173,40 +175,46 @@ def discover(paths: Iterable[str]) -> list[str]:
 
 
 def lint_paths(paths: Iterable[str], *, overrides: Sequence[str] | Mapping[str, Expr] = (),
-               config: LintConfig | None = None) -> list[LintReport]:
-    """Lint files and directories in one run (cross-file rules see all of them)."""
+               config: LintConfig | None = None, robot: str | None = None
+               ) -> list[LintReport]:
+    """Lint files and directories in one run (cross-file rules see all of them).
+
+    ``robot``: a robot profile name or YAML path that replaces the files' `robot`."""
     from etrobo_dsl.lang import load_file
 
-    run = _Run(overrides, config)
+    run = _Run(overrides, config, robot)
     for path in discover(paths):
         run.add(load_file(path), path)
     return run.done()
 
 
 def lint_file(path: str, *, overrides: Sequence[str] | Mapping[str, Expr] = (),
-              config: LintConfig | None = None) -> LintReport:
-    """Load and lint one strategy file (findings about other files are dropped)."""
+              config: LintConfig | None = None, robot: str | None = None) -> LintReport:
+    """Load and lint one strategy file (findings about other files are dropped).
+
+    ``robot``: a robot profile name or YAML path that replaces the file's `robot`
+    header (its limits and sensors are what the rules check against)."""
     from etrobo_dsl.lang import load_file
 
-    run = _Run(overrides, config)
+    run = _Run(overrides, config, robot)
     run.add(load_file(path), str(path))
     return run.done()[0]
 
 
 def lint_text(text: str, path: str = "strategy.etr", *,
               overrides: Sequence[str] | Mapping[str, Expr] = (),
-              config: LintConfig | None = None) -> LintReport:
-    """Lint strategy text (syntax from the path's suffix)."""
+              config: LintConfig | None = None, robot: str | None = None) -> LintReport:
+    """Lint strategy text (syntax from the path's suffix); ``robot`` as in lint_file."""
     from etrobo_dsl.lang import load_text
 
-    run = _Run(overrides, config if config is not None else LintConfig())
+    run = _Run(overrides, config if config is not None else LintConfig(), robot)
     run.add(load_text(text, path), path)
     return run.done()[0]
 
 
 def check_strategy(strategy: Strategy, *, overrides: Mapping[str, Expr] | None = None,
-                   source: str = "", path: str = "", config: LintConfig | None = None
-                   ) -> tuple[Diagnostic, ...]:
+                   source: str = "", path: str = "", config: LintConfig | None = None,
+                   robot: str | None = None) -> tuple[Diagnostic, ...]:
     """Every finding of the rules on an already loaded strategy (no loader findings).
 
     The binder calls this and refuses a strategy with any error-level finding.
@@ -214,6 +222,6 @@ def check_strategy(strategy: Strategy, *, overrides: Mapping[str, Expr] | None =
     cfg = config if config is not None else LintConfig()
     reqs = load_requirements(cfg.requirements) if cfg.requirements else None
     ctx = make_context(strategy, overrides=dict(overrides or {}), source=source, path=path,
-                       requirements=reqs)
+                       requirements=reqs, robot=robot)
     diags = run_rules(ctx, cfg) + run_project_rules([ctx], cfg)
     return tuple(finish(diags, cfg, source))

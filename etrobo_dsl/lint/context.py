@@ -73,8 +73,10 @@ class LintContext:
     def __init__(self, strategy: Strategy, *, catalog: Catalog | None = None,
                  overrides: Mapping[str, Expr] | None = None,
                  requirements: Requirements | None = None, source: str = "",
-                 path: str = "") -> None:
+                 path: str = "", robot: str | None = None) -> None:
         self.strategy = strategy
+        #: a robot profile name or path given by the caller; replaces the `robot` header
+        self.robot_override = robot
         self.catalog = catalog if catalog is not None else default_catalog()
         self.overrides: Mapping[str, Expr] = dict(overrides or {})
         self.requirements = requirements
@@ -243,7 +245,7 @@ class LintContext:
     # ------------------------------------------------------------------ robot, courses
     @cached_property
     def robot_name(self) -> str:
-        return self.strategy.robot or DEFAULT_ROBOT
+        return self.robot_override or self.strategy.robot or DEFAULT_ROBOT
 
     @cached_property
     def robot(self) -> RobotProfile | None:

@@ -127,6 +127,10 @@ def format_text(reports: Sequence[LintReport], color: bool = False) -> str:
             if d.hint:
                 out.append(f"  hint: {d.hint}")
     out.append(summary(counts, files, len(reports)))
+    fixable = sum(1 for r in reports for d in r.diagnostics if d.fixes)
+    if fixable:
+        out.append(f"{fixable} of them {'is' if fixable == 1 else 'are'} fixable with "
+                   "`etrobo-dsl lint --fix` (`--diff` shows the edits).")
     return "\n".join(out) + "\n"
 
 

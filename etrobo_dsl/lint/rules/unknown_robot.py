@@ -58,7 +58,8 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     if ctx.robot is not None:
         return
     strategy = ctx.strategy
-    span = ctx.word_span(strategy.span, ctx.robot_name) if strategy.robot else None
+    span = ctx.word_span(strategy.span, ctx.robot_name) \
+        if strategy.robot and not ctx.robot_override else None
     hint, fixes = suggestion(ctx.robot_name, shipped_robots(), span, "robots")
     yield Diagnostic(CODE, NAME, SEVERITY, f"unknown robot profile '{ctx.robot_name}'",
                      span or strategy.span, hint, fixes)

@@ -54,6 +54,8 @@ CODE = "W110"
 NAME = "unused-definition"
 SEVERITY = Severity.WARNING
 
+_MISSPELT = ("unknown-name", "unknown-profile", "unknown-primitive", "plan-undefined-machine")
+
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     names: set[str] = set()
@@ -64,6 +66,12 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
                 names.add(node.id)
             elif isinstance(node, Call):
                 called.add(node.func)
+    # a misspelt use is meant for the definition its "did you mean" names: that finding
+    # (unknown name, profile, primitive, machine) is the one report of the mistake
+    meant = {f.replacement for kind in _MISSPELT for p in ctx.analysis.problems(kind)
+             for f in p.fixes}
+    names |= meant
+    called |= meant
     st = ctx.strategy
     for p in st.params:
         if p.name not in names:
