@@ -156,4 +156,4 @@ def unified_diff(result: FixResult) -> str:
         return out
 
     return "".join(difflib.unified_diff(lines(result.old), lines(result.new),
-                                        f"a/{result.path}", f"b/{result.path}"))
+                                        result.path, result.path))

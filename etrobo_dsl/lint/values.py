@@ -183,6 +183,7 @@ class Analysis(Typer):
 
     def _check_args(self, call: Call, sig: Signature, machine: Machine | None) -> None:
         seen: set[str] = set()
+        meant: set[str] = set()  # what misspelt argument names were meant to be
         for index, arg in enumerate(call.args):
             if arg.name is None:
                 if index >= len(sig.params):
@@ -199,6 +200,7 @@ class Analysis(Typer):
                     hint, fixes = suggestion(arg.name, names, span, "arguments")
                     self.report("unknown-argument", f"{sig.name}() has no argument '{arg.name}'",
                                 span, hint or f"{sig.name}() takes no arguments", fixes)
+                    meant.update(f.replacement for f in fixes)
                     continue
                 spec = found
             if spec.name in seen:
@@ -207,7 +209,7 @@ class Analysis(Typer):
             seen.add(spec.name)
             self.check_value(arg.value, spec, machine, f"{sig.name}({spec.name}=...)")
         for spec in sig.params:
-            if spec.required and spec.name not in seen:
+            if spec.required and spec.name not in seen and spec.name not in meant:
                 unit = "" if spec.dim in (None, Dim.NUMBER) else f", {expected_text(spec.dim)}"
                 self.report("missing-argument", f"{sig.name}() needs '{spec.name}'{unit}",
                             name_span(call.span, call.func), f"add {spec.name}=... ({spec.doc})"

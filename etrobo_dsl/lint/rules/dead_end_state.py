@@ -79,4 +79,4 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         if is_dead_end(m, s):
             yield Diagnostic(CODE, NAME, SEVERITY, f"state '{s.name}' of machine "
                              f"'{m.name}' has no transition and no timeout",
-                             s.span, "add `on done -> NEXT`, a `timeout`, or make it final")
+                             ctx.word_span(s.span, s.name) or s.span, "add `on done -> NEXT`, a `timeout`, or make it final")
