@@ -27,7 +27,8 @@ def test_text_has_location_snippet_caret_hint_and_summary() -> None:
     assert lines[4] == "    section go { do line_trase(edge=left) }"
     assert lines[5] == "  " + " " * 18 + "^" + "~" * 9
     assert lines[6] == "  hint: did you mean 'line_trace'?"
-    assert lines[-1] == "Found 1 error, 1 warning in 1 of 1 file."
+    assert lines[-2] == "Found 1 error, 1 warning in 1 of 1 file."
+    assert lines[-1] == "1 of them is fixable with `etrobo-dsl lint --fix` (`--diff` shows the edits)."
 
 
 def test_text_clean_summary() -> None:

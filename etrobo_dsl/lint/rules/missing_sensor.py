@@ -13,7 +13,10 @@ Example (etr), for a robot profile `no_sonar` whose `sensors:` list lacks `sonar
       section wait_train { do stop() until train_passed }
     }
 
-The same strategy with `robot nxtrike` passes. In YAML: `robot: no_sonar`.
+The same strategy with `robot nxtrike` passes. In YAML: `robot: no_sonar`. A profile
+file of your own is checked the same way when the lint is given it, e.g. from Python
+`lint_file("s.etr", robot="my_robot.yaml")` (a shipped name works there too); the
+finding is at the use of the primitive that needs the missing sensor.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""A state waits on a sensor event that may never come, with no time or distance bound.
+"""A state or plan section waits on a sensor event that may never come, unbounded.
 
 Detectors such as `t_junction`, `wheel_stall` or `train_passed` depend on the world:
 if the robot misses the junction, the state waits until the course's time limit. So do
@@ -7,7 +7,10 @@ obstacle may never come that close. Readings of time and travel (`elapsed`,
 `distance`, `heading`, the encoders) are bounds, not such waits.
 A state that leaves only on such events should also have a bound: a `timeout`, a
 transition on `elapsed` or `distance` (or another odometry reading), `done` of an
-action that completes, or a machine-level escape transition.
+action that completes, or a machine-level escape transition. The finding points at the
+transition that can wait for ever. A plan section's `until` is checked the same way
+(`until sonar < 10 cm` on a course with nothing to see runs until the watchdog ends
+the run): give it a bound too, `until sonar < 10 cm or distance >= 2 m`.
 
 Failing example (etr):
 
