@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 
 
@@ -90,13 +91,15 @@ def _fix(files: list[str], args: argparse.Namespace, config: object) -> int:
 
     fixed = changed = 0
     for path in files:
-        result = fix_file(path, overrides=args.overrides, config=config)  # type: ignore[arg-type]
+        result = fix_file(path, overrides=args.overrides, config=config,  # type: ignore[arg-type]
+                          robot=getattr(args, "robot", None))
         if not result.changed:
             continue
         changed += 1
         fixed += result.fixed
         if args.diff:
-            sys.stdout.write(unified_diff(result))
+            diff = unified_diff(result)
+            sys.stdout.write(_visible(diff) if sys.stdout.isatty() else diff)
         else:
             write_fixes(result)
     if not args.diff:
@@ -105,3 +108,12 @@ def _fix(files: list[str], args: argparse.Namespace, config: object) -> int:
         out.write(f"Fixed {fixed} {noun} in {changed} file{'' if changed == 1 else 's'}.\n"
                          if changed else "Nothing to fix.\n")
     return 1 if args.diff and changed else 0
+
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x0c\x0e-\x1f\x7f-\x9f]")
+
+
+def _visible(text: str) -> str:
+    """Control characters of the user's text as ``\\xNN`` on a terminal (a pipe to
+    `patch` gets the diff as it is)."""
+    return _CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", text)

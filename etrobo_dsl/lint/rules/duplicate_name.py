@@ -71,7 +71,8 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     yield from _dups("plan item", ((i.name if isinstance(i, Section) else i.label, i.span)
                                    for i in st.plan), "the plan")
     for m in st.machines:
-        yield from _dups("state", ((s.name, s.span) for s in m.states), f"machine '{m.name}'")
+        yield from _dups("state", ((s.name, ctx.word_span(s.span, s.name) or s.span)
+                                   for s in m.states), f"machine '{m.name}'")
         yield from _dups("parameter", ((p.name, p.span) for p in m.params),
                          f"machine '{m.name}'")
 
