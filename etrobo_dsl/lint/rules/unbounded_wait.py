@@ -112,11 +112,11 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for item in ctx.strategy.plan:
         if not isinstance(item, Section) or item.until is None:
             continue
-        sensor = _sensor_in(ctx, item.until)
-        if sensor is None or _bounded(ctx, item.until, item.do):
+        waits_on = _sensor_in(ctx, item.until)
+        if waits_on is None or _bounded(ctx, item.until, item.do):
             continue
         yield Diagnostic(CODE, NAME, SEVERITY, f"section '{item.name}' can wait for ever on "
-                         f"{sensor}: nothing bounds it in time or distance",
+                         f"{waits_on}: nothing bounds it in time or distance",
                          item.until.span or item.span,
                          "add a bound, e.g. `until sonar < 10 cm or distance >= 500 mm`")
 
