@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from etrobo_dsl.catalog import Kind
 from etrobo_dsl.ir import COMPARISONS, Binary, Call, Expr, Machine, Name
-from etrobo_dsl.lint.types import expr_text
+from etrobo_dsl.lint.types import Typer, expr_text
 from etrobo_dsl.units import Dim
 
 if TYPE_CHECKING:
@@ -76,13 +76,22 @@ class Reasoner:
         return expr_text(expr)
 
     def atom(self, expr: Binary) -> tuple[str, Interval] | None:
-        """``reading OP value`` (either way round) as the interval it allows."""
-        const = self.ctx.analysis.typer.const
+        """``reading OP value`` (either way round) as the interval it allows; a value
+        without the reading's dimension (a missing unit, E303/E304's finding) allows all."""
+        typer = self.ctx.analysis.typer
+        silent = Typer(self.ctx, [])
+        silent.in_condition = True
         for reading_side, value_side, op in ((expr.left, expr.right, expr.op),
                                              (expr.right, expr.left, _FLIP[expr.op])):
             key = self.reading(reading_side)
-            value = const(value_side, self.machine) if key is not None else None
-            if key is not None and value is not None:
+            if key is None:
+                continue
+            want, got = silent.infer(reading_side, self.machine), \
+                silent.infer(value_side, self.machine)
+            if got.kind != "quantity" or got.bare or got.dim is not want.dim:
+                continue
+            value = typer.const(value_side, self.machine)
+            if value is not None:
                 bound = _bound(op, value)
                 return (key, bound) if bound is not None else None
         return None

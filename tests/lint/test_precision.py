@@ -167,3 +167,21 @@ def test_misspelt_profile_does_not_also_leave_the_profile_unused(syntax: str) ->
     text = section(syntax, "line_trace(edge=left, profile=curv)",
                    profiles={"curve": "pid(kp=1.0, ki=0, kd=0, speed=30 %)"})
     assert _only(text, syntax) == ("E102", "curv")
+
+
+@pytest.mark.parametrize("cond,code", [
+    ("course_distance >= 300 and course_distance < 100 mm", "E303"),
+    ("course_distance >= 3 s and course_distance < 100 mm", "E304"),
+])
+def test_a_unit_mistake_is_not_also_an_impossible_condition(cond: str, code: str) -> None:
+    text = f"strategy demo\nplan {{\n  section s {{ do line_trace(edge=left) until {cond} }}\n}}\n"
+    assert [d.code for d in lint_text(text, "t.etr").diagnostics] == [code]
+
+
+def test_a_state_transition_under_the_same_machine_level_one_is_shadowed() -> None:
+    text = ("strategy demo\nplan { run m() }\nmachine m {\n  initial go\n"
+            "  on elapsed >= 5 s -> finish\n"
+            "  state go { do line_trace(edge=left) on elapsed >= 5 s -> go2 }\n"
+            "  state go2 { do stop() on done -> finish }\n  final finish\n}\n")
+    (d,) = lint_text(text, "t.etr").diagnostics
+    assert d.code == "W214" and d.span.line == 6 and "(line 5)" in d.message

@@ -1,8 +1,9 @@
 """A transition can never fire: an earlier one of the same state fires whenever it could.
 
-A state's transitions are checked in order and the first that holds is taken. After
-`on done -> a`, a later `on done -> b` is never taken; nor is anything after an
-`on true -> ...`. The later transition is reported; usually its event or its
+A state's transitions are checked in order and the first that holds is taken, after
+the machine-level ones. After `on done -> a`, a later `on done -> b` is never taken;
+nor is anything after an `on true -> ...`, nor a state's transition on the same
+condition as a machine-level one. The later transition is reported; usually its event or its
 target is not the one meant (or the two should be one transition with a guard).
 
 Failing example (etr):
@@ -92,12 +93,14 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     for m in ctx.strategy.machines:
         yield from _shadowed(m.transitions, "machine-level transition")
         for s in m.states:
-            yield from _shadowed(s.transitions, "transition")
+            yield from _shadowed(s.transitions, "transition", m.transitions)
 
 
-def _shadowed(transitions: Sequence[Transition], what: str) -> Iterator[Diagnostic]:
+def _shadowed(transitions: Sequence[Transition], what: str,
+              first: Sequence[Transition] = ()) -> Iterator[Diagnostic]:
+    """``first``: transitions checked before all of these (the machine-level ones)."""
     for j, later in enumerate(transitions):
-        for earlier in transitions[:j]:
+        for earlier in list(first) + list(transitions[:j]):
             why = _covers(earlier, later)
             if why is None:
                 continue
