@@ -18,7 +18,7 @@ import math
 from typing import Any
 
 from etrobo_dsl import ir
-from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.diagnostics import Diagnostic, Fix
 from etrobo_dsl.lang import fastnew
 from etrobo_dsl.lang.codes import diag, did_you_mean
 from etrobo_dsl.lang.items import ExprTooDeep, Item, unescape
@@ -263,6 +263,7 @@ class IRBuilder:
         span = self._span(c)
         entries: dict[str, ir.Expr] = {}
         first_line: dict[str, int] = {}
+        guessed: set[str] = set()  # settings read from a misspelling of them (E005)
         for item in c:
             if not (isinstance(item, Item) and item.kind == "entry"):
                 continue
@@ -270,13 +271,19 @@ class IRBuilder:
             if key not in CALIBRATION_KEYS:
                 close = did_you_mean(key, CALIBRATION_KEYS)
                 hint = f"did you mean '{close}'?" if close else "calibration sets black, white and threshold"
-                self.diagnostics.append(diag("E005", f"calibration has no setting '{key}'", key_span, hint))
-            elif key in entries:
+                fixes = (Fix(key_span, close),) if close and key_span is not None else ()
+                self.diagnostics.append(diag("E005", f"calibration has no setting '{key}'",
+                                             key_span, hint, fixes))
+                if close and close not in entries:  # surely meant: not reported missing too
+                    entries[close], first_line[close] = value, item.span.line
+                    guessed.add(close)
+            elif key in entries and key not in guessed:
                 self.diagnostics.append(diag(
                     "E011", f"calibration sets '{key}' twice (first on line {first_line[key]})",
                     item.span, f"keep one '{key} = ...'"))
             else:
                 entries[key], first_line[key] = value, item.span.line
+                guessed.discard(key)
         missing = [k for k in CALIBRATION_KEYS if k not in entries]
         if missing:
             self.diagnostics.append(diag(

@@ -87,6 +87,7 @@ class YamlBuilder:
         if not self._shape(node, "map", what):
             return None
         out: _Entries = {}
+        guessed: set[str] = set()  # keys read from a misspelling of them (E005)
         for key, value in node.value:
             if key.kind != "scalar" or key.tag not in (STR, BOOL):
                 self._err("E006", f"a key in {what} must be a word, found "
@@ -101,7 +102,9 @@ class YamlBuilder:
                 if text.lower() == "on" and "when" in allowed and "when" not in out:
                     out["when"] = (key, value)  # surely meant `when:`; read it so, to check the rest
                 continue
-            if text in out:
+            if text in out and text in guessed:
+                guessed.discard(text)  # the key itself after a misspelling of it: use this one
+            elif text in out:
                 first = out[text][0]
                 self._err("E003", f"{what} has the key '{text}' twice (first on line {first.line})", key,
                           "remove one of them; YAML would silently keep only the last")
@@ -111,6 +114,11 @@ class YamlBuilder:
                 hint = f"did you mean '{close}'?" if close else f"allowed here: {', '.join(allowed)}"
                 fixes = (Fix(key.span(self.path), close),) if close else ()
                 self._err("E005", f"{what} has no key '{text}'", key, hint, fixes)
+                if close and close not in out:
+                    # read it as the key it surely means, so that its value is checked and
+                    # the key is not reported missing too: one mistake, one finding
+                    out[close] = (key, value)
+                    guessed.add(close)
                 continue
             out[text] = (key, value)
         return out

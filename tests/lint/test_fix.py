@@ -19,13 +19,13 @@ MISSPELT = {
             ("profile=curve)", "profile=curv)"), ("-> climb\n", "-> clmb\n"),
             ("do climb_step()", "do climb_stp()"), ("edge=right, profile=board", "edge=rigt, profile=board"),
             ("on wheel_stall(", "on wheel_stal("), ("radius=210 mm", "radus=210 mm"),
-            ("run figure_l(", "run figure_k(")],
+            ("run figure_l(", "run figure_k("), ("  black = sample", "  blak = sample")],
     "yaml": [("course: R\n", "course: RR\n"), ("robot: nxtrike", "robot: nxtrik"),
              ("profile=curve)", "profile=curv)"), ("goto: climb\n", "goto: clmb\n"),
              ("do: climb_step()", "do: climb_stp()"), ("edge=right, profile=board", "edge=rigt, profile=board"),
              ("when: wheel_stall(", "when: wheel_stal("), ("radius=210 mm", "radus=210 mm"),
              ("    until: course_distance >= 3600 mm", "    untill: course_distance >= 3600 mm"),
-             ("- run: figure_l(", "- run: figure_k(")],
+             ("- run: figure_l(", "- run: figure_k("), ("  black: sample", "  blak: sample")],
 }
 
 

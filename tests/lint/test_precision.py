@@ -185,3 +185,15 @@ def test_a_state_transition_under_the_same_machine_level_one_is_shadowed() -> No
             "  state go2 { do stop() on done -> finish }\n  final finish\n}\n")
     (d,) = lint_text(text, "t.etr").diagnostics
     assert d.code == "W214" and d.span.line == 6 and "(line 5)" in d.message
+
+
+@pytest.mark.parametrize("syntax", SYNTAXES)
+def test_misspelt_calibration_key_is_one_finding(syntax: str) -> None:
+    body = {"etr": "calibration {\n  blak = sample\n  white = sample\n  threshold = 50 %\n}\n",
+            "yaml": "calibration:\n  blak: sample\n  white: sample\n  threshold: 50 %\n"}[syntax]
+    from tests.lint.cases import section
+
+    text = section(syntax, "line_trace(edge=left)").replace("\n", "\n" + body, 1)
+    assert _only(text, syntax) == ("E005", "blak")
+    (d,) = lint_text(text, f"t.{syntax}").diagnostics
+    assert d.fixes and d.fixes[0].replacement == "black"
