@@ -85,8 +85,19 @@ def markdown() -> str:
              "etrobo-dsl lint strategies/                 # every .etr and strategy .yaml below",
              "etrobo-dsl lint r_course.etr --set back_up=20mm --format json",
              "etrobo-dsl lint strategies/ --requirements strategies/requirements.yaml",
+             "etrobo-dsl lint strategies/ --diff          # what --fix would change",
+             "etrobo-dsl lint strategies/ --fix           # apply the did-you-mean fixes",
              "etrobo-dsl rule E205                        # one rule's documentation",
              "```", "",
+             "One mistake gives one finding, at the token that is wrong: the flow rules "
+             "reason about the machine as it was meant (a transition to a misspelt state, "
+             "or a dead-end state, is not reported again as unreachable states or a "
+             "missing path to a final state), and a misspelt name is not also reported as "
+             "an unused definition or a missing argument. A finding that names the word "
+             "meant (\"did you mean 'finish'?\") carries a fix; `--fix` applies those "
+             "fixes in place, round after round, changing only the misspelt words (comments, "
+             "layout and line ends stay), and leaves a file that does not parse untouched; "
+             "a missing unit stays a suggestion.", "",
              "Exit status: 0 when no finding is at error level, 1 when one is, 2 for usage "
              "errors and unreadable files. Formats: `text` (with the source line, a caret and "
              "a hint), `json`, `github` (workflow commands) and `sarif` (2.1.0).", "",
