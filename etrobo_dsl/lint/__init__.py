@@ -96,8 +96,11 @@ class _Run:
                                robot=self.robot)
             diags += _after_loader(run_rules(ctx, config), diags)
             self.contexts.append((len(self.reports), ctx))
+        loaded = strategy is not None and not any(
+            d.is_error and d.code.startswith("E0") for d in getattr(result, "diagnostics", ()))
         self.reports.append(LintReport(path, source,
-                                       tuple(finish(diags, config, source)), strategy))
+                                       tuple(finish(diags, config, source, rules_ran=loaded)),
+                                       strategy))
 
     def done(self) -> list[LintReport]:
         if self.contexts:

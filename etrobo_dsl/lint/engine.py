@@ -63,8 +63,12 @@ def config_findings(config: LintConfig) -> list[Diagnostic]:
                        "see `etrobo-dsl rule --list`") for m in messages]
 
 
-def finish(diags: Iterable[Diagnostic], config: LintConfig, source: str) -> list[Diagnostic]:
-    """Filter by select/ignore, apply severities and suppressions, sort, de-duplicate."""
+def finish(diags: Iterable[Diagnostic], config: LintConfig, source: str, *,
+           rules_ran: bool = True) -> list[Diagnostic]:
+    """Filter by select/ignore, apply severities and suppressions, sort, de-duplicate.
+
+    ``rules_ran=False`` (the file did not load) leaves suppressions of rule codes
+    unjudged: a rule that did not run cannot show that its suppression is unused."""
     kept = [d for d in diags if _enabled(d.code, d.name, config)]
     kept, unused = apply_suppressions(kept, find_suppressions(source) if source else [])
     meta = _rule("W901")
@@ -74,6 +78,8 @@ def finish(diags: Iterable[Diagnostic], config: LintConfig, source: str) -> list
             rule = get_rule(code)
             if rule is not None and not _enabled(rule.code, rule.name, config):
                 continue  # not checked in this run, so it cannot be judged unused
+            if not rules_ran and not code.upper().startswith("E0"):
+                continue  # the file did not load: only the loader's own codes were checked
             what = "matches no rule" if not pattern_is_known(code, known) or rule is None \
                 else "suppresses nothing here"
             path = next((d.span.file for d in kept if d.span is not None), "")

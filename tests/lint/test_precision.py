@@ -197,3 +197,16 @@ def test_misspelt_calibration_key_is_one_finding(syntax: str) -> None:
     assert _only(text, syntax) == ("E005", "blak")
     (d,) = lint_text(text, f"t.{syntax}").diagnostics
     assert d.fixes and d.fixes[0].replacement == "black"
+
+
+def test_a_file_that_does_not_parse_reports_no_unused_suppressions() -> None:
+    """No rule runs on a file that does not load, so its suppressions of rule codes
+    cannot be judged unused: only the syntax error is reported."""
+    from pathlib import Path
+
+    from etrobo_dsl.lint import lint_text
+
+    text = (Path(__file__).resolve().parents[2] / "strategies" / "r_course.etr").read_text()
+    assert "ignore[W211]" in text
+    broken = text.replace("state square {", "state square {{", 1)
+    assert [d.code for d in lint_text(broken, "r.etr").diagnostics] == ["E001"]

@@ -49,8 +49,8 @@ async def test_a_file_that_does_not_parse_gets_its_syntax_error(client: Language
     path = workdir / "r_course.etr"
     text = path.read_text().replace("state square {", "state square {{", 1)
     _uri, diags = await open_doc(client, path, text)
-    assert diags and diags[0].code == "E001"
-    assert diags[0].range.start.line == text[:text.index("{{")].count("\n")
+    e001 = [d for d in diags if d.code == "E001"]
+    assert e001 and e001[0].range.start.line == text[:text.index("{{")].count("\n")
 
 
 async def test_inline_suppressions_and_project_config_apply(client: LanguageClient,
@@ -80,3 +80,14 @@ async def test_garbage_never_takes_the_server_down(client: LanguageClient, tmp_p
                                  "    do line_trace(edge=left)\n"
                                  "    until course_distance >= 100 mm\n  }\n}\n")
     assert diags == []
+
+
+async def test_a_syntax_error_does_not_make_suppressions_look_unused(client: LanguageClient,
+                                                                     workdir: Path) -> None:
+    """r_course.etr holds an `ignore[W211]`: while the file does not parse, no rule ran,
+    so the suppression cannot be judged unused (W901) — only the syntax error shows."""
+    path = workdir / "r_course.etr"
+    assert "ignore[W211]" in path.read_text()
+    text = path.read_text().replace("state square {", "state square {{", 1)
+    _uri, diags = await open_doc(client, path, text)
+    assert [d.code for d in diags] == ["E001"]
