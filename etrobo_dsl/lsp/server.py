@@ -248,6 +248,7 @@ def _features(server: StrategyServer) -> None:  # noqa: C901 - one registration 
 
     @server.feature(t.TEXT_DOCUMENT_CODE_ACTION,
                     t.CodeActionOptions(code_action_kinds=[t.CodeActionKind.QuickFix,
+                                                           t.CodeActionKind.SourceFixAll,
                                                            t.CodeActionKind.RefactorRewrite]))
     @safe()
     def code_action(ls: StrategyServer, params: t.CodeActionParams) -> list[t.CodeAction] | None:
@@ -337,10 +338,30 @@ def _code_actions(ls: StrategyServer, params: t.CodeActionParams) -> list[t.Code
                 title=f"{d.code}: replace with '{fix.replacement}'", kind=t.CodeActionKind.QuickFix,
                 diagnostics=[to_lsp(d)], is_preferred=len(d.fixes) == 1,
                 edit=t.WorkspaceEdit(changes={uri: [t.TextEdit(lsp_range(fix.span), fix.replacement)]})))
+    fix_all = _fix_all_action(a, uri)
+    if fix_all is not None:
+        out.append(fix_all)
     convert = _convert_action(a, uri)
     if convert is not None:
         out.append(convert)
     return out
+
+
+def _fix_all_action(a: an.Analysis, uri: str) -> t.CodeAction | None:
+    """What `etrobo-dsl lint --fix` would do to the document, as one edit."""
+    from etrobo_dsl.lint import load_config
+    from etrobo_dsl.lint.fix import fix_text, fixable
+
+    if not any(fixable(d) for d in a.diagnostics):
+        return None
+    result = fix_text(a.text, a.path, config=load_config(Path(a.path).parent))
+    if not result.changed:
+        return None
+    return t.CodeAction(
+        title=f"Fix all: {result.fixed} finding{'s' if result.fixed != 1 else ''} "
+              "(etrobo-dsl lint --fix)",
+        kind=t.CodeActionKind.SourceFixAll,
+        edit=t.WorkspaceEdit(changes={uri: [t.TextEdit(_whole(a.text), result.new)]}))
 
 
 def _convert_action(a: an.Analysis, uri: str) -> t.CodeAction | None:

@@ -234,3 +234,20 @@ async def test_convert_to_the_other_syntax(client: LanguageClient, tmp_path: Pat
     assert isinstance(edit, types.TextDocumentEdit)
     yaml_text = edit.edits[0].new_text
     assert load_text(yaml_text, "only.yaml").strategy == load_text(path.read_text(), "x.etr").strategy
+
+
+async def test_fix_all_repairs_every_misspelling(client: LanguageClient, workdir: Path) -> None:
+    path = workdir / "r_course.etr"
+    text = path.read_text()
+    uri, _ = await open_doc(client, path)
+    broken = text.replace("profile=straight", "profile=straigt", 1).replace(
+        "on done -> climb", "on done -> clim", 1).replace("climb_step()", "clim_step()", 1)
+    diags = await change(client, uri, 2, broken)
+    assert len(diags) == 3, [d.code for d in diags]
+    actions = await client.text_document_code_action_async(types.CodeActionParams(
+        TD(uri), types.Range(types.Position(0, 0), types.Position(0, 0)),
+        types.CodeActionContext(diagnostics=[])))
+    fix_all = [a for a in actions or [] if isinstance(a, types.CodeAction)
+               and a.kind == types.CodeActionKind.SourceFixAll]
+    assert fix_all and fix_all[0].edit and fix_all[0].edit.changes
+    assert _apply(broken, fix_all[0].edit.changes[uri]) == text
