@@ -30,7 +30,11 @@ def record(strategy: str, seed: int, randomize: str) -> dict[str, Any]:
     from etrobo_dsl.simulate import simulate
 
     out = simulate(ROOT / "strategies" / strategy, seed=seed, randomize=randomize or (), events=True)
-    return {k: v for k, v in out.items() if k not in WALL_KEYS}
+    kept = {k: v for k, v in out.items() if k not in WALL_KEYS}
+    # source locations relative to the checkout, so that any clone compares equal
+    text = json.dumps(kept).replace(json.dumps(str(ROOT) + "/")[1:-1], "")
+    loaded: dict[str, Any] = json.loads(text)
+    return loaded
 
 
 def key(strategy: str, seed: int, randomize: str) -> str:
