@@ -19,6 +19,12 @@ def _power(name: str, default: float | None = None, doc: str = "", *, required: 
     return P(name, Dim.PERCENT, default, required, POWER_MIN if signed else 0.0, POWER_MAX, doc=doc)
 
 
+def _stand_steer() -> ParamSpec:
+    """The front angle held while standing still (``stop``, ``wait``)."""
+    return P("steer", Dim.ANGLE, 0.0, min=STEER_MIN, max=STEER_MAX,
+             doc="front steering angle held while standing, + right")
+
+
 ACTIONS: tuple[Primitive, ...] = (
     Primitive(
         "line_trace", Kind.ACTION,
@@ -121,10 +127,15 @@ ACTIONS: tuple[Primitive, ...] = (
          P("distance", Dim.LENGTH, 100.0, min=0.0, doc="how far to push")),
         "Emergency escape on contact: drive straight at full power (seed area II).",
         completes=True, technology="emergency escape"),
-    Primitive("stop", Kind.ACTION, (), "Stop the rear motors; completes at once.", completes=True),
     Primitive(
-        "wait", Kind.ACTION, (P("time", Dim.TIME, None, True, min=0.0, doc="how long"),),
-        "Stand still for a time (seed Shinkansen: wait 1 s after the train).", completes=True),
+        "stop", Kind.ACTION, (_stand_steer(),),
+        "Stop the rear motors and set the front wheel to steer (default: centred); "
+        "completes at once.", completes=True),
+    Primitive(
+        "wait", Kind.ACTION, (P("time", Dim.TIME, None, True, min=0.0, doc="how long"), _stand_steer()),
+        "Stand still for a time with the front wheel at steer (default: centred, so the "
+        "next line trace starts straight); seed Shinkansen: wait 1 s after the train.",
+        completes=True),
     Primitive(
         "reanchor", Kind.ACTION,
         (P("course_distance", Dim.LENGTH, None, True, min=0.0, doc="known course distance here"),),
