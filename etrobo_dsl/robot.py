@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 
 from etrobo_dsl.errors import CourseError
+from etrobo_dsl.locate import is_path
 
 
 @dataclass(frozen=True)
@@ -46,11 +47,24 @@ def shipped_robots() -> list[str]:
 
 @lru_cache(maxsize=16)
 def load_robot(name_or_path: str) -> RobotProfile:
-    """Load a shipped profile by name or a profile file by path."""
+    """Load a shipped profile by name or a profile file by path (see :mod:`etrobo_dsl.locate`).
+
+    A path that is not there, or a file that is not a profile, is a
+    :class:`CourseError` naming the path and saying which of the two it is.
+    """
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") and path.exists():
-        text = path.read_text(encoding="utf-8")
+    if is_path(name_or_path):
+        what = f"robot profile file {name_or_path!r}"
+        if not path.is_file():
+            raise CourseError(f"{what} not found" if not path.exists() else f"{what} is not a file",
+                              hint="give a .yaml robot profile or a shipped robot name: "
+                              + ", ".join(shipped_robots()))
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise CourseError(f"malformed {what}: cannot read it as UTF-8 text ({exc})") from None
     else:
+        what = f"robot profile {name_or_path!r}"
         res = resources.files("etrobo_dsl") / "data" / "robots" / f"{name_or_path}.yaml"
         if not res.is_file():
             known = ", ".join(shipped_robots())
@@ -59,7 +73,11 @@ def load_robot(name_or_path: str) -> RobotProfile:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise CourseError(f"robot profile {name_or_path!r} is not valid YAML: {exc}") from None
+        mark = getattr(exc, "problem_mark", None)
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "a YAML error"
+        raise CourseError(f"malformed {what}: not valid YAML{at}: {problem}") from None
     if not isinstance(data, dict) or "name" not in data:
-        raise CourseError(f"robot profile {name_or_path!r} must be a mapping with a 'name'")
+        raise CourseError(f"malformed {what}: it must be a mapping with a 'name'",
+                          hint="the shipped profiles in etrobo_dsl/data/robots/ show the format")
     return RobotProfile(str(data["name"]), data)

@@ -25,6 +25,7 @@ import time
 from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.locate import strategy_course, strategy_robot
 from etrobo_dsl.robot import load_robot
 
 if TYPE_CHECKING:
@@ -42,9 +43,11 @@ def _randomize(randomize: Sequence[str] | str) -> tuple[str, ...]:
     return tuple(out)
 
 
-def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()) -> LintReport:
-    """Lint ``strategy`` with ``overrides``; the lint report, or :class:`StrategyError`
-    carrying every error-level finding (``sim`` prints them as ``lint`` does)."""
+def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = (), *,
+                 robot: str | None = None, course: str | None = None) -> LintReport:
+    """Lint ``strategy`` with ``overrides`` (and the ``robot``/``course`` a command line
+    gave); the lint report, or :class:`StrategyError` carrying every error-level finding
+    (``sim`` prints them as ``lint`` does)."""
     from etrobo_dsl.lint import lint_file
 
     path = os.fspath(strategy)
@@ -54,7 +57,7 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
     if not os.path.isfile(path):
         raise UsageError(f"cannot read strategy {path}: no such file",
                          hint="give a strategy file (.etr, .yaml or .yml)")
-    report = lint_file(path, overrides=list(overrides))
+    report = lint_file(path, overrides=list(overrides), robot=robot, course=course)
     errors = tuple(d for d in report.diagnostics if d.is_error)
     if errors or report.strategy is None:
         raise StrategyError(f"{path}: {len(errors)} lint error(s); not simulated",
@@ -81,17 +84,25 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         from etrobo_dsl.fileio import check_output_path
 
         check_output_path(trace_path, "trace")
-    report = load_checked(path, overrides)
+    # a course or robot the command line names is checked first: its error is a usage
+    # error (exit 2), not a finding in a strategy that does not name it
+    if robot:
+        load_robot(robot)
+    if course:
+        from etrobo_dsl.sim import load_course
+
+        load_course(course)
+    report = load_checked(path, overrides, robot=robot, course=course)
     from etrobo_dsl.runtime import EventLog, bind
     from etrobo_dsl.sim import Simulator
 
     ir_strategy = report.strategy
     assert ir_strategy is not None  # load_checked refuses a report without a strategy
-    course_name = course or ir_strategy.course
+    course_name = strategy_course(ir_strategy, path, course)
     if not course_name:
         raise UsageError(f"{path}: no course to run on",
                          hint="give --course R|L, or `course R` in the strategy")
-    profile = load_robot(robot or ir_strategy.robot or "nxtrike")
+    profile = load_robot(strategy_robot(ir_strategy, path, robot))
     rand = _randomize(randomize)
     course0 = time.perf_counter()
     sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand)

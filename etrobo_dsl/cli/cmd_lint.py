@@ -28,6 +28,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         metavar="NAME=VALUE", help="override a param (validated like its default)")
     parser.add_argument("--requirements", metavar="FILE",
                         help="requirements file to check `req` ids against")
+    parser.add_argument("--course", metavar="COURSE",
+                        help="check against this course (a shipped name or a course file) "
+                        "instead of each strategy's `course`")
+    parser.add_argument("--robot", metavar="ROBOT",
+                        help="check against this robot profile (a shipped name or a profile "
+                        "file) instead of each strategy's `robot`")
     parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
                         help="colour the text output (auto: only on a terminal)")
 
@@ -64,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.requirements}: no such requirements file")
     config = load_config(os.path.dirname(os.path.abspath(files[0])))
     config = config.merged(select=select, ignore=ignore, requirements=args.requirements)
-    reports = lint_paths(files, overrides=args.overrides, config=config)
+    reports = lint_paths(files, overrides=args.overrides, config=config,
+                         robot=args.robot, course=args.course)
     color = args.color == "always" or (args.color == "auto" and args.format == "text"
                                        and sys.stdout.isatty())
     sys.stdout.write(format_diagnostics(reports, args.format, color=color))

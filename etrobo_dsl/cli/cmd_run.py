@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 
 from etrobo_dsl.errors import DeviceError, StrategyError, UsageError
+from etrobo_dsl.locate import strategy_course, strategy_robot
 from etrobo_dsl.robot import RobotProfile, load_robot
 
 #: the profile a backend uses when neither --robot nor the strategy names one
@@ -75,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
 
         check_output_path(args.trace, "trace")  # the trace is written to exactly this name
     strategy, parsed = _checked(path, args.overrides)
-    profile = load_robot(args.robot or strategy.robot or DEFAULT_ROBOT[args.device])
+    profile = load_robot(strategy_robot(strategy, path, args.robot, DEFAULT_ROBOT[args.device]))
     if args.device not in profile.section("devices"):
         raise DeviceError(f"robot profile {profile.name!r} has no devices.{args.device} section "
                           f"(which ports the motors and sensors are on)",
@@ -104,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
         truth = rehearsal.sim.truth
         origin = (truth.x_mm, truth.y_mm, truth.heading_deg)
     elif strategy.course:
-        origin = _course_start(strategy.course, meta)
+        origin = _course_start(str(strategy_course(strategy, path)), meta)
     code = execute(strategy, parsed, profile, device, meta=meta, trace_path=args.trace, origin=origin,
                    confirm=None if (args.yes or prompt_used is None) else prompt_used,
                    time_limit_s=args.time_limit, name=f"{args.device} robot")

@@ -133,8 +133,10 @@ def json_schema(catalog: Catalog | None = None) -> dict[str, Any]:
         "required": ["strategy"],
         "properties": {
             "strategy": {"type": "string", "pattern": IDENT, "description": "strategy name"},
-            "robot": {"type": "string", "description": "robot profile name or file"},
-            "course": {"type": "string", "description": "course name"},
+            "robot": {"type": "string", "description": "robot profile: a shipped name, or a "
+                      "path to a profile file relative to the strategy file"},
+            "course": {"type": "string", "description": "course: a shipped name, or a path to "
+                       "a course file relative to the strategy file"},
             "target": {"$ref": "#/$defs/quantity", "description": "REQ02 course target time"},
             "req": {"$ref": "#/$defs/reqs"},
             "params": {"type": "object", "propertyNames": {"pattern": IDENT},

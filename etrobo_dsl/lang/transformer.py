@@ -198,15 +198,26 @@ class IRBuilder:
         method.__name__ = kind
         return method
 
+    def _ref_item(kind: str) -> Any:  # type: ignore[misc]
+        """``robot``/``course``: a name or a quoted path, as the text it stands for."""
+        def method(self: "IRBuilder", c: list[Any]) -> Item:
+            self.statements += 1
+            tok = c[1]
+            if tok.type == "STRING":
+                tok = Tok(tok.type, unescape(tok.value), tok.line, tok.column, tok.end_column)
+            return Item(kind, tok, self._span(c))
+        method.__name__ = kind
+        return method
+
     strategy_decl = _keyword_item("strategy")
-    robot_decl = _keyword_item("robot")
-    course_decl = _keyword_item("course")
+    robot_decl = _ref_item("robot")
+    course_decl = _ref_item("course")
     target_decl = _keyword_item("target")
     initial = _keyword_item("initial")
     section_do = state_do = _keyword_item("do")
     section_until = _keyword_item("until")
     section_budget = run_budget = _keyword_item("budget")
-    del _keyword_item
+    del _keyword_item, _ref_item
 
     def section_goal(self, c: list[Any]) -> Item:
         self.statements += 1

@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Iterator, NamedTuple
 
 from etrobo_dsl import ir
+from etrobo_dsl.locate import is_path
 from etrobo_dsl.units import format_quantity
 
 #: binding strength; an operand weaker than its place needs parentheses
@@ -49,6 +50,11 @@ def _search(word: str, owner: object, last: int | None = None) -> tuple[str, int
     if span is None:
         return None
     return (word, span.line, last if last is not None else span.end_line)
+
+
+def _ref(text: str) -> str:
+    """A ``robot``/``course`` value: a shipped name bare, a path quoted."""
+    return quote(text) if is_path(text) else text
 
 
 def quote(text: str) -> str:
@@ -146,9 +152,9 @@ def lines(s: ir.Strategy) -> Iterator[Line]:
     """Every line of the canonical text, with the source line it came from."""
     yield _at(f"strategy {s.name}", s)
     if s.robot:
-        yield Line(f"robot {s.robot}", None, _search("robot", s))
+        yield Line(f"robot {_ref(s.robot)}", None, _search("robot", s))
     if s.course:
-        yield Line(f"course {s.course}", None, _search("course", s))
+        yield Line(f"course {_ref(s.course)}", None, _search("course", s))
     if s.target is not None:
         yield _at(f"target {expr(s.target)}", s.target)
     if s.reqs:

@@ -31,7 +31,7 @@ class StrategyBuilder(YamlBuilder):
             return None
         name_node = self.require(top, "strategy", "the strategy", root, "add 'strategy: my_strategy' at the top")
         name = self.name(name_node, "'strategy'") if name_node else None
-        header = {k: self.name(top[k][1], f"'{k}'") if k in top else None for k in ("robot", "course")}
+        header = {k: self.ref(top[k][1], f"'{k}'") if k in top else None for k in ("robot", "course")}
         params = tuple(self.params(top["params"][1])) if "params" in top else ()
         calibration = self.calibration(top["calibration"][1]) if "calibration" in top else None
         profiles = tuple(self.profiles(top["profiles"][1])) if "profiles" in top else ()

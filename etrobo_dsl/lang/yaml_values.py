@@ -152,6 +152,15 @@ class YamlBuilder:
             return None
         return str(node.value)
 
+    def ref(self, node: YNode, what: str) -> str | None:
+        """``robot:``/``course:``: a shipped name or a path to the user's own file."""
+        if not self._shape(node, "scalar", what):
+            return None
+        if node.tag not in (STR, BOOL) or not str(node.value).strip():
+            self._err("E006", f"{what} must be a name or a file path, found {node.value!r}", node)
+            return None
+        return str(node.value)
+
     def text(self, node: YNode, what: str) -> str | None:
         if not self._shape(node, "scalar", what):
             return None

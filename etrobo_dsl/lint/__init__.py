@@ -73,8 +73,10 @@ class _Run:
     """One lint run over several files: shared config, requirements and project rules."""
 
     def __init__(self, overrides: Sequence[str] | Mapping[str, Expr],
-                 config: LintConfig | None) -> None:
+                 config: LintConfig | None, robot: str | None = None,
+                 course: str | None = None) -> None:
         self.overrides, self.override_diags = _overrides(overrides)
+        self.robot, self.course = robot, course
         self.config = config
         self.req_cache: dict[str, Requirements] = {}
         self.contexts: list[tuple[int, LintContext]] = []
@@ -91,7 +93,8 @@ class _Run:
         diags += config_findings(config)
         if strategy is not None:
             ctx = make_context(strategy, overrides=self.overrides, source=source, path=path,
-                               requirements=_requirements(config, self.req_cache))
+                               requirements=_requirements(config, self.req_cache),
+                               robot=self.robot, course=self.course)
             diags += _after_loader(run_rules(ctx, config), diags)
             self.contexts.append((len(self.reports), ctx))
         self.reports.append(LintReport(path, source,
@@ -173,39 +176,48 @@ def discover(paths: Iterable[str]) -> list[str]:
 
 
 def lint_paths(paths: Iterable[str], *, overrides: Sequence[str] | Mapping[str, Expr] = (),
-               config: LintConfig | None = None) -> list[LintReport]:
-    """Lint files and directories in one run (cross-file rules see all of them)."""
+               config: LintConfig | None = None, robot: str | None = None,
+               course: str | None = None) -> list[LintReport]:
+    """Lint files and directories in one run (cross-file rules see all of them).
+
+    ``robot``/``course`` replace every strategy's own (``lint --robot/--course``): a
+    shipped name or a path (relative to the working directory)."""
     from etrobo_dsl.lang import load_file
 
-    run = _Run(overrides, config)
+    run = _Run(overrides, config, robot, course)
     for path in discover(paths):
         run.add(load_file(path), path)
     return run.done()
 
 
 def lint_file(path: str, *, overrides: Sequence[str] | Mapping[str, Expr] = (),
-              config: LintConfig | None = None) -> LintReport:
-    """Load and lint one strategy file (findings about other files are dropped)."""
+              config: LintConfig | None = None, robot: str | None = None,
+              course: str | None = None) -> LintReport:
+    """Load and lint one strategy file (findings about other files are dropped);
+    ``robot``/``course`` as for :func:`lint_paths`."""
     from etrobo_dsl.lang import load_file
 
-    run = _Run(overrides, config)
+    run = _Run(overrides, config, robot, course)
     run.add(load_file(path), str(path))
     return run.done()[0]
 
 
 def lint_text(text: str, path: str = "strategy.etr", *,
               overrides: Sequence[str] | Mapping[str, Expr] = (),
-              config: LintConfig | None = None) -> LintReport:
-    """Lint strategy text (syntax from the path's suffix)."""
+              config: LintConfig | None = None, robot: str | None = None,
+              course: str | None = None) -> LintReport:
+    """Lint strategy text (syntax from the path's suffix); ``robot``/``course`` as for
+    :func:`lint_paths`."""
     from etrobo_dsl.lang import load_text
 
-    run = _Run(overrides, config if config is not None else LintConfig())
+    run = _Run(overrides, config if config is not None else LintConfig(), robot, course)
     run.add(load_text(text, path), path)
     return run.done()[0]
 
 
 def check_strategy(strategy: Strategy, *, overrides: Mapping[str, Expr] | None = None,
-                   source: str = "", path: str = "", config: LintConfig | None = None
+                   source: str = "", path: str = "", config: LintConfig | None = None,
+                   robot: str | None = None, course: str | None = None
                    ) -> tuple[Diagnostic, ...]:
     """Every finding of the rules on an already loaded strategy (no loader findings).
 
@@ -214,6 +226,6 @@ def check_strategy(strategy: Strategy, *, overrides: Mapping[str, Expr] | None =
     cfg = config if config is not None else LintConfig()
     reqs = load_requirements(cfg.requirements) if cfg.requirements else None
     ctx = make_context(strategy, overrides=dict(overrides or {}), source=source, path=path,
-                       requirements=reqs)
+                       requirements=reqs, robot=robot, course=course)
     diags = run_rules(ctx, cfg) + run_project_rules([ctx], cfg)
     return tuple(finish(diags, cfg, source))

@@ -12,6 +12,7 @@ from etrobo_dsl.catalog import Catalog, Kind, ParamSpec, Primitive, RobotLimit, 
 from etrobo_dsl.errors import EtroboError
 from etrobo_dsl.ir import (ActionRef, Call, Expr, Machine, Param, Profile, Section, Span, State,
                            Strategy, Transition)
+from etrobo_dsl.locate import course_file_time_limit, is_path, strategy_course, strategy_robot
 from etrobo_dsl.robot import RobotProfile, load_robot
 
 if TYPE_CHECKING:
@@ -73,8 +74,11 @@ class LintContext:
     def __init__(self, strategy: Strategy, *, catalog: Catalog | None = None,
                  overrides: Mapping[str, Expr] | None = None,
                  requirements: Requirements | None = None, source: str = "",
-                 path: str = "") -> None:
+                 path: str = "", robot: str | None = None, course: str | None = None) -> None:
         self.strategy = strategy
+        #: ``--robot``/``--course`` (a name or a path from the working directory)
+        self.robot_override = robot
+        self.course_override = course
         self.catalog = catalog if catalog is not None else default_catalog()
         self.overrides: Mapping[str, Expr] = dict(overrides or {})
         self.requirements = requirements
@@ -243,16 +247,27 @@ class LintContext:
     # ------------------------------------------------------------------ robot, courses
     @cached_property
     def robot_name(self) -> str:
-        return self.strategy.robot or DEFAULT_ROBOT
+        """The robot as written (``--robot``, the strategy's ``robot``, or the default)."""
+        return self.robot_override or self.strategy.robot or DEFAULT_ROBOT
+
+    @cached_property
+    def robot_ref(self) -> str:
+        """What :func:`load_robot` is given: a shipped name or a resolved path."""
+        return strategy_robot(self.strategy, self.path, self.robot_override, DEFAULT_ROBOT)
+
+    @cached_property
+    def robot_error(self) -> EtroboError | None:
+        """Why the robot profile cannot be loaded (``None`` when it can)."""
+        try:
+            load_robot(self.robot_ref)
+        except EtroboError as exc:
+            return exc
+        return None
 
     @cached_property
     def robot(self) -> RobotProfile | None:
         """The robot profile, or ``None`` if it cannot be loaded (a finding of its own)."""
-        name = self.robot_name
-        try:
-            return load_robot(name)
-        except EtroboError:
-            return None
+        return None if self.robot_error is not None else load_robot(self.robot_ref)
 
     def bound(self, bound: float | RobotLimit | None) -> float | None:
         """A parameter bound in canonical units; robot limits come from the profile."""
@@ -272,12 +287,20 @@ class LintContext:
     def course_names(self) -> list[str]:
         return shipped_course_names()
 
+    @cached_property
+    def course_ref(self) -> str | None:
+        """The course as loaded: ``--course``, or the strategy's own (a path resolved
+        against the strategy file)."""
+        return strategy_course(self.strategy, self.path, self.course_override)
+
     def course_time_limit(self) -> float | None:
         """``time_limit_s`` of the strategy's course file, if it has one."""
-        name = self.strategy.course
-        if not name or name not in self.course_names:
+        ref = self.course_ref
+        if ref and is_path(ref):
+            return course_file_time_limit(ref)
+        if not ref or ref not in self.course_names:
             return None
-        return course_time_limit(name)
+        return course_time_limit(ref)
 
     # ------------------------------------------------------------------ analysis
     @cached_property

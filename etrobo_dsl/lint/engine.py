@@ -119,6 +119,7 @@ def run_project_rules(contexts: Sequence[LintContext], config: LintConfig) -> li
 
 
 def make_context(strategy: Strategy, *, overrides: Mapping[str, Expr], source: str, path: str,
-                 requirements: Requirements | None) -> LintContext:
+                 requirements: Requirements | None, robot: str | None = None,
+                 course: str | None = None) -> LintContext:
     return LintContext(strategy, overrides=overrides, requirements=requirements, source=source,
-                       path=path)
+                       path=path, robot=robot, course=course)

@@ -13,6 +13,7 @@ from importlib import resources
 from pathlib import Path
 
 from etrobo_dsl.errors import CourseError
+from etrobo_dsl.locate import is_path
 from etrobo_dsl.sim.course_io import Node, parse_yaml
 from etrobo_dsl.sim.geometry import LinePath, Pose
 
@@ -205,7 +206,7 @@ def load_course(name_or_path: "str | Path | Course") -> Course:
     if isinstance(name_or_path, Course):
         return name_or_path
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml"):
+    if path.suffix in (".yaml", ".yml") or is_path(str(name_or_path)):
         if path.is_dir():
             raise CourseError(f"{path}: is a directory, not a course file",
                               hint="give a .yaml course file or a shipped course name (etrobo-dsl courses)")
@@ -219,7 +220,11 @@ def load_course(name_or_path: "str | Path | Course") -> Course:
                               hint="save the file as UTF-8") from None
         except OSError as exc:
             raise CourseError(f"{path}: cannot read the course file: {exc.strerror or exc}") from None
-        return _cached(str(path), text)
+        try:
+            return _cached(str(path), text)
+        except CourseError as exc:
+            raise CourseError(f"malformed course file {str(path)!r}: {exc}",
+                              hint="docs/courses.md describes the course file format") from None
     res = resources.files("etrobo_dsl") / "data" / "courses" / f"{name_or_path}.yaml"
     if not res.is_file():
         import difflib

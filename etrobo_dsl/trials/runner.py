@@ -57,15 +57,16 @@ def check_setting(strategy: Any, course: str | None = None, robot: str | None = 
     :class:`~etrobo_dsl.errors.CourseError` ("unknown course 'X' (known: …)", "unknown
     robot profile …") or a :class:`UsageError` when there is no course at all.
     """
+    from etrobo_dsl.locate import strategy_course, strategy_robot
     from etrobo_dsl.robot import load_robot
     from etrobo_dsl.sim import load_course
 
-    name = course or getattr(strategy, "course", None)
+    name = strategy_course(strategy, where, course)
     if not name:
         raise UsageError(f"{where}: no course to run on",
                          hint="give --course R|L, or `course R` in the strategy")
     load_course(name)
-    load_robot(robot or getattr(strategy, "robot", None) or "nxtrike")
+    load_robot(strategy_robot(strategy, where, robot))
     return str(name)
 
 

@@ -224,6 +224,7 @@ def prepare_simulation(trials: Sequence[Trial]) -> None:
     """Warm this process before it forks workers, so no worker pays the one-time costs
     again: the imports, the parser tables (built by linting each strategy) and each
     course's reflectance raster (built by a simulator for the course)."""
+    from etrobo_dsl.locate import strategy_course, strategy_robot
     from etrobo_dsl.sim import Simulator
     from etrobo_dsl.simulate import load_checked
 
@@ -232,10 +233,11 @@ def prepare_simulation(trials: Sequence[Trial]) -> None:
         if (trial.strategy, trial.course) in seen:
             continue
         seen.add((trial.strategy, trial.course))
-        report = load_checked(local_strategy_path(trial), trial.override_strings())
-        course = trial.course or report.strategy.course
+        local = local_strategy_path(trial)
+        report = load_checked(local, trial.override_strings())
+        course = strategy_course(report.strategy, local, trial.course)
         if course:
-            Simulator(course=course, robot=report.strategy.robot or "nxtrike", seed=0).close()
+            Simulator(course=course, robot=strategy_robot(report.strategy, local), seed=0).close()
 
 
 #: the executor calls ``fn.prepare(trials)`` (if present) before forking workers

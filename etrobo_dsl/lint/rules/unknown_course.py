@@ -1,8 +1,10 @@
-"""The `course` header names no shipped course.
+"""The `course` header names no shipped course, or a course file that is missing or malformed.
 
 Courses are data files in `etrobo_dsl/data/courses/` (`etrobo-dsl courses` lists
-them); the simulator and the scorer need the course the strategy was written for.
-The check is skipped while no course is installed.
+them); your own course is a quoted path, relative to the strategy file
+(`course "../mine/R_x.yaml"`). The simulator and the scorer need the course the
+strategy was written for. The check of shipped names is skipped while no course is
+installed.
 
 Failing example (etr):
 
@@ -46,6 +48,7 @@ from typing import Iterator
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.util import suggestion
+from etrobo_dsl.locate import course_file_problem, is_path
 
 CODE = "E501"
 NAME = "unknown-course"
@@ -53,7 +56,17 @@ SEVERITY = Severity.ERROR
 
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
-    name = ctx.strategy.course
+    ref = ctx.course_ref
+    if ref and is_path(ref):
+        problem = course_file_problem(ref)
+        if problem is not None:
+            written = ctx.strategy.course if ctx.course_override is None else None
+            span = ctx.word_span(ctx.strategy.span, written) if written else None
+            hint = (f"'{written}' is read as {ref}: a relative path starts at the strategy "
+                    "file's directory" if written and written != ref else None)
+            yield Diagnostic(CODE, NAME, SEVERITY, problem, span or ctx.strategy.span, hint)
+        return
+    name = ref
     known = ctx.course_names
     if not name or not known or name in known:
         return

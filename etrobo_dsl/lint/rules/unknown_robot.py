@@ -1,9 +1,10 @@
-"""The `robot` header names no shipped robot profile.
+"""The `robot` header names no shipped robot profile, or a profile file that is missing or malformed.
 
 Robot profiles (`etrobo_dsl/data/robots/NAME.yaml`) give the limits that arguments are
 checked against (steering ±80 deg and power ±100 % for the NXTrike) and the sensors
-the robot has. `etrobo-dsl courses` lists the shipped profiles. A strategy without
-`robot` uses `nxtrike`.
+the robot has. `etrobo-dsl courses` lists the shipped profiles; your own profile is a
+quoted path, relative to the strategy file (`robot "../mine/robot.yaml"`). A strategy
+without `robot` uses `nxtrike`.
 
 Failing example (etr):
 
@@ -47,6 +48,7 @@ from typing import Iterator
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.util import suggestion
+from etrobo_dsl.locate import is_path
 from etrobo_dsl.robot import shipped_robots
 
 CODE = "E105"
@@ -58,7 +60,13 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     if ctx.robot is not None:
         return
     strategy = ctx.strategy
-    span = ctx.word_span(strategy.span, ctx.robot_name) if strategy.robot else None
+    written = strategy.robot if ctx.robot_override is None else None
+    span = ctx.word_span(strategy.span, written) if written else None
+    if is_path(ctx.robot_name):
+        error = ctx.robot_error
+        yield Diagnostic(CODE, NAME, SEVERITY, error.message if error else "unreadable robot profile",
+                         span or strategy.span, error.hint if error else None)
+        return
     hint, fixes = suggestion(ctx.robot_name, shipped_robots(), span, "robots")
     yield Diagnostic(CODE, NAME, SEVERITY, f"unknown robot profile '{ctx.robot_name}'",
                      span or strategy.span, hint, fixes)
