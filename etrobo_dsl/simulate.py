@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
 from etrobo_dsl.locate import strategy_course, strategy_robot
+from etrobo_dsl.reasons import End, SimEvent, Timeline, run_reason, section_reasons
 from etrobo_dsl.robot import load_robot
 
 if TYPE_CHECKING:
@@ -128,7 +129,8 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
                               "overrides": list(overrides)})
         saved = str(recorder.save(trace_path))
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
-                   overrides=overrides, randomize=rand, events=events)
+                   overrides=overrides, randomize=rand, events=events,
+                   sim_events=sim.events, end=_end_of(sim, program))
     out["wall_time_s"] = time.perf_counter() - wall0
     out["setup_s"] = run0 - wall0
     out["course_s"] = course_s
@@ -155,10 +157,19 @@ def _trace_listener(recorder: TraceRecorder) -> Callable[[Event], None]:
     return listen
 
 
+def _end_of(sim: Any, program: Any) -> End:
+    """Where the simulated run ended, for the reasons (etrobo_dsl.reasons)."""
+    goal = next(((g.name, float(g.s_mm)) for g in sim.course.gates if g.goal), None)
+    return End(sim.t, sim.x, sim.y, sim.course_distance_mm(), float(program.ctx.tick.odo.distance_mm),
+               goal, float(sim.course.time_limit_s))
+
+
 def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,
-             overrides: Sequence[str], randomize: Sequence[str], events: bool) -> dict[str, Any]:
+             overrides: Sequence[str], randomize: Sequence[str], events: bool,
+             sim_events: Sequence[SimEvent] = (), end: End | None = None) -> dict[str, Any]:
     """Merge the runtime's view (plan items, events, stuck state) with the simulator's
-    score (run time, bonus, difficult sections, fall/course-out)."""
+    score (run time, bonus, difficult sections, fall/course-out) and its events; with
+    ``end``, say why the run and each uncleared section ended as they did."""
     plan = [{**item.to_json(), "kind": "plan", "cleared": item.end_s is not None, "bonus_s": 0.0}
             for item in result.items]
     difficult = []
@@ -173,7 +184,9 @@ def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str,
     failure = _failure(result, score)
     run_time = float(score.get("run_time_s", 120.0))
     bonus = float(score.get("bonus_s", sum(d["bonus_s"] for d in difficult)))
-    return {
+    timeline = Timeline((e.to_json() for e in result.events), sim_events)
+    log = timeline.events()
+    out = {
         "strategy": result.strategy,
         "path": strategy_path,
         "course": course,
@@ -191,8 +204,13 @@ def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str,
         "end_reason": result.end_reason,
         "sim_time_s": result.t_end_s,
         "ticks": result.ticks,
-        "events": [e.to_json() for e in result.events] if events else len(result.events),
+        "events": log if events else len(log),
     }
+    if end is not None:
+        for name, why in section_reasons(difficult, timeline, end).items():
+            next(d for d in difficult if d["name"] == name)["reason"] = why
+        out["reason"], out["reason_key"] = run_reason(out, timeline, end)
+    return out
 
 
 def _failure(result: RunResult, score: Mapping[str, Any]) -> dict[str, Any] | None:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from etrobo_dsl.errors import StrategyError
@@ -200,6 +201,8 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
         con.print("  overrides: " + ", ".join(r["overrides"]))
     con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
               f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
+    if r.get("reason"):
+        con.print("  why: " + escape(r["reason"]))
     plan = [s for s in r["sections"] if s.get("kind") == "plan"]
     if plan:
         t = Table(title="plan", title_justify="left", show_edge=False, pad_edge=False)
@@ -221,7 +224,7 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
             t.add_column(col, justify="right" if col == "bonus" else "left")
         for s in difficult:
             ok = "[green]cleared[/]" if s["cleared"] else "[red]not cleared[/]"
-            t.add_row(s["name"], ok, _s(s["bonus_s"]), str(s.get("why") or ""))
+            t.add_row(s["name"], ok, _s(s["bonus_s"]), escape(str(s.get("reason") or s.get("why") or "")))
         con.print(t)
     f = r.get("failure")
     if f:

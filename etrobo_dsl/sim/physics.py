@@ -126,6 +126,9 @@ def step(s: "Simulator") -> None:
             blocked = 1  # an obstacle stops the robot (and counts as moved)
     if blocked:
         s.v = s.om = 0.0  # wheels stall against the step or block: encoders stop
+        if t - s.stall_last > 0.05:  # a new blocked episode (bookkeeping for stall events)
+            s.stall_begin(t, blocked)
+        s.stall_last = t
     else:
         # encoders: the wheel's ground speed, or the spinning speed when traction is exceeded
         el = (wl - fl * tau2) if slip_l else (v - om * half)

@@ -45,6 +45,8 @@ from etrobo_dsl.sim.truth import Truth
 from etrobo_dsl.tracefile import TraceRecorder
 
 WHEELS = ("front", "rear-left", "rear-right")
+#: a blocked episode this long is a ``stall`` event
+STALL_S = 1.0
 DEG = math.pi / 180.0
 _cos, _sin, _floor = math.cos, math.sin, math.floor
 
@@ -143,6 +145,12 @@ class Simulator:
         self.failure: dict[str, Any] | None = None
         self.ended = False
         self.contacts: list[str] = []
+        #: what happened on the course, as it happened: (t, kind, text, x, y) of the rear
+        #: axle; gate crossings, contacts, wheels onto boards, the end, stalls (rare: no
+        #: per-tick cost)
+        self.events: list[tuple[float, str, str, float, float]] = []
+        self.stall_since = self.stall_last = -1.0  # the current blocked episode (physics)
+        self.stall_what = ""
         self.recorder: TraceRecorder | None = None
         self._samples: Any = None
         self._touch_until = -1.0
@@ -245,7 +253,44 @@ class Simulator:
 
     def score(self) -> dict[str, Any]:
         self._parking_check(final=True)
+        self.stall_begin(math.inf, 0)  # the last stall, if it lasted, up to the end
         return self.scorer.result(self.t, self.failure)
+
+    def stall_begin(self, t: float, blocked: int) -> None:
+        """A new blocked episode starts at ``t`` (physics calls this only while the robot
+        is blocked): the previous one becomes a ``stall`` event if it lasted
+        ``STALL_S``; ``blocked`` is the mask of the wheels against an edge."""
+        t0, t1 = self.stall_since, self.stall_last
+        if t0 >= 0.0 and t1 - t0 >= STALL_S:
+            to = f"{t1:.1f} s"
+            if t == math.inf and self.t - t1 < 0.05:  # still blocked when the run ended
+                limit = self.failure is not None and self.failure["kind"] == "time_limit"
+                to = "the time limit" if limit else "the end of the run"
+            text = f"against {self.stall_what} from {t0:.1f} s to {to}"
+            self.events.append((t0, "stall", text, self.x, self.y))
+            if self.recorder is not None:
+                self.recorder.mark(t0, "stall", text, "sim")
+        self.stall_since = self.stall_last = t
+        if t != math.inf:
+            self.stall_what = self._stall_what(blocked)
+
+    def _stall_what(self, blocked: int) -> str:
+        """What the blocked wheels stand against: a board's edge, or an obstacle."""
+        half = 0.5 * self.tread
+        ter = self.terrain
+        found = []
+        for i, (ahead, left) in enumerate(((self.wheelbase, 0.0), (0.0, half), (0.0, -half))):
+            if not blocked >> i & 1:
+                continue
+            for nudge in (10.0, -10.0):
+                p = Pose(self.x, self.y, self.th / DEG).point(ahead + nudge, left)
+                b = ter.board_at(*p)
+                if b >= 0 and b != self.levels[i]:
+                    found.append(f"the edge of {ter.names[b]} ({WHEELS[i]} wheel)")
+                    break
+        if found:
+            return ", ".join(found)
+        return f"obstacle {self.contacts[-1]}" if self.contacts else "an obstacle"
 
     def record(self, every: int = 1, recorder: TraceRecorder | None = None) -> TraceRecorder:
         """Record every ``every``-th tick into ``recorder`` (a new one by default)."""
@@ -263,6 +308,8 @@ class Simulator:
         return self.recorder
 
     def mark(self, t_s: float, kind: str, text: str, source: str = "") -> None:
+        """Something happened on the course (called when it happens, never per tick)."""
+        self.events.append((t_s, kind, text, self.x, self.y))
         if self.recorder is not None:
             self.recorder.mark(t_s, kind, text, source)
 

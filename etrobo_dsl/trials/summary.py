@@ -1,6 +1,6 @@
 """Summaries of many trials: success rates with intervals, result times, failure causes.
 
-The seed judged its settings by successes out of 30 runs (DIGEST.md); with 30 runs a
+The seed judged its settings by successes out of 30 runs (docs/facts.md); with 30 runs a
 rate of 24/30 is only known to about ±15 %, so every rate here carries its 95 % Wilson
 score interval, which stays inside 0..1 and behaves at 0/n and n/n.
 """
@@ -137,6 +137,13 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
         f = r.get("failure")
         if f:
             failures.setdefault((str(f.get("kind", "?")), failure_place(f)), []).append(r["trial"])
+    reasons = _grouped((r.get("reason_key"), r.get("reason"), r["trial"]) for r in ok
+                       if r.get("reason_key") not in (None, "ok"))
+    section_reasons = [
+        {"section": name, **g} for name in _sections_in_order(ok, "difficult")
+        for g in _grouped((s.get("why"), s.get("reason") or s.get("why"), r["trial"]) for r in ok
+                          for s in [_section(r, name, "difficult")]
+                          if s is not None and not s.get("cleared"))]
     causes = Counter((e["error"]["type"], e["error"]["message"]) for e in errors)
     return {
         "n": n,
@@ -149,6 +156,8 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
         "run_time_s": distribution(r.get("run_time_s") for r in ok),
         "failures": [{"kind": k, "where": w, "count": len(t), "trials": sorted(t)}
                      for (k, w), t in sorted(failures.items(), key=lambda i: -len(i[1]))],
+        "reasons": reasons,
+        "section_reasons": section_reasons,
         "error_causes": [
             {"type": t, "message": m, "count": c,
              "trials": sorted(e["trial"] for e in errors
@@ -156,6 +165,20 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
             for (t, m), c in causes.most_common()
         ],
     }
+
+
+def _grouped(items: Iterable[tuple[Any, Any, int]]) -> list[dict[str, Any]]:
+    """``(key, reason, trial)`` grouped by key, most frequent first; each group keeps
+    the reason of its first trial as an example."""
+    groups: dict[str, list[tuple[int, str]]] = {}
+    for key, reason, trial in items:
+        groups.setdefault(str(key), []).append((int(trial), str(reason)))
+    out = []
+    for key, members in sorted(groups.items(), key=lambda g: (-len(g[1]), min(g[1])[0])):
+        members.sort()
+        out.append({"key": key, "count": len(members), "trials": [t for t, _ in members],
+                    "example": {"trial": members[0][0], "reason": members[0][1]}})
+    return out
 
 
 def _pct(x: float | None) -> str:
@@ -202,10 +225,24 @@ def format_summary(summary: Mapping[str, Any], title: str = "") -> str:
         d = summary[key]
         lines.append(f"{label} s: median {_secs(d['median'])}  quartiles {_secs(d['p25'])}"
                      f"..{_secs(d['p75'])}  best {_secs(d['min'])}  worst {_secs(d['max'])}")
-    if summary["failures"]:
+    if summary.get("reasons"):
+        lines.append("runs that failed, by reason (count, trials; the first as an example):")
+        for g in summary["reasons"]:
+            lines += _group_lines(g)
+    elif summary["failures"]:  # records written before runs had a reason
         lines.append("failures (cause at place: count, trials):")
         for f in summary["failures"]:
             lines.append(f"  {f['kind']} at {f['where']}: {f['count']}  (trials {_trial_list(f['trials'])})")
+    if summary.get("section_reasons"):
+        lines.append("difficult sections not cleared, by reason:")
+        for g in summary["section_reasons"]:
+            lines += _group_lines(g, f"{g['section']}: ")
     for e in summary["error_causes"]:
         lines.append(f"error {e['type']}: {e['message']}: {e['count']}  (trials {_trial_list(e['trials'])})")
     return "\n".join(lines)
+
+
+def _group_lines(g: Mapping[str, Any], prefix: str = "") -> list[str]:
+    ex = g["example"]
+    return [f"  {prefix}{g['key']}: {g['count']}  (trials {_trial_list(g['trials'])})",
+            f"    trial {ex['trial']}: {ex['reason']}"]
