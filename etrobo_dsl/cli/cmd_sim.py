@@ -43,7 +43,10 @@ def add_common(parser: argparse.ArgumentParser) -> None:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("strategies", nargs="+", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
+    parser.add_argument("strategies", nargs="*", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
+    parser.add_argument("--trial", metavar="FILE.jsonl:K",
+                        help="replay trial K of a trials results file (its strategy, seed, "
+                        "randomization and settings); the trace goes to --trace or FILE.trialK.npz")
     parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
     add_common(parser)
     parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to exactly FILE (an .npz archive, for 'etrobo-dsl plot')")
@@ -140,9 +143,44 @@ def print_refusal(path: str, err: StrategyError) -> None:
     print(f"etrobo-dsl sim: {path}: not simulated (fix the errors above)")
 
 
+def replay_trial(results: str, index: int, *, strategy: str | None = None, trace: str | None = None,
+                 as_json: bool = False, events: bool = False) -> int:
+    """Replay trial ``index`` of ``results``, print it as ``sim`` does, keep its trace."""
+    from etrobo_dsl.tracefile import check_output_path
+    from etrobo_dsl.trials.replay import default_trace_path, find_trial, replay
+
+    record = find_trial(results, index)
+    trace = trace or default_trace_path(results, index)
+    check_output_path(trace, "trace")
+    try:
+        run = replay(record, strategy=strategy, trace_path=trace, events=events)
+    except StrategyError as err:
+        print_refusal(strategy or str(record["path"]), err)
+        return 1
+    if as_json:
+        print(json.dumps(run, indent=2, default=str))
+    else:
+        print(f"trial {index} of {results}:")
+        print_run(run, events=events)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.errors import UsageError
     from etrobo_dsl.simulate import combine
 
+    if args.trial:
+        from etrobo_dsl.trials.replay import parse_trial_ref
+
+        if len(args.strategies) > 1 or args.course or args.overrides or args.randomize \
+                or args.seed or args.plot:
+            raise UsageError("--trial replays the trial's own setting: give no --course, --seed, "
+                             "--set, --randomize or --plot, and at most the strategy file")
+        results, index = parse_trial_ref(args.trial)
+        return replay_trial(results, index, strategy=args.strategies[0] if args.strategies else None,
+                            trace=args.trace, as_json=args.json, events=bool(args.events))
+    if not args.strategies:
+        raise UsageError("give a strategy file (or --trial FILE.jsonl:K)")
     try:
         runs = simulate_all(args, args.strategies, args.course, args.trace, args.plot)
     except Refused:

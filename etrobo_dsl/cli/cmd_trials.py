@@ -48,6 +48,11 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_common_arguments(parser)
+    parser.add_argument("--rerun", type=int, metavar="K",
+                        help="replay trial K of the --out results file (its seed, randomization "
+                        "and settings) and write its trace; runs nothing else")
+    parser.add_argument("--trace", metavar="FILE",
+                        help="with --rerun: the trace file (default: OUT.trialK.npz beside --out)")
     parser.epilog = EXIT_CODES_TEXT
 
 
@@ -168,6 +173,8 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.spec import make_trials
     from etrobo_dsl.trials.summary import format_summary, summarize
 
+    if args.rerun is not None:
+        return rerun(args)
     path, sets, randomize = prepare(args)
     lint = lint_or_report(path, sets)
     if lint is None:
@@ -184,3 +191,14 @@ def run(args: argparse.Namespace) -> int:
         print(format_summary(summary, title=f"{path} (seed {args.seed}, randomize "
                              f"{','.join(randomize) or 'none'}{', ' + setting if setting else ''})"))
     return exit_status(report)
+
+
+def rerun(args: argparse.Namespace) -> int:
+    """``trials STRATEGY --out FILE --rerun K``: one trial again, with its trace."""
+    from etrobo_dsl.cli.cmd_sim import replay_trial
+    from etrobo_dsl.errors import UsageError
+
+    if not args.out:
+        raise UsageError("--rerun needs the results file: --out FILE.jsonl")
+    return replay_trial(args.out, args.rerun, strategy=args.strategy, trace=args.trace,
+                        as_json=args.json)
