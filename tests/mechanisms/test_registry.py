@@ -34,6 +34,15 @@ def test_every_catalog_entry_is_implemented_under_its_own_name() -> None:
     assert RUNTIME_CONDITIONS == {"done"}
 
 
+#: actions that complete on their first tick from catalog-shaped args (the others need
+#: travel, time or a sensor event the still test tick does not give)
+INSTANT = {"stop", "reanchor", "plan_route"}
+#: (left %, right %, steer deg) after three ticks, for the actions whose command does
+#: not depend on a sensor: the catalog defaults reach the mechanism
+FIXED = {"drive": (30.0, 30.0, 0.0), "straight": (50.0, 50.0, 0.0), "escape": (100.0, 100.0, 0.0),
+         "stop": (0.0, 0.0, 0.0), "wait": (0.0, 0.0, 0.0), "read_barcode": (25.0, 25.0, 0.0)}
+
+
 @pytest.mark.parametrize("prim", [p for p in BUILTIN if p.kind is Kind.ACTION], ids=lambda p: p.name)
 def test_actions_build_start_and_step(prim: Primitive) -> None:
     args = catalog_args(prim)
@@ -42,6 +51,7 @@ def test_actions_build_start_and_step(prim: Primitive) -> None:
     action = ACTIONS[prim.name](args, ROBOT)
     assert isinstance(action, Action)
     tick = Tick(robot=ROBOT)
+    tick.steer_deg_cmd = 33.0  # what a previous action left: every action sets its own
     if prim.name == "follow_route":
         planner = args["route"]
         planner.start(tick)  # type: ignore[attr-defined]
@@ -50,9 +60,12 @@ def test_actions_build_start_and_step(prim: Primitive) -> None:
     for _ in range(3):
         action.step(tick)
         tick.t_s += 0.004
-    assert action.done in (True, False)
-    if prim.completes and prim.name in ("stop", "reanchor", "plan_route"):
-        assert action.done
+    assert action.done is (prim.name in INSTANT)
+    power, steer = ROBOT.get("power_limit_pct", 100.0), ROBOT.get("steer_limit_deg", 80.0)
+    assert abs(tick.left_pct) <= power and abs(tick.right_pct) <= power
+    assert abs(tick.steer_deg_cmd) <= steer
+    if prim.name in FIXED:
+        assert (tick.left_pct, tick.right_pct, tick.steer_deg_cmd) == pytest.approx(FIXED[prim.name], abs=1e-6)
     if prim.produces == "route":
         assert isinstance(action.result, Route)
 
@@ -65,6 +78,26 @@ def test_value_args_may_be_produced_later() -> None:
     assert act.result.layout == (1, 1, 1, 1) and not act.result.corrected
 
 
+#: each condition on a robot standing at the start (the default tick: white under the
+#: sensor, nothing in sonar range), and after the tick changes (readings in canonical units)
+AT_REST: dict[str, float | bool] = {
+    "distance": 0.0, "course_distance": 0.0, "elapsed": 0.0, "run_time": 0.0, "heading": 0.0,
+    "left_encoder": 0.0, "right_encoder": 0.0, "sonar": 2550.0, "light": 100.0,
+    "wheel_stall": False, "t_junction": False, "line_lost": False, "line_found": False,
+    "grey_marker": False, "train_passed": False, "touched": False}
+CHANGED: dict[str, tuple[dict[str, object], float]] = {
+    "elapsed": ({"t_s": 1.5}, 1.5), "run_time": ({"t_s": 1.5}, 1.5),
+    "left_encoder": ({"enc_left_deg": 455.0}, 455.0), "right_encoder": ({"enc_right_deg": 100.0}, 100.0),
+    "sonar": ({"sonar_cm": 30.0}, 300.0), "light": ({"light": 0.25}, 25.0),
+    "heading": ({"heading_deg": 30.0}, 30.0),
+    "distance": ({"left_mm": 100.0, "right_mm": 140.0}, 120.0),  # the mean of the wheels
+    "course_distance": ({"distance_mm": 120.0}, 120.0), "touched": ({"touch": True}, True)}
+
+
+def test_every_condition_is_pinned() -> None:
+    assert set(AT_REST) == {p.name for p in BUILTIN if p.kind is Kind.CONDITION} - {"done"}
+
+
 @pytest.mark.parametrize("prim", [p for p in BUILTIN if p.kind is Kind.CONDITION and p.name != "done"],
                          ids=lambda p: p.name)
 def test_detectors_build_reset_and_update(prim: Primitive) -> None:
@@ -73,10 +106,13 @@ def test_detectors_build_reset_and_update(prim: Primitive) -> None:
     tick = Tick()
     det.reset(tick)
     value = det.update(tick)
-    if prim.value == "bool":
-        assert isinstance(value, bool)
-    else:
-        assert isinstance(value, float)
+    assert type(value) is (bool if prim.value == "bool" else float)
+    assert value == AT_REST[prim.name]
+    if prim.name in CHANGED:
+        change, want = CHANGED[prim.name]
+        for key, v in change.items():
+            setattr(tick.odo if hasattr(tick.odo, key) else tick, key, v)
+        assert det.update(tick) == pytest.approx(want)
 
 
 @pytest.mark.parametrize("name", ["pid", "advanced_pid"])

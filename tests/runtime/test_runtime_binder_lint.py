@@ -79,13 +79,21 @@ def test_binder_refuses_with_the_linters_errors(name: str) -> None:
     assert list(err.value.diagnostics) == errors
 
 
+#: the broken cases the binder refuses without the linter's check (it cannot build
+#: them); it binds the others, which only the linter's check keeps from running
+BINDER_ALONE_REFUSES = {"unknown machine", "unknown primitive", "unknown state", "unknown argument"}
+
+
 @pytest.mark.parametrize("name", list(BROKEN))
 def test_what_the_binder_finds_alone_the_linter_finds_too(name: str) -> None:
     loaded = load_text(HEAD + BROKEN[name], "t.etr")
-    try:
+    assert loaded.strategy is not None, loaded.diagnostics
+    assert _errors(loaded.strategy), f"the linter accepts {name!r}"
+    if name in BINDER_ALONE_REFUSES:
+        with pytest.raises(StrategyError):
+            bind(loaded.strategy, check=False)
+    else:
         bind(loaded.strategy, check=False)
-    except StrategyError:
-        assert _errors(loaded.strategy)
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: f"{p.parent.name}/{p.name}")
