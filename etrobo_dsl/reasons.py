@@ -35,6 +35,7 @@ class End:
     odometry_mm: float  # the robot's own distance estimate
     goal: tuple[str, float] | None  # the goal gate's name and course distance
     time_limit_s: float
+    start_s_mm: float = 0.0  # where the run started (--start)
 
 
 class Timeline:
@@ -97,6 +98,8 @@ def section_reasons(sections: Sequence[Mapping[str, Any]], tl: Timeline, end: En
             obstacle = why.split()[2]
             e = tl.first("contact", obstacle)
             out[name] = f"touched obstacle {obstacle} {tl.at(e)} (moved it)" if e else why
+        elif why == "behind the start":
+            out[name] = f"behind the start (the run started at course s {end.start_s_mm:.0f} mm)"
         elif why == "not reached":
             out[name] = f"not reached: {_ended(end, tl)} (course s {end.s_mm:.0f} mm)"
         else:
@@ -133,6 +136,8 @@ def run_reason(run: Mapping[str, Any], tl: Timeline, end: End) -> tuple[str, str
         gap = at - end.s_mm
         named = "the goal gate" + ("" if gate == "goal" else f" {gate}")
         short = f"{gap:.0f} mm before {named}" if gap > 0 else f"without crossing {named}"
+        if at <= end.start_s_mm:
+            short = f"having started past {named} (course s {end.start_s_mm:.0f} mm)"
         return (f"plan ended at {end.t_s:.1f} s at odometry {end.odometry_mm:.0f} mm "
                 f"(course s {end.s_mm:.0f} mm), {short}", f"plan ended before {named}")
     done = (f"completed in {float(run['run_time_s']):.2f} s" if run.get("completed")

@@ -28,6 +28,7 @@ from etrobo_dsl.errors import StrategyError, UsageError
 from etrobo_dsl.locate import strategy_course, strategy_robot
 from etrobo_dsl.reasons import End, SimEvent, Timeline, run_reason, section_reasons
 from etrobo_dsl.robot import load_robot
+from etrobo_dsl.startpoint import parse_start, plan_from
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint import LintReport
@@ -69,16 +70,21 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
 def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, seed: int = 0,
              overrides: Sequence[str] = (), randomize: Sequence[str] | str = (),
              trace_path: str | None = None, robot: str | None = None,
-             events: bool = False) -> dict[str, Any]:
+             events: bool = False, start: str | None = None,
+             from_item: str | None = None) -> dict[str, Any]:
     """Simulate one run of ``strategy``; the ``sim --json`` object.
 
     ``course`` defaults to the strategy's ``course``; ``robot`` to its ``robot``.
     ``events=True`` puts the event log itself (not its length) in the object.
+    ``start`` (``"s=14250mm"`` or ``"1200mm,800mm,90deg"``) starts the robot there
+    instead of at the course's start; ``from_item`` starts the plan at that item
+    (:mod:`etrobo_dsl.startpoint`).
     Raises :class:`StrategyError` for lint errors, :class:`UsageError`/``CourseError``
     for an unknown course or robot.
     """
     wall0 = time.perf_counter()
     path = os.fspath(strategy)
+    start_at = parse_start(start) if start else None  # a bad --start costs no lint or course
     if int(seed) < 0:  # numpy's generator refuses it deep inside the simulator otherwise
         raise UsageError(f"seed must be 0 or more, got {seed}")
     if trace_path:  # a trace that cannot be written is refused before the run, not after it
@@ -104,9 +110,14 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         raise UsageError(f"{path}: no course to run on",
                          hint="give --course R|L, or `course R` in the strategy")
     profile = load_robot(strategy_robot(ir_strategy, path, robot))
+    if from_item:
+        ir_strategy = plan_from(ir_strategy, from_item)
     rand = _randomize(randomize)
     course0 = time.perf_counter()
-    sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand)
+    from etrobo_dsl.sim.geometry import Pose
+
+    sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand,
+                    start=Pose(*start_at) if isinstance(start_at, tuple) else start_at)
     course_s = time.perf_counter() - course0
     log = EventLog()
     recorder = sim.record() if trace_path else None
@@ -118,7 +129,8 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     program = bind(ir_strategy, overrides=parsed, robot=profile, check=False, log=log)
     run0 = time.perf_counter()
     try:
-        result = program.run(sim, time_limit_s=float(sim.course.time_limit_s))
+        result = program.run(sim, time_limit_s=float(sim.course.time_limit_s),
+                             start_distance_mm=sim.start_s_mm)
     finally:
         sim.close()
     score = sim.score()
@@ -131,6 +143,10 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
                    overrides=overrides, randomize=rand, events=events,
                    sim_events=sim.events, end=_end_of(sim, program))
+    if start:
+        out["start"] = start
+    if from_item:
+        out["from_item"] = from_item
     out["wall_time_s"] = time.perf_counter() - wall0
     out["setup_s"] = run0 - wall0
     out["course_s"] = course_s
@@ -161,7 +177,7 @@ def _end_of(sim: Any, program: Any) -> End:
     """Where the simulated run ended, for the reasons (etrobo_dsl.reasons)."""
     goal = next(((g.name, float(g.s_mm)) for g in sim.course.gates if g.goal), None)
     return End(sim.t, sim.x, sim.y, sim.course_distance_mm(), float(program.ctx.tick.odo.distance_mm),
-               goal, float(sim.course.time_limit_s))
+               goal, float(sim.course.time_limit_s), sim.start_s_mm)
 
 
 def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,

@@ -54,6 +54,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="draw the run (course, path, signals) to FILE.png")
     parser.add_argument("--events", action="store_true",
                         help="list the event log (with --json: in the object)")
+    from etrobo_dsl.cli.cmd_trials import add_start_arguments
+
+    add_start_arguments(parser)
 
 
 def per_run_path(path: str | None, index: int, count: int, name: str) -> str | None:
@@ -101,7 +104,9 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             try:
                 run = simulate(path, course=course, seed=args.seed, overrides=args.overrides,
                                randomize=args.randomize, trace_path=trace_i,
-                               events=bool(getattr(args, "events", False)))
+                               events=bool(getattr(args, "events", False)),
+                               start=getattr(args, "start", None),
+                               from_item=getattr(args, "from_item", None))
             except StrategyError as err:
                 print_refusal(path, err)
                 raise Refused() from None

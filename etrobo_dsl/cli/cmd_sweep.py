@@ -7,6 +7,7 @@ import json
 import sys
 
 from etrobo_dsl.cli.cmd_trials import (EXIT_CODES_TEXT, add_common_arguments, check_course, execute_all,
+                                       start_options, with_options,
                                        exit_status, lint_or_report, prepare)
 from etrobo_dsl.errors import UsageError
 
@@ -47,8 +48,9 @@ def run(args: argparse.Namespace) -> int:
     check_course(path, lint, args.course)
     points = grid_points(grids)
     trials = [t for point in points for t in
-              make_trials(path, args.trials, base_seed=args.seed, course=args.course,
-                          overrides=[*sets, *point], randomize=randomize)]
+              with_options(make_trials(path, args.trials, base_seed=args.seed, course=args.course,
+                                       overrides=[*sets, *point], randomize=randomize),
+                           start_options(args))]
     report = execute_all(args, trials, f"sweep {path.name} ({len(points)} settings)")
     rows = sweep_rows(points, report.records)
     names = shown_sections(rows, args.section)

@@ -44,6 +44,25 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     parser.add_argument("--trial-fn", metavar="MODULE:FUNCTION",
                         help="advanced: run this function (Trial -> result dict) instead of the simulator")
+    add_start_arguments(parser)
+
+
+def add_start_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--start`` and ``--from-item`` (sim, trials, sweep)."""
+    parser.add_argument("--start", metavar="WHERE",
+                        help="start there instead of at the course's start: s=14250mm (the rear "
+                        "axle on the line at that course distance) or X,Y,HEADING (1200mm,800mm,90deg)")
+    parser.add_argument("--from-item", metavar="NAME",
+                        help="start the plan at this item, skipping the ones before it (with --start)")
+
+
+def start_options(args: argparse.Namespace) -> tuple[tuple[str, str], ...]:
+    """``--start``/``--from-item`` as trial options (passed to the simulator); checked now."""
+    from etrobo_dsl.startpoint import parse_start
+
+    if args.start:
+        parse_start(args.start)
+    return tuple((k, v) for k, v in (("start", args.start), ("from_item", args.from_item)) if v)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -180,8 +199,8 @@ def run(args: argparse.Namespace) -> int:
     if lint is None:
         return 1
     check_course(path, lint, args.course)
-    trials = make_trials(path, args.trials, base_seed=args.seed, course=args.course,
-                         overrides=sets, randomize=randomize)
+    trials = with_options(make_trials(path, args.trials, base_seed=args.seed, course=args.course,
+                                      overrides=sets, randomize=randomize), start_options(args))
     report = execute_all(args, trials, f"trials {path.name}")
     summary = summarize(report.records)
     if args.json:
@@ -202,3 +221,10 @@ def rerun(args: argparse.Namespace) -> int:
         raise UsageError("--rerun needs the results file: --out FILE.jsonl")
     return replay_trial(args.out, args.rerun, strategy=args.strategy, trace=args.trace,
                         as_json=args.json)
+
+
+def with_options(trials: list[Any], options: tuple[tuple[str, str], ...]) -> list[Any]:
+    """The trials with ``options`` for the trial function (``--start``, ``--from-item``)."""
+    import dataclasses
+
+    return [dataclasses.replace(t, options=t.options + options) for t in trials] if options else trials

@@ -246,9 +246,12 @@ class Program:
         return black, white
 
     def run(self, device: Device, *, time_limit_s: float = COURSE_TIME_LIMIT_S,
-            frontend: FrontEndFactory | None = None) -> RunResult:
+            frontend: FrontEndFactory | None = None, start_distance_mm: float = 0.0) -> RunResult:
         """Run the plan on ``device`` until it completes, the device ends it or the
-        watchdog fires. The device's motors are stopped in every case."""
+        watchdog fires. The device's motors are stopped in every case.
+
+        ``start_distance_mm``: the course distance the robot starts at (a run started
+        mid-course), where its odometry's ``course_distance`` begins."""
         if self._ran:
             raise RuntimeError("a Program runs once; bind the strategy again")
         self._ran = True
@@ -262,6 +265,7 @@ class Program:
         update, output, step = fe.update, fe.output, plan.step
         reason, ticks = "plan_complete", 0
         stuck: Stuck | None = None
+        tick.odo.distance_mm = float(start_distance_mm)
         try:
             update(read(), tick)
             log.add(tick.t_s, "calibration", "light",

@@ -51,6 +51,14 @@ class Scorer:
         self.states = [SectionState(s) for s in course.sections]
         self.train_touched_t: float | None = None
         self.obstacles_touched: list[str] = []
+        self.start_s = 0.0  # the course distance the run started at (start_at)
+
+    def start_at(self, s_mm: float) -> None:
+        """A run that starts mid-course (``--start``): the gates behind ``s_mm`` are not
+        waited for; the sections keep their own entry and exit."""
+        while self.next_gate < len(self.gates) and self.gates[self.next_gate].s_mm <= s_mm:
+            self.next_gate += 1
+        self.start_s = s_mm
 
     @property
     def goal_t(self) -> float | None:
@@ -121,7 +129,7 @@ class Scorer:
         touched_in = bool(st.touched) and (st.t_exit is None or st.touched_t is None
                                            or st.touched_t <= st.t_exit)
         if st.t_enter is None and not touched_in:
-            why = "not reached"
+            why = "behind the start" if s.entry.s_mm < self.start_s else "not reached"
         elif touched_in:
             why = st.touched
         elif s.on_boards and not st.climbed:

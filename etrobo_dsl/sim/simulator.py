@@ -56,7 +56,8 @@ class Simulator:
 
     def __init__(self, course: "str | Path | Course" = "R", robot: "str | RobotProfile" = "nxtrike",
                  seed: int = 0, randomize: "str | Iterable[str] | None" = (),
-                 battery_v: float | None = None, layout: "Iterable[int] | None" = None) -> None:
+                 battery_v: float | None = None, layout: "Iterable[int] | None" = None,
+                 start: "float | Pose | None" = None) -> None:
         from etrobo_dsl.sim.world import TrainState, World  # pymunk stays inside sim/
 
         self.robot = robot if isinstance(robot, RobotProfile) else load_robot(robot)
@@ -127,8 +128,14 @@ class Simulator:
         self._noise = np.random.default_rng(self.seed * 7919 + 1).standard_normal(NOISE_N).tolist()
         self._ni = 0
         # state
-        start = self.course.start.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
-        self.x, self.y, self.th = start.x_mm, start.y_mm, start.heading_deg * DEG
+        #: course distance of the start (``start``: a course distance, rear axle on the
+        #: line there, or a pose); gates and sections behind it are not scored
+        self.start_s_mm = 0.0
+        origin = self.course.start
+        if start is not None:
+            origin = start if isinstance(start, Pose) else self.course.line.pose_at(float(start))
+        pose = origin.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
+        self.x, self.y, self.th = pose.x_mm, pose.y_mm, pose.heading_deg * DEG
         self.v = 0.0
         self.om = 0.0  # yaw rate, rad/s counter-clockwise
         self.delta = 0.0
@@ -159,6 +166,9 @@ class Simulator:
         self._k = constants(self)
         self._k2 = constants2(self)
         self._kr = self._read_constants()
+        if start is not None:
+            self.start_s_mm = float(start) if not isinstance(start, Pose) else self.course_distance_mm()
+            self.scorer.start_at(self.start_s_mm)
         self._check_start()
 
     # -- the device port ---------------------------------------------------------

@@ -76,7 +76,8 @@ def replay(record: Mapping[str, Any], *, strategy: str | None = None, trace_path
     _warn_if_changed(path, record)
     return simulate(path, course=record.get("course"), seed=int(record["seed"]),
                     overrides=[f"{k}={v}" for k, v in dict(record["overrides"]).items()],
-                    randomize=list(record["randomize"]), trace_path=trace_path, events=events)
+                    randomize=list(record["randomize"]), trace_path=trace_path, events=events,
+                    start=record.get("start"), from_item=record.get("from_item"))
 
 
 def _warn_if_changed(path: str, record: Mapping[str, Any]) -> None:
