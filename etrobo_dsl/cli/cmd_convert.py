@@ -1,4 +1,4 @@
-"""``etrobo-dsl convert FILE --to yaml|etr [-o OUT]``: the same strategy in the other syntax.
+"""``etrobo-dsl convert FILE [--to yaml|etr] [-o FILE]``: the same strategy in the other syntax.
 
 The output loads into the same IR as the input (a test checks every shipped
 strategy). Comments are carried across to the same nodes (header comments at the top,
@@ -21,8 +21,9 @@ if TYPE_CHECKING:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="a strategy (.etr, .yaml or .yml)")
-    parser.add_argument("--to", required=True, choices=("yaml", "etr"), help="the syntax to write")
-    parser.add_argument("-o", "--output", metavar="OUT", help="write here instead of to stdout")
+    parser.add_argument("--to", choices=("yaml", "etr"),
+                        help="the syntax to write (default: the other one)")
+    parser.add_argument("-o", "--output", metavar="FILE", help="write here instead of to stdout")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -34,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
     if result.strategy is None or has_errors(result.diagnostics):
         print_findings(result.path, result.source, result.diagnostics)
         return 1
+    if args.to is None:  # .etr -> yaml, .yaml -> etr
+        args.to = "yaml" if result.syntax == "etr" else "etr"
     text = convert_source(result.strategy, result.source, result.syntax, args.to,
                           args.output or f"<{args.to}>")
     if "etrobo:" in result.source:
