@@ -12,6 +12,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--kind", choices=("action", "condition", "controller"),
                         help="only primitives of this kind")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
+    parser.add_argument("--markdown", action="store_true",
+                        help="the parameters and defaults as a Markdown table (docs/mechanisms.md)")
     parser.add_argument("name", nargs="?", help="show one primitive")
 
 
@@ -68,11 +70,39 @@ def _param_line(a: dict[str, Any]) -> str:
     return f"    {a['name']}: {what}{tail}{doc}"
 
 
+def _cell(a: dict[str, Any]) -> str:
+    """One parameter in the table: ``name`` default, range."""
+    unit = f" {a['unit']}" if a["unit"] and a["kind"] == "quantity" else ""
+    if a["required"]:
+        value = "required"
+    elif a["default"] is None:
+        value = "optional"
+    else:
+        value = f"{a['default']:g}{unit}" if isinstance(a["default"], float) else str(a["default"])
+    if a["kind"] == "enum":
+        value += f" ({'/'.join(a['choices'])})"
+    elif a["min"] is not None or a["max"] is not None:
+        lo = "" if a["min"] is None else f"{a['min']:g}" if isinstance(a["min"], float) else a["min"]
+        hi = "" if a["max"] is None else f"{a['max']:g}" if isinstance(a["max"], float) else a["max"]
+        value += f", {lo}..{hi}"
+    return f"`{a['name']}` {value}"
+
+
+def markdown_table(data: list[dict[str, Any]]) -> str:
+    """Every primitive's parameters with their defaults and ranges (canonical units)."""
+    lines = ["| primitive | kind | parameters: default (or required/optional), range |",
+             "|---|---|---|"]
+    for item in data:
+        params = "; ".join(_cell(a) for a in item["params"]) or "–"
+        lines.append(f"| `{item['name']}` | {item['kind']} | {params.replace('|', chr(92) + '|')} |")
+    return "\n".join(lines) + "\n"
+
+
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.catalog import default_catalog
     from etrobo_dsl.errors import UsageError
 
-    catalog = default_catalog()
+    catalog = default_catalog(plugins=not args.markdown)  # the docs' table: built-ins only
     prims = [p for p in catalog if args.kind is None or p.kind.value == args.kind]
     if args.name:
         prims = [p for p in prims if p.name == args.name]
@@ -83,6 +113,9 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"no primitive '{args.name}'",
                              hint=f"did you mean '{close[0]}'?" if close else None)
     data = [describe(p) for p in prims]
+    if args.markdown:
+        sys.stdout.write(markdown_table(data))
+        return 0
     if args.json:
         sys.stdout.write(json.dumps(data, indent=2) + "\n")
         return 0
