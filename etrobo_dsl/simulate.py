@@ -253,7 +253,7 @@ def _active(result: RunResult) -> str:
 
 def combine(runs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The team result of several runs (the L and R courses): sums of run time, bonus
-    and result time (FACTS.md: the team result is L + R)."""
+    and result time (docs/facts.md: the team result is L + R)."""
     return {
         "courses": [r.get("course") for r in runs],
         "strategies": [r.get("strategy") for r in runs],

@@ -1,7 +1,7 @@
 # Generated from l_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
 # (equal IR, the same comments). Edit l_course.etr and run
 # `python -m tests.strategies.twins`.
-# The seed team's L-course strategy (shared/seed/, DIGEST.md "Control strategies").
+# The seed team's L-course strategy (the seed's design model: docs/facts.md).
 # Basic running: straight / curve / sharp-curve sections, each with its own
 # Advanced-PID profile (REQ02-09); the double bridge, the barcode + unspecified area
 # II, the goal gate, then right-angle parking.

@@ -1,7 +1,7 @@
 # Generated from r_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
 # (equal IR, the same comments). Edit r_course.etr and run
 # `python -m tests.strategies.twins`.
-# The seed team's R-course strategy (shared/seed/, DIGEST.md "Control strategies").
+# The seed team's R-course strategy (the seed's design model: docs/facts.md).
 # Basic running: straight / curve / sharp-curve sections, each with its own
 # Advanced-PID profile (REQ02-05); turn back right after the first goal gate R to keep
 # the 45 s budget (REQ02-02); then the difficult sections after the goal gate:

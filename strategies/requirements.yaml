@@ -1,7 +1,7 @@
 # The seed team's requirements (USDM), translated from the seed design model
-# (shared/seed/000_e2d40246bd7195ba.txt, digested in shared/seed/DIGEST.md).
+# (the seed's design model, docs/facts.md).
 # Ids and numbers are the seed's. REQ01-14 .. REQ01-17 are missing from the seed's
-# OCR text and are therefore not listed (DIGEST.md: "01-14 ... 01-17 are missing").
+# OCR text and are therefore not listed (docs/facts.md: 01-14 to 01-17 are missing from its scanned text).
 # Goal: result time -30 s (run time - bonus, summed over the L and R courses).
 requirements:
   - id: REQ01
@@ -81,7 +81,7 @@ requirements:
           - id: REQ02-03
             text: Line-trace and pass the goal gate within 20 s of turning back
           - id: REQ02-04
-            # the seed's OCR garbles this line; DIGEST.md reads it as 30 s to Figure L
+            # the seed's OCR garbles this line; we read it (interpreted, docs/facts.md) as 30 s to Figure L
             text: After passing the goal gate, reach Figure L within 30 s
           - id: REQ02-05
             text: >-

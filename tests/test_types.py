@@ -1,4 +1,4 @@
-"""The core type-checks clean under ``mypy --strict`` (STYLE.md: "mypy clean in strict
+"""The core type-checks clean under ``mypy --strict`` (the project's rule: "mypy clean in strict
 mode for the core").
 
 The checked files and the strictness live in ``[tool.mypy]`` of pyproject.toml, so

@@ -1,5 +1,5 @@
 """``etrobo-dsl score L_STRATEGY R_STRATEGY``: simulate both courses and print the
-team result (L + R run time, bonus and result time; FACTS.md scoring)."""
+team result (L + R run time, bonus and result time; docs/facts.md scoring)."""
 
 from __future__ import annotations
 

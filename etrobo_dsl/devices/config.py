@@ -103,6 +103,6 @@ def device_config(profile: RobotProfile, backend: str, defaults: dict[str, str])
         ports={r: p for r, p in ports.items() if p},
         steering=steering,
         light=light,
-        sonar_period_s=max(sonar_ms, 15.0) / 1000.0,  # FACTS: poll no faster than 15 ms
+        sonar_period_s=max(sonar_ms, 15.0) / 1000.0,  # docs/facts.md: poll no faster than 15 ms
         options=options,
     )

@@ -4,11 +4,11 @@ The host sends direct commands each control period: motor powers out
 (SETOUTPUTSTATE), encoders in (GETOUTPUTSTATE), the light and touch sensors in
 (GETINPUTVALUES), the ultrasonic sensor over I2C (LSWRITE/LSGETSTATUS/LSREAD) no
 faster than the profile's sonar period, the battery level once a second. Each direct
-command is a round trip (about 30 ms over Bluetooth, FACTS.md), so the loop period is
+command is a round trip (about 30 ms over Bluetooth, docs/facts.md), so the loop period is
 much longer than nxtOSEK's on-brick 4 ms: set ``devices.nxt.period_ms`` in the
 profile (or ``run --period``) for your link.
 
-Light: the NXT light sensor's raw 10-bit value, *darker = larger* (FACTS: black 591,
+Light: the NXT light sensor's raw 10-bit value, *darker = larger* (docs/facts.md: black 591,
 white 542); calibration normalises it. There is no gyro on the NXTrike: the gyro reads
 0 and is not among the device's sensors, so a strategy that needs it is refused.
 

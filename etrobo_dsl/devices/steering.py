@@ -1,7 +1,7 @@
 """Steering motor position control shared by the hardware adapters.
 
 The front wheel is turned by a motor through a worm gear. The organisers' NXTrike
-library drives it with a saturated P rule (FACTS.md): steering motor PWM =
+library drives it with a saturated P rule (docs/facts.md): steering motor PWM =
 clamp(3 x error, 30..75) with the error in steering-motor encoder counts (8 counts per
 steering degree, as the simulator models it), limit +-80 deg. Below a small dead band
 the motor is stopped: at the 30 % floor the motor moves most of a degree per 10 ms
@@ -15,11 +15,11 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True, slots=True)
 class SteeringRule:
-    counts_per_deg: float = 8.0  # FACTS: 8 encoder counts per steering degree
-    p_gain: float = 3.0  # FACTS: PWM = clamp(3 x error, 30..75)
+    counts_per_deg: float = 8.0  # docs/facts.md: 8 encoder counts per steering degree
+    p_gain: float = 3.0  # docs/facts.md: PWM = clamp(3 x error, 30..75)
     pwm_min: float = 30.0
     pwm_max: float = 75.0
-    limit_deg: float = 80.0  # FACTS: +-80 deg
+    limit_deg: float = 80.0  # docs/facts.md: +-80 deg
     deadband_deg: float = 1.0  # assumption: within 1 deg the steering is "there"
 
     @classmethod

@@ -21,7 +21,7 @@ from etrobo_dsl.mechanisms.control.normalise import Normaliser
 from etrobo_dsl.mechanisms.control.odometry import OdometryEstimator
 
 #: robot constants every mechanism may rely on, with the values used when a profile
-#: leaves one out (NXTrike, FACTS.md / nxtrike.yaml)
+#: leaves one out (NXTrike, docs/facts.md / nxtrike.yaml)
 DEFAULTS: dict[str, float] = {
     "wheel_diameter_mm": 81.6,
     "tread_mm": 150.0,

@@ -27,7 +27,7 @@ from etrobo_dsl.runtime.events import EventLog
 if TYPE_CHECKING:
     from etrobo_dsl.devices.port import Device
 
-#: FACTS.md: 120 s per run (2015 rules); the watchdog's default
+#: docs/facts.md: 120 s per run (2015 rules); the watchdog's default
 COURSE_TIME_LIMIT_S = 120.0
 
 

@@ -102,7 +102,7 @@ class Barcode:
 
     @staticmethod
     def bits_for(layout: tuple[int, ...]) -> tuple[int, ...]:
-        """FACTS.md: pair j = row of column j, row = 2*b[2j] + b[2j+1]; start/stop bits black."""
+        """docs/facts.md: pair j = row of column j, row = 2*b[2j] + b[2j+1]; start/stop bits black."""
         data = []
         for row in layout:
             data += [row >> 1 & 1, row & 1]

@@ -2,7 +2,7 @@
 
 Every value is drawn from one ``random.Random(seed)`` in a fixed order whether or not
 its key is enabled, so switching one key on never changes the values of another. The
-ranges are assumptions (FACTS.md gives the battery range and the train's speed range).
+ranges are assumptions (docs/facts.md gives the battery range and the train's speed range).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ RANDOMIZE_KEYS: tuple[str, ...] = ("battery", "light", "noise", "motor", "pose",
 class Conditions:
     """The conditions of one run."""
 
-    battery_v: float = 9.0          # FACTS: 9.0 V new .. 7.2 V worn; nominal runs use new batteries
+    battery_v: float = 9.0          # docs/facts.md: 9.0 V new .. 7.2 V worn; nominal runs use new batteries
     ambient_raw: float = 0.0        # added light lowers the raw value (NXT: darker = larger)
     contrast: float = 1.0           # scale of the black/white span
     noise_raw: float = 1.5          # light noise std-dev (robot profile)

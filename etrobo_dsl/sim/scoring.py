@@ -1,11 +1,11 @@
-"""Contest scoring (FACTS.md, 2015 Advanced class) from the simulator's ground truth.
+"""Contest scoring (docs/facts.md, 2015 Advanced class) from the simulator's ground truth.
 
 - Gates are passed in file order by the rear-axle centre crossing them forwards.
 - Run time = time at the goal gate; 120 s (the limit) if it is never reached (assumption).
 - Bonus = sum of the bonuses of cleared sections, minus ``penalty_s`` of a section whose
   ``no_contact`` thing was touched at any time (Shinkansen: touching the train costs
   30 s). A contact before the section's exit also loses its bonus.
-  Sections after the goal still count while the time limit lasts (FACTS); a cleared
+  Sections after the goal still count while the time limit lasts (docs/facts.md); a cleared
   section counts even when the goal was not reached (assumption).
 - Result time = run time − bonus; the team result is L + R (:func:`combine_scores`).
 """
@@ -160,7 +160,7 @@ class Scorer:
 
 
 def combine_scores(*scores: dict[str, Any]) -> dict[str, Any]:
-    """The team result: the sum over courses (FACTS: L + R)."""
+    """The team result: the sum over courses (docs/facts.md: L + R)."""
     return {"result_time_s": sum(s["result_time_s"] for s in scores),
             "run_time_s": sum(s["run_time_s"] for s in scores),
             "bonus_s": sum(s["bonus_s"] for s in scores),

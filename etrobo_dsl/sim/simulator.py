@@ -100,7 +100,7 @@ class Simulator:
         self.steer_rate = float(st.get("max_rate_deg_s", 240))
         self.black = float(lt.get("black_raw", 591))
         self.white = float(lt.get("white_raw", 542))
-        self.sonar_period = max(0.015, float(so.get("period_ms", 40)) / 1000.0)  # FACTS: >= 15 ms
+        self.sonar_period = max(0.015, float(so.get("period_ms", 40)) / 1000.0)  # docs/facts.md: >= 15 ms
         self.sonar_cone = float(so.get("cone_deg", 15))
         self.sonar_max = float(so.get("max_cm", 255))
         self.climb = {k: float(sim.get(k, d)) for k, d in (

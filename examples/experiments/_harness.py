@@ -2,7 +2,7 @@
 
 An experiment is one strategy, one swept parameter (or none), one section whose
 success is counted, and the seed team's reported result for comparison
-(shared/FACTS.md, "The seed's own experiment tables").  Results go to
+(docs/facts.md, "The seed's own experiment tables").  Results go to
 ``examples/experiments/results/``: the records (``NAME.jsonl``, resumable), the
 summary (``NAME.json``), the table (``NAME.md``) and the plot (``NAME.png``).
 """
@@ -45,7 +45,7 @@ class Experiment:
     randomize: Sequence[str] = ("all",)
     #: value of the swept param (as the grid writes it) -> the seed's result there
     seed_result: dict[str, str] = field(default_factory=dict)
-    #: what the seed reported, in one sentence (FACTS.md)
+    #: what the seed reported, in one sentence (docs/facts.md)
     seed_summary: str = ""
     #: the trial function (default: the simulator; see _checks.py for judged ones)
     trial_fn: Callable[[Trial], Mapping[str, Any]] = simulate_trial

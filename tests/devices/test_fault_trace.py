@@ -141,7 +141,7 @@ def _nxt() -> Backend:
                       prompt=Confirm())
 
     def over(surface: str) -> None:
-        brick.light_raw = 591 if surface == "black" else 542  # FACTS: NXT black 591 / white 542
+        brick.light_raw = 591 if surface == "black" else 542  # docs/facts.md: NXT black 591 / white 542
 
     def fail_reads() -> None:
         brick.fail_reads = True

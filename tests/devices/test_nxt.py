@@ -21,7 +21,7 @@ def test_is_a_device_port_at_the_profile_period(nxt_dev: NXTDevice) -> None:
 def test_reads_sensors_through_direct_commands(nxt_dev: NXTDevice, nxt_fake: FakeNXT) -> None:
     nxt_fake.light_raw, nxt_fake.sonar_cm, nxt_fake.touched, nxt_fake.battery_mv = 591, 37, True, 7600
     r = nxt_dev.read()
-    assert r.light_raw == 591  # NXT raw, darker = larger (FACTS: black 591)
+    assert r.light_raw == 591  # NXT raw, darker = larger (docs/facts.md: black 591)
     assert r.sonar_cm == 37  # I2C register 0x42 through LSWRITE/LSGETSTATUS/LSREAD
     assert r.touch is True
     assert r.battery_v == pytest.approx(7.6)

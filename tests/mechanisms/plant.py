@@ -1,6 +1,6 @@
 """A kinematic stand-in for the robot, for unit tests of the running mechanisms.
 
-Wheel speed = power x 7.3 mm/s per % (FACTS.md: about 0.73 m/s at PWM 100, 9 V), no
+Wheel speed = power x 7.3 mm/s per % (docs/facts.md: about 0.73 m/s at PWM 100, 9 V), no
 lag, no slip; the front angle is ignored (the rear wheels alone set the motion, as
 on the real tricycle when the ratio agrees with the angle). Encoders in deg.
 """

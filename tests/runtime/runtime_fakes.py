@@ -15,7 +15,7 @@ from etrobo_dsl.mechanisms.base import Action, Detector, Tick
 from etrobo_dsl.runtime.binder import Implementations
 
 WHEEL_MM = 81.6
-MM_S_PER_PCT = 7.3  # FACTS: ~0.73 m/s at PWM 100
+MM_S_PER_PCT = 7.3  # docs/facts.md: ~0.73 m/s at PWM 100
 
 
 class PointRobot:

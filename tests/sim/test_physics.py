@@ -1,4 +1,4 @@
-"""Physics sanity against FACTS.md, driving the simulator through the device port only."""
+"""Physics sanity against docs/facts.md, driving the simulator through the device port only."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from tests.sim.manoeuvres import climb, wait_stall
 
 @pytest.mark.parametrize("battery_v, low, high", [(9.0, 700.0, 760.0), (7.2, 560.0, 610.0)])
 def test_top_speed_follows_battery(battery_v: float, low: float, high: float) -> None:
-    # FACTS: ~170 rpm no-load at 9 V, PWM 100, 81.6 mm wheel -> ~0.73 m/s; scaled by voltage
+    # docs/facts.md: ~170 rpm no-load at 9 V, PWM 100, 81.6 mm wheel -> ~0.73 m/s; scaled by voltage
     sim = Simulator("straight", battery_v=battery_v)
     drive(sim, 100, 100, 0, 1.5)
     assert low <= sim.truth.speed_mm_s <= high
@@ -63,7 +63,7 @@ def test_turning_radius_follows_steering_angle(steer: float) -> None:
 
 def test_equal_rear_powers_understeer_at_hard_steering() -> None:
     # without the electronic differential the rear motors resist the turn and the light
-    # front wheel slides (FACTS: high rearward centre of gravity)
+    # front wheel slides (docs/facts.md: high rearward centre of gravity)
     assert _circle_radius(-80.0, 20.0, 20.0) == pytest.approx(30.0, rel=0.08)  # slow: grip holds
     assert _circle_radius(-80.0, 40.0, 40.0) > 3 * 30.0  # faster: the front wheel slides
 

@@ -1,5 +1,5 @@
 # ET Robocon 2015 Advanced class, L course -- a plausible layout, not the official one.
-# FACTS.md odometry table: start straight 300 cm, curve section 176.5 + 85 before the
+# docs/facts.md odometry table: start straight 300 cm, curve section 176.5 + 85 before the
 # bridge (the 85 cm straight is shortened to 33 cm so area II fits on the mat).
 # Frame: x right, y up, mm, origin at the mat's bottom-left corner. See docs/courses.md.
 name: L
@@ -31,7 +31,7 @@ markers:
 gates:
   - {name: goal, at_s_mm: 10300, width_mm: 700, goal: true}
 boards:
-  # Double bridge (assumption: geometry unpublished; FACTS suggests ~100 mm wide boards).
+  # Double bridge (assumption: geometry unpublished; docs/facts.md suggests ~100 mm wide boards).
   # Two parallel boards 100 mm wide, 800 mm long, 20 mm apart, centred on the line: the
   # rear wheels (tread 150) run on the board centres, the front wheel straddles the gap.
   - name: bridge_left
@@ -57,11 +57,11 @@ boards:
 barcodes:
   - name: barcode
     frame: {at_s_mm: 7014}
-    bit_mm: 30                               # FACTS: 30 mm per bit
+    bit_mm: 30                               # docs/facts.md: 30 mm per bit
     width_mm: 100
     encodes: area2
 grids:
-  - name: area2                              # FACTS: 4 x 4 grid of 260 mm cells, 4 obstacles
+  - name: area2                              # docs/facts.md: 4 x 4 grid of 260 mm cells, 4 obstacles
     frame: {at_s_mm: 7584}                   # middle of the entry side
     cell_mm: 260
     size: 4
@@ -74,18 +74,18 @@ parking:
 sections:
   - name: double_bridge
     kind: bridge
-    bonus_s: 20                              # FACTS assumption: L bridge 20 s
+    bonus_s: 20                              # assumption (docs/facts.md): L bridge 20 s
     at_s_mm: 4950
     exit_s_mm: 6100
     clear: {on_boards: [bridge_left, bridge_right]}
   - name: area_2
     kind: area
-    bonus_s: 65                              # FACTS assumption: area II (with barcode) 65 s
+    bonus_s: 65                              # assumption (docs/facts.md): area II (with barcode) 65 s
     at_s_mm: 6600
     exit_s_mm: 8750
     clear: {on_boards: [barcode_board], no_contact: obstacles}
   - name: right_angle_parking
     kind: parking
-    bonus_s: 20                              # FACTS assumption: right-angle parking 20 s
+    bonus_s: 20                              # assumption (docs/facts.md): right-angle parking 20 s
     at_s_mm: 11500
     clear: {parked_in: right_angle, stop_s: 1.0}

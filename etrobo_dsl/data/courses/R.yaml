@@ -1,5 +1,5 @@
 # ET Robocon 2015 Advanced class, R course -- a plausible layout, not the official one.
-# Lengths follow one public team's odometry table (FACTS.md): first straight 390 cm,
+# Lengths follow one public team's odometry table (docs/facts.md): first straight 390 cm,
 # curve 70, straight 80 (lengthened to 120 here to leave room for the sections after the
 # goal), curve 60 + 45, straight 100 + 115, return curve 66, then the straight to the goal.
 # Frame: x right, y up, mm, origin at the mat's bottom-left corner. See docs/courses.md.
@@ -7,10 +7,10 @@ name: R
 doc: >-
   R course: first goal gate R, the return curve (turn back right), the goal gate; after
   the goal Figure L, Shinkansen and parallel parking.
-mat: {width_mm: 5460, height_mm: 3640}      # FACTS: mat about 5460 x 3640 mm
-time_limit_s: 120                           # FACTS: 120 s per run
+mat: {width_mm: 5460, height_mm: 3640}      # docs/facts.md: mat about 5460 x 3640 mm
+time_limit_s: 120                           # docs/facts.md: 120 s per run
 line:
-  width_mm: 20                              # FACTS: black line 20 mm wide
+  width_mm: 20                              # docs/facts.md: black line 20 mm wide
   start: {x_mm: 5060, y_mm: 300, heading_deg: 180}
   path:
     - straight: 3900                        # s 0..3900 first straight (390 cm)
@@ -32,7 +32,7 @@ marks:
   - name: figure_l_t_bar                    # the T's left stub (the right branch is the main line)
     frame: {at_s_mm: 12900, ahead_mm: 450.6, left_mm: -10, heading_deg: 90}
     path: [{straight: 110}]
-markers:                                    # grey markers before the sections (FACTS: intermediate reflectance)
+markers:                                    # grey markers before the sections (docs/facts.md: intermediate reflectance)
   - {at_s_mm: 12640, length_mm: 40}         # before Figure L
   - {at_s_mm: 14300, length_mm: 40}         # before the Shinkansen
   - {at_s_mm: 15700, length_mm: 40}         # before parallel parking
@@ -47,7 +47,7 @@ boards:
   # Edges: 0 climb (entry), 1 inner-corner side of leg 1, 2 inner side of leg 2,
   # 3 end of leg 2 (descent), 4 far edge, 5 left side of leg 1.
   - name: figure_l
-    height_mm: 20                           # assumption: one step of 20 mm (FACTS: 10-20)
+    height_mm: 20                           # assumption: one step of 20 mm (docs/facts.md: 10-20)
     frame: {at_s_mm: 12900}
     polygon: [[0, 150], [0, -132], [336, -132], [336, -500], [630, -500], [630, 150]]
     climb: [0]
@@ -61,27 +61,27 @@ train:
     frame: {x_mm: 3300, y_mm: 850, heading_deg: 90}
     straight_mm: 300
     radius_mm: 250
-  length_mm: 400                            # FACTS: train about 40 cm long
+  length_mm: 400                            # docs/facts.md: train about 40 cm long
   width_mm: 80                              # assumption
-  speed_mm_s: 320                           # nominal; FACTS 25-40 cm/s by its batteries
+  speed_mm_s: 320                           # nominal; docs/facts.md: 25-40 cm/s by its batteries
   speed_range_mm_s: [250, 400]
   phase_mm: 0
 sections:
   - name: figure_l
     kind: figure_l
-    bonus_s: 10                             # FACTS assumption: R Figure L 10 s
+    bonus_s: 10                             # assumption (docs/facts.md): R Figure L 10 s
     at_s_mm: 12750
     exit_s_mm: 14000
     clear: {on_boards: [figure_l]}          # climbed (all wheels up) and left over the descent edge
   - name: shinkansen
     kind: shinkansen
-    bonus_s: 30                             # FACTS: Shinkansen +30 s
-    penalty_s: 30                           # FACTS: touching the train -30 s
+    bonus_s: 30                             # docs/facts.md: Shinkansen +30 s
+    penalty_s: 30                           # docs/facts.md: touching the train -30 s
     at_s_mm: 14450
     exit_s_mm: 15500
     clear: {no_contact: train}
   - name: parallel_parking
     kind: parking
-    bonus_s: 10                             # FACTS assumption: parallel parking 10 s
+    bonus_s: 10                             # assumption (docs/facts.md): parallel parking 10 s
     at_s_mm: 15600
     clear: {parked_in: parallel, stop_s: 1.0}

@@ -3,7 +3,7 @@
 # yours and override them here.
 name: ev3
 doc: Two rear EV3 large motors, a steered front wheel on a medium motor, EV3 colour, ultrasonic, gyro and touch sensors.
-period_ms: 10                # FACTS: EV3/SPIKE class platforms run 5-10 ms control periods
+period_ms: 10                # docs/facts.md: EV3/SPIKE class platforms run 5-10 ms control periods
 geometry:
   wheel_diameter_mm: 81.6    # assumption: the NXTrike's wheels fit the EV3 large motor hub
   tread_mm: 150              # assumption (as NXTrike)
@@ -22,12 +22,12 @@ motor:
   encoder_counts_per_deg: 1  # EV3 tacho: 360 counts per rotation
 steering:
   counts_per_deg: 8          # assumption: the same 1:8 worm-gear steering as the NXTrike
-  p_gain: 3.0                # FACTS (NXTrike library): PWM = clamp(3 x error, 30..75)
+  p_gain: 3.0                # docs/facts.md (NXTrike library): PWM = clamp(3 x error, 30..75)
   pwm_min: 30
   pwm_max: 75
   max_rate_deg_s: 180        # assumption: medium motor at 75 % through the 1:8 worm gear
   deadband_deg: 1.0          # assumption: stop the steering motor within 1 deg of the target
-  diff_outer: 0.00012        # FACTS: electronic differential (NXTrike library)
+  diff_outer: 0.00012        # docs/facts.md: electronic differential (NXTrike library)
   diff_inner: 0.00032
 battery:
   new_v: 8.3                 # assumption: EV3 rechargeable pack full
@@ -42,7 +42,7 @@ light:
   spot_mm: 6                 # assumption
   noise_raw: 0.7             # assumption
 sonar:
-  period_ms: 40              # FACTS: poll no faster than every 15 ms; teams used 40-150 ms
+  period_ms: 40              # docs/facts.md: poll no faster than every 15 ms; teams used 40-150 ms
   max_cm: 255
   cone_deg: 15               # assumption
 sensors: [light, encoders, steering, sonar, gyro, battery, touch]

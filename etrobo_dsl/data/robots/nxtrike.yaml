@@ -1,10 +1,10 @@
 # NXTrike, the ET Robocon 2014-2015 Advanced-class robot.
-# Numbers from shared FACTS.md; "assumption" marks values nobody published.
+# Numbers from docs/facts.md; "assumption" marks values nobody published.
 name: nxtrike
 doc: Two rear NXT drive motors, worm-gear steered front wheel, NXT light and ultrasonic sensors.
 period_ms: 4                 # nxtOSEK 4 ms tasks
 geometry:
-  wheel_diameter_mm: 81.6    # FACTS: rear wheel 81.6 mm
+  wheel_diameter_mm: 81.6    # docs/facts.md: rear wheel 81.6 mm
   tread_mm: 150              # assumption (unpublished)
   wheelbase_mm: 170          # assumption (unpublished)
   sensor_offset_mm: 60       # assumption: light sensor ahead of the front axle
@@ -14,29 +14,29 @@ limits:
   steer_limit_deg: 80        # organisers' NXTrike library: +-80 deg
   power_limit_pct: 100
 motor:
-  no_load_rpm: 170           # FACTS: ~170 rpm no-load at 9 V and PWM 100
+  no_load_rpm: 170           # docs/facts.md: ~170 rpm no-load at 9 V and PWM 100
   nominal_v: 9.0
   time_constant_s: 0.06      # assumption: first-order response of a loaded NXT motor
-  stall_torque_nm: 0.5       # FACTS: stall ~0.5 N.m
+  stall_torque_nm: 0.5       # docs/facts.md: stall ~0.5 N.m
   encoder_counts_per_deg: 1
 steering:
-  counts_per_deg: 8          # FACTS: 8 encoder counts per steering degree
-  p_gain: 3.0                # FACTS: PWM = clamp(3 x error, 30..75)
+  counts_per_deg: 8          # docs/facts.md: 8 encoder counts per steering degree
+  p_gain: 3.0                # docs/facts.md: PWM = clamp(3 x error, 30..75)
   pwm_min: 30
   pwm_max: 75
   max_rate_deg_s: 240        # assumption: steering slew at PWM 75 through the worm gear
-  diff_outer: 0.00012        # FACTS: electronic differential outer x (1 + 0.00012 th^2)
-  diff_inner: 0.00032        # FACTS: inner / (1 + 0.00032 th^2)
+  diff_outer: 0.00012        # docs/facts.md: electronic differential outer x (1 + 0.00012 th^2)
+  diff_inner: 0.00032        # docs/facts.md: inner / (1 + 0.00032 th^2)
 battery:
   new_v: 9.0
   worn_v: 7.2
 light:
-  black_raw: 591             # FACTS: sample program black 591 / white 542
+  black_raw: 591             # docs/facts.md: sample program black 591 / white 542
   white_raw: 542
   spot_mm: 8                 # assumption: sensor spot diameter
   noise_raw: 1.5             # assumption: std-dev of raw noise
 sonar:
-  period_ms: 40              # FACTS: teams polled every 40-150 ms (>= 15 ms)
+  period_ms: 40              # docs/facts.md: teams polled every 40-150 ms (>= 15 ms)
   max_cm: 255
   cone_deg: 15               # assumption: half-angle of the beam
 sensors: [light, encoders, steering, sonar, gyro, battery, touch]
@@ -47,7 +47,7 @@ sim:                         # simulator model (etrobo_dsl/sim); every value her
   body_width_mm: 180         # footprint width (tread + tyres)
   sonar_ahead_mm: 240        # sonar 240 mm ahead of the rear axle, facing forward
   traction_accel_mm_s2: 5500 # traction limit: mu 0.8 x g x 70 % of the weight on the rear wheels
-  front_grip_mm_s2: 2350     # front wheel side grip: mu 0.8 x g x 30 % of the weight (FACTS: rearward CoG)
+  front_grip_mm_s2: 2350     # front wheel side grip: mu 0.8 x g x 30 % of the weight (docs/facts.md: rearward CoG)
   yaw_radius_mm: 100         # radius of gyration for yaw about the rear axle (mass mostly at the rear)
   surge_power_pct: 90        # step model: the front wheel gets up a step only when the mean rear power
   surge_from_pct: 50         #   rose from below 50 % to at least 90 % within the last 0.3 s
@@ -60,7 +60,7 @@ sim:                         # simulator model (etrobo_dsl/sim); every value her
 devices:
   nxt:
     # Host-driven over nxt-python: every direct command is a USB/Bluetooth round trip
-    # (~30 ms each over Bluetooth, FACTS), so the loop runs far slower than nxtOSEK's
+    # (~30 ms each over Bluetooth, docs/facts.md), so the loop runs far slower than nxtOSEK's
     # 4 ms. A tick takes ~8 direct commands (3 encoders, light, touch, sonar I2C);
     # assumption: 50 ms suits USB; over Bluetooth plan on ~250 ms (--period 250).
     period_ms: 50

@@ -27,7 +27,7 @@ SET_OUT, SET_IN, GET_OUT, GET_IN, RESET_POS = 0x04, 0x05, 0x06, 0x07, 0x0A
 BATTERY, KEEP_ALIVE, LS_STATUS, LS_WRITE, LS_READ = 0x0B, 0x0D, 0x0E, 0x0F, 0x10
 DEVICE_INFO = 0x9B  # system command: brick name and Bluetooth address (locator filters)
 
-#: NXT motor no-load speed: ~170 rpm at PWM 100 and 9 V (FACTS.md) = 1020 deg/s
+#: NXT motor no-load speed: ~170 rpm at PWM 100 and 9 V (docs/facts.md) = 1020 deg/s
 NO_LOAD_DPS = 170 * 6.0
 
 
@@ -78,7 +78,7 @@ class FakeNXT:
     light_port: int | None = 2  # S3
     touch_port: int | None = 0  # S1
     battery_mv: int = 8200
-    light_raw: int = 560  # NXT raw: darker = larger (FACTS: black 591 / white 542)
+    light_raw: int = 560  # NXT raw: darker = larger (docs/facts.md: black 591 / white 542)
     sonar_cm: int = 255
     touched: bool = False
     name: str = "NXT"

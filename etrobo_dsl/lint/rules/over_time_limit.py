@@ -1,7 +1,7 @@
 """The `target`, or the budgets without a target, exceed the course's time limit.
 
 A run ends at the course's time limit (the course file's `time_limit_s`; 120 s, the
-2015 rules' limit per run, when the course does not say — FACTS.md). A target or a
+2015 rules' limit per run, when the course does not say — docs/facts.md). A target or a
 budget total above it can never be met.
 
 Failing example (etr):
@@ -51,7 +51,7 @@ CODE = "E403"
 NAME = "over-time-limit"
 SEVERITY = Severity.ERROR
 
-#: FACTS.md: "Time limit 120 s per run" (2015 Advanced class rules)
+#: docs/facts.md: "Time limit 120 s per run" (2015 Advanced class rules)
 DEFAULT_TIME_LIMIT_S = 120.0
 
 

@@ -1,6 +1,6 @@
 """The seed's Advanced PID: a quadratic map from the PID output to the wheel powers.
 
-Seed (as interpreted in DIGEST.md): v = max - (max - high|low) * (u / u_full)^2, so
+Seed (as interpreted, docs/facts.md): v = max - (max - high|low) * (u / u_full)^2, so
 both wheels run at ``max`` on the threshold and reach ``high`` (outer wheel) and
 ``low`` (inner wheel) at full deviation. ``u`` is the PID output on the error in % of
 the span (see :mod:`pid`); ``u_full`` is the error at full deviation: the threshold

@@ -1,6 +1,6 @@
 """Battery compensation (REQ03-05: motor output independent of the battery level).
 
-The motors' speed scales with the battery voltage (FACTS.md), so the requested power
+The motors' speed scales with the battery voltage (docs/facts.md), so the requested power
 is scaled by nominal / measured voltage and clamped to the power limit. A measured
 voltage of 0 or less (no reading) leaves the request unchanged.
 """

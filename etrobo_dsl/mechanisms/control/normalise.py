@@ -1,7 +1,7 @@
 """Light normalisation and threshold from calibration (REQ03-01..04).
 
 The sensor's raw scale is the robot's own: on the NXT darker = larger (black 591,
-white 542 in a sample program, FACTS.md), elsewhere brighter = larger. Dividing by
+white 542 in a sample program, docs/facts.md), elsewhere brighter = larger. Dividing by
 ``white - black`` handles either sign: the result is always 0 on black, 1 on white.
 """
 

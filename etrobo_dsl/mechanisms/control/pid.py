@@ -16,7 +16,7 @@ from etrobo_dsl.mechanisms.base import Tick
 #: the integral term alone may not ask for more than this (% power): anti-windup
 INTEGRAL_LIMIT_PCT = 100.0
 #: the derivative is low-pass filtered with this time constant: the light's noise (a few
-#: % of the span each period, FACTS.md "flicker") would otherwise dominate kd * de/dt
+#: % of the span each period, docs/facts.md "flicker") would otherwise dominate kd * de/dt
 DERIVATIVE_TAU_S = 0.02
 
 

@@ -1,7 +1,7 @@
 """Barcode decoding (REQ01-05, seed element technology).
 
 The barcode is a start bit, ``n`` data bits and a stop bit, ``bit_length`` mm each
-(30 mm, FACTS.md); white = 0, black = 1. Each bit is decided by the median of the
+(30 mm, docs/facts.md); white = 0, black = 1. Each bit is decided by the median of the
 light samples taken inside it (the seed samples at every encoder degree, about 43
 per bit), which stays right while the position error is under half a bit (15 mm).
 The 8 data bits are 4 pairs: column j's obstacle row = 2 b[2j] + b[2j+1].
@@ -61,7 +61,7 @@ def decode(positions_mm: Sequence[float], lights: Sequence[float], n_data: int,
 
 
 def layout_from_bits(bits: Sequence[int]) -> tuple[int, ...]:
-    """Obstacle row of each column: row_j = 2 b[2j] + b[2j+1] (FACTS.md)."""
+    """Obstacle row of each column: row_j = 2 b[2j] + b[2j+1] (docs/facts.md)."""
     return tuple(2 * bits[2 * j] + bits[2 * j + 1] for j in range(len(bits) // 2))
 
 

@@ -13,7 +13,7 @@ from typing import Mapping
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Detector, Tick
 
-#: smallest encoder change that counts as motion (1 count = 1 deg, FACTS.md)
+#: smallest encoder change that counts as motion (1 count = 1 deg, docs/facts.md)
 COUNT_DEG = 1.0
 
 

@@ -27,7 +27,7 @@ PHASES = ("settle", "surge", "square", "climb")
 #: a brief stop before the surge (one would do; a few periods make it period-independent)
 SETTLE_S = 0.02
 #: rear-wheel travel after the stall that puts them on top of the step: past the edge
-#: by about a wheel radius (81.6 mm wheel, FACTS.md)
+#: by about a wheel radius (81.6 mm wheel, docs/facts.md)
 ON_TOP_MM = 50.0
 #: encoders still this long at climb power: a wheel is against the edge again
 REBLOCK_S = 0.04

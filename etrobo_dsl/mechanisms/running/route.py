@@ -10,7 +10,7 @@ route starts ``approach`` before the entry side (default ``APPROACH_CELLS``; fro
 cells on there is room to move sideways before column 0). Positions are the rear
 axle's; the body reaches ``overhang`` ahead of it and ``REAR_CELLS`` behind.
 
-The seed's rules [interpreted, DIGEST.md "Area II"]:
+The seed's rules [interpreted, docs/facts.md "The seed's experiments"]:
 
 * two obstacles in neighbouring columns at grid distance >= sqrt(5) can be passed
   between (:func:`passable`); closer ones cannot;
@@ -44,7 +44,7 @@ from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_a
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.running.common import finish
 
-#: FACTS.md: area II is a 4 x 4 grid of 260 mm cells
+#: docs/facts.md: area II is a 4 x 4 grid of 260 mm cells
 GRID_SIZE = 4
 CELL_MM = 260.0
 #: assumption: obstacle footprint (the simulator's grid obstacles are squares this wide)

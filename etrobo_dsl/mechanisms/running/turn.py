@@ -1,6 +1,6 @@
 """Turn by a heading angle at the tightest radius the steering allows.
 
-The NXTrike cannot spin on the spot (worm-gear front steering, FACTS.md): the front
+The NXTrike cannot spin on the spot (worm-gear front steering, docs/facts.md): the front
 wheel goes to ``steer`` (default the limit) and the rear wheels get the ratio of that
 radius (outer wheel = ``speed``) until the odometry heading has changed by ``angle``
 (+ = right).

@@ -1,4 +1,4 @@
-"""Line trace in the simulator at the seed's three settings (DIGEST.md "Control strategies").
+"""Line trace in the simulator at the seed's three settings (docs/facts.md, "The seed's experiments").
 
 The seed's max/high/low per section; the gains are ours, tuned on these courses (the
 seed gives them only as small/medium/large). The straight setting's extreme wheel
