@@ -5,8 +5,8 @@
     python tools/gen_cli_doc.py --check    # exit 1 when docs/cli.md is out of date
 
 The options come from each command's own ``add_arguments`` (so the page cannot drift
-from ``--help``); the one example and the exit codes of each command are written here,
-and ``tests/cli/test_cli_doc.py`` checks that every example parses with its command's
+from ``--help``); the one example of each command is written here, its exit codes come
+from ``etrobo_dsl/cli/exitcodes.py`` (which ``--help`` prints too), and ``tests/cli/test_cli_doc.py`` checks that every example parses with its command's
 parser and that the page is current.
 """
 
@@ -39,41 +39,10 @@ EXAMPLES: dict[str, str] = {
     "trace": "etrobo-dsl trace strategies/r_course.etr strategies/l_course.etr -r strategies/requirements.yaml",
     "run": "etrobo-dsl run strategies/r_course.etr --device nxt --address usb --trace robot.npz",
     "courses": "etrobo-dsl courses",
+    "help": "etrobo-dsl help language",
 }
 
-#: the exit codes each command uses besides 0 (ok); 3 and 130 are common to all
-EXIT_CODES: dict[str, dict[int, str]] = {
-    "lint": {0: "no error-level finding (warnings alone exit 0)", 1: "an error-level finding",
-             2: "a path is missing or unreadable, no strategy file found, unknown --select/--ignore code"},
-    "rule": {0: "the rule was printed", 2: "unknown rule, or no CODE given (the list is printed)"},
-    "fmt": {0: "printed / rewritten / already formatted", 1: "--check: a file would change; or a file has errors",
-            2: "a file is missing or not .etr"},
-    "convert": {0: "converted", 1: "the input has errors (they are printed)",
-                2: "the input is missing, or -o cannot be written or is the input"},
-    "schema": {0: "printed or written", 2: "-o cannot be written"},
-    "graph": {0: "drawn", 1: "the strategy has errors", 2: "missing file, unknown --machine, no machines"},
-    "primitives": {0: "listed", 2: "no primitive of that name"},
-    "sim": {0: "simulated (whether or not the run completed the course)",
-            1: "the strategy (with --set) has lint errors: refused, the findings are printed",
-            2: "missing file, unknown course or robot, unwritable --trace/--plot, bad option"},
-    "score": {0: "simulated", 1: "a strategy has lint errors: refused",
-              2: "missing file, unknown course, bad option"},
-    "plot": {0: "the picture was written",
-             2: "the trace is missing or not a trace, unknown --course, -o cannot be written"},
-    "trials": {0: "the trials ran (the summary says how many succeeded; trials that raised are a warning)",
-               1: "the strategy (with --set) has lint errors: no trial ran; or every trial raised: "
-                  "nothing was measured",
-               2: "missing file or a directory, -n < 1, bad --set/--randomize/--workers, unknown "
-                  "course or robot, unwritable --out (a directory, or below a file): no trial ran"},
-    "sweep": {0: "the sweep ran", 1: "a grid value or --set fails lint: no trial ran; or every "
-              "trial raised: nothing was measured",
-              2: "no --grid, malformed --grid, the options of trials"},
-    "trace": {0: "the matrix was printed", 1: "--strict: a spec is uncovered or an id is unknown",
-              2: "a strategy or the requirements file is missing or unreadable"},
-    "run": {0: "the run ended normally", 1: "lint errors, or sensors the robot does not have: nothing moved",
-            2: "the device is absent or failed, unknown robot profile, bad option"},
-    "courses": {0: "listed"},
-}
+from etrobo_dsl.cli.exitcodes import EXIT_CODES  # noqa: E402 - the one table, shared with --help
 
 COMMON_CODES = (
     "| code | meaning |\n|---|---|\n"

@@ -13,7 +13,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="only primitives of this kind")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     parser.add_argument("--markdown", action="store_true",
-                        help="the parameters and defaults as a Markdown table (docs/mechanisms.md)")
+                        help="the parameters and defaults as a Markdown table (the one in etrobo-dsl help mechanisms)")
     parser.add_argument("name", nargs="?", help="show one primitive")
 
 

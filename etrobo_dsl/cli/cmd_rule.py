@@ -10,7 +10,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("rule", nargs="?", metavar="CODE", help="rule code (E205) or name")
     parser.add_argument("--list", action="store_true", help="list every rule")
     parser.add_argument("--markdown", action="store_true",
-                        help="print docs/rules.md (all rules as markdown)")
+                        help="print all rules as markdown (docs/rules.md; also etrobo-dsl help rules)")
 
 
 def run(args: argparse.Namespace) -> int:

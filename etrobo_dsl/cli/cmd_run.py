@@ -54,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--address", metavar="ADDR",
                         help="nxt: usb, a Bluetooth address 00:16:53:..., HOST:PORT of nxt-server, or the "
                              "brick's name; ev3dev: the device tree (default /sys/class)")
-    parser.add_argument("--robot", metavar="PROFILE", help="robot profile (default: the strategy's, "
+    parser.add_argument("--robot", metavar="ROBOT", help="robot profile (default: the strategy's, "
                         "else ev3 for ev3dev and nxtrike for nxt)")
     parser.add_argument("--trace", metavar="FILE", help="write the run's trace (.npz) for 'etrobo-dsl plot'")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",

@@ -31,14 +31,22 @@ def seed_value(text: str) -> int:
     return value
 
 
+def add_color(parser: argparse.ArgumentParser) -> None:
+    """``--color``, as ``lint`` has it."""
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour the output (auto: only on a terminal)")
+
+
 def add_common(parser: argparse.ArgumentParser) -> None:
     """Options ``sim`` and ``score`` share."""
+    add_color(parser)
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
                         help="simulator seed, 0 or more (default 0)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
-    parser.add_argument("--randomize", action="append", default=[], metavar="WHAT",
-                        help="randomize battery,light,noise,motor,pose,train,layout or all (comma list)")
+    parser.add_argument("--randomize", action="append", default=[], metavar="KEYS",
+                        help="comma-separated: battery,light,noise,motor,pose,train,layout; or all "
+                        "or none (default: none, one nominal run; trials and sweep default to all)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -47,11 +55,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trial", metavar="FILE.jsonl:K",
                         help="replay trial K of a trials results file (its strategy, seed, "
                         "randomization and settings); the trace goes to --trace or FILE.trialK.npz")
-    parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
+    parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's `course`)")
     add_common(parser)
-    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to exactly FILE (an .npz archive, for 'etrobo-dsl plot')")
+    parser.add_argument("--trace", metavar="FILE",
+                        help="write a trace of the run to exactly FILE (an .npz archive, for "
+                        "'etrobo-dsl plot'); with several strategies, one each: FILE's name with "
+                        "-STRATEGY_STEM before its suffix (run-r_course.npz), each printed")
     parser.add_argument("--plot", metavar="FILE.png",
-                        help="draw the run (course, path, signals) to FILE.png")
+                        help="draw the run (course, path, signals) to FILE.png; with several "
+                        "strategies named like --trace's files")
     parser.add_argument("--events", action="store_true",
                         help="list the event log (with --json: in the object)")
     from etrobo_dsl.cli.cmd_trials import add_start_arguments
@@ -174,6 +186,7 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.errors import UsageError
     from etrobo_dsl.simulate import combine
 
+    COLOR["mode"] = args.color
     if args.trial:
         from etrobo_dsl.trials.replay import parse_trial_ref
 
@@ -226,11 +239,24 @@ class _PipeConsole(Console):
         raise BrokenPipeError
 
 
+#: ``--color`` of the command that is printing (auto: colour only on a terminal)
+COLOR = {"mode": "auto"}
+
+
 def _console() -> Console:
-    con = _PipeConsole(highlight=False)
-    if not con.is_terminal:  # piped or captured: wide enough for the tables, no wrapping
-        con = _PipeConsole(highlight=False, width=120)
+    mode = COLOR["mode"]
+    force = True if mode == "always" else (False if mode == "never" else None)
+    con = _PipeConsole(highlight=False, force_terminal=force)
+    if not con.is_terminal or mode == "always" and not _stdout_tty():
+        # piped or captured: wide enough for the tables, no wrapping
+        con = _PipeConsole(highlight=False, width=120, force_terminal=force)
     return con
+
+
+def _stdout_tty() -> bool:
+    import sys
+
+    return bool(getattr(sys.stdout, "isatty", lambda: False)())
 
 
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
@@ -321,10 +347,29 @@ def timing(r: Mapping[str, Any]) -> str:
     return f"{text}; {count} events"
 
 
+def course_label(run: Mapping[str, Any]) -> str:
+    """``R`` for a shipped course, the file's stem for a course file."""
+    from etrobo_dsl.locate import is_path
+
+    course = str(run.get("course"))
+    return Path(course).stem if is_path(course) else course
+
+
+def combined_title(runs: Sequence[Mapping[str, Any]]) -> str:
+    """What the table adds up: the team result only for one L and one R run."""
+    courses = [course_label(r) for r in runs]
+    if len(courses) == 1:
+        return f"result ({courses[0]})"
+    if sorted(courses) == ["L", "R"]:
+        return "combined result (L + R)"
+    return (f"combined result ({' + '.join(courses)}): not a team result, which is one L "
+            "and one R run")
+
+
 def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:
     """The team result: each course's run time, bonus and result, and their sum."""
     con = _console()
-    t = Table(title="combined result (L + R)", title_justify="left", show_edge=False, pad_edge=False)
+    t = Table(title=combined_title(runs), title_justify="left", show_edge=False, pad_edge=False)
     for col in ("course", "strategy", "run time", "bonus", "result", "sections", "budgets"):
         t.add_column(col, justify="left" if col in ("course", "strategy") else "right")
     for r in runs:

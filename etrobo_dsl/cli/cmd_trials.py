@@ -28,7 +28,10 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-n", "--trials", type=int, default=30, metavar="N",
                         help="trials per setting (default 30, as the seed measured)")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
-    parser.add_argument("--seed", type=int, default=0, help="base seed; trial seeds derive from it (default 0)")
+    from etrobo_dsl.cli.cmd_sim import add_color, seed_value
+
+    parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
+                        help="base seed, 0 or more; trial seeds derive from it (default 0)")
     parser.add_argument("--randomize", default="all", metavar="KEYS",
                         help="comma-separated: battery,light,noise,motor,pose,train,layout; "
                              "or all (default) or none")
@@ -45,6 +48,7 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trial-fn", metavar="MODULE:FUNCTION",
                         help="advanced: run this function (Trial -> result dict) instead of the simulator")
     add_start_arguments(parser)
+    add_color(parser)
 
 
 def add_start_arguments(parser: argparse.ArgumentParser) -> None:
@@ -167,7 +171,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
 
     fn = load_trial_fn(args.trial_fn)
     with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
-        with progress_bar(label) as progress:
+        with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
             try:
                 report = run_trials(trials, fn=fn, executor=engine, out=args.out,
                                     resume=args.resume, progress=progress)
@@ -214,9 +218,10 @@ def run(args: argparse.Namespace) -> int:
 
 def rerun(args: argparse.Namespace) -> int:
     """``trials STRATEGY --out FILE --rerun K``: one trial again, with its trace."""
-    from etrobo_dsl.cli.cmd_sim import replay_trial
+    from etrobo_dsl.cli.cmd_sim import COLOR, replay_trial
     from etrobo_dsl.errors import UsageError
 
+    COLOR["mode"] = args.color
     if not args.out:
         raise UsageError("--rerun needs the results file: --out FILE.jsonl")
     return replay_trial(args.out, args.rerun, strategy=args.strategy, trace=args.trace,

@@ -32,6 +32,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "trace": ("cmd_trace", "print the requirements traceability matrix"),
     "run": ("cmd_run", "run a strategy on a robot through a device backend"),
     "courses": ("cmd_courses", "list the shipped courses and robot profiles"),
+    "help": ("cmd_help", "print a reference page shipped with etrobo-dsl (language, rules, cli, ...)"),
 }
 
 EXIT_INTERNAL = 3
@@ -41,11 +42,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="etrobo-dsl",
         description="Strategy language, linter, simulator and runtime for line-tracing robots.",
-        epilog="Run 'etrobo-dsl COMMAND --help' for a command's options; docs/cli.md lists them all. "
+        epilog="Run 'etrobo-dsl COMMAND --help' for a command's options, 'etrobo-dsl help cli' for "
+               "all of them and 'etrobo-dsl help' for the reference pages installed with it. "
                "Exit codes: 0 ok, 1 findings or a refused strategy, 2 usage error or unreadable "
                "input, 3 internal error (please report it), 130 interrupted.",
     )
-    parser.add_argument("--version", action="version", version=f"etrobo-dsl {__version__}")
+    parser.add_argument("-V", "--version", action="version", version=f"etrobo-dsl {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (_module, help_text) in COMMANDS.items():
         sub.add_parser(name, help=help_text, add_help=False)
@@ -57,6 +59,10 @@ def _command_parser(name: str) -> tuple[argparse.ArgumentParser, object]:
     module = importlib.import_module(f"etrobo_dsl.cli.{module_name}")
     parser = argparse.ArgumentParser(prog=f"etrobo-dsl {name}", description=help_text)
     module.add_arguments(parser)  # type: ignore[attr-defined]
+    if parser.epilog is None:  # trials and sweep write their own
+        from etrobo_dsl.cli.exitcodes import epilog
+
+        parser.epilog = epilog(name)
     return parser, module
 
 
@@ -68,7 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not args_list or args_list[0] in ("-h", "--help"):
         top.print_help()
         return 0 if args_list else 2
-    if args_list[0] == "--version":
+    if args_list[0] in ("-V", "--version"):
         top.parse_args(args_list)
     name = args_list[0]
     if name not in COMMANDS:

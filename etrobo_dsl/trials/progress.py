@@ -11,9 +11,10 @@ from etrobo_dsl.trials.runner import ProgressFn
 
 @contextmanager
 def progress_bar(label: str, stream: TextIO | None = None,
-                 enabled: bool | None = None) -> Iterator[ProgressFn]:
+                 enabled: bool | None = None, color: str = "auto") -> Iterator[ProgressFn]:
     """Yield a :data:`ProgressFn` that drives a rich bar on ``stream`` (stderr), or
-    does nothing when the stream is not a terminal (or ``enabled`` is False)."""
+    does nothing when the stream is not a terminal (or ``enabled`` is False);
+    ``color="never"`` draws it without colour."""
     out = sys.stderr if stream is None else stream
     if enabled is None:
         enabled = bool(getattr(out, "isatty", lambda: False)())
@@ -26,7 +27,7 @@ def progress_bar(label: str, stream: TextIO | None = None,
 
     bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                    TimeElapsedColumn(), TimeRemainingColumn(),
-                   console=Console(file=out), transient=True)
+                   console=Console(file=out, no_color=color == "never"), transient=True)
     task = bar.add_task(label, total=None)
 
     def update(done: int, total: int) -> None:

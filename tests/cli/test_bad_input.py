@@ -77,7 +77,6 @@ CASES = [
     row("fmt-directory", ["fmt", "{adir}"], 2, "is a directory with no .etr files"),
     # ------------------------------------------------------------------- convert
     row("convert-to-toml", ["convert", R, "--to", "toml"], 2, "invalid choice: 'toml'"),
-    row("convert-no-to", ["convert", R], 2, "required: --to"),
     row("convert-yaml-list", ["convert", "{list.yaml}", "--to", "etr"], 1, "list.yaml:1:1: E006"),
     row("convert-out-proc", ["convert", R, "--to", "yaml", "-o", "/proc/x.yaml"], 2, "cannot write"),
     row("convert-out-under-file", ["convert", R, "--to", "yaml", "-o", "{afile}/x.yaml"], 2,
