@@ -11,15 +11,14 @@ import pytest
 from etrobo_dsl.cli.main import main
 from etrobo_dsl.tracefile import load_trace
 
-STRATEGY = """strategy replayed
-robot nxtrike
-course oval
-param lap = 3000 mm
-calibration { black = sample  white = sample  threshold = 50 % }
-profile steady = pid(kp=1.0, ki=0.0, kd=0.05, speed=50 %)
-plan {
-  section lap { do line_trace(edge=left, profile=steady) until course_distance >= lap }
-}
+STRATEGY = """strategy: replayed
+course: oval
+params: {lap: 3000 mm}
+calibration: {black: sample, white: sample, threshold: 50 %}
+plan:
+  - section: lap
+    do: line_trace(edge=left, speed=50 %)
+    until: course_distance >= lap
 """
 #: what differs between two equal runs (wall clock) or between a record and a sim object
 SKIP = {"wall_time_s", "setup_s", "course_s", "run_wall_s", "raster", "trace", "key", "trial",
@@ -29,9 +28,9 @@ SKIP = {"wall_time_s", "setup_s", "course_s", "run_wall_s", "raster", "trace", "
 @pytest.fixture(scope="module")
 def results(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("replay")
-    (root / "s.etr").write_text(STRATEGY, encoding="utf-8")
+    (root / "s.yaml").write_text(STRATEGY, encoding="utf-8")
     out = root / "r.jsonl"
-    assert main(["trials", str(root / "s.etr"), "-n", "3", "--workers", "1", "--set", "lap=2500mm",
+    assert main(["trials", str(root / "s.yaml"), "-n", "3", "--workers", "1", "--set", "lap=2500mm",
                  "--out", str(out), "--json"]) == 0
     return out
 
@@ -56,7 +55,7 @@ def test_sim_trial_replays_the_trial_exactly(results: Path, capsys: pytest.Captu
 def test_trials_rerun_writes_the_trace_where_asked(results: Path, tmp_path: Path,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
     capsys.readouterr()
-    strategy = str(results.with_name("s.etr"))
+    strategy = str(results.with_name("s.yaml"))
     trace = tmp_path / "one.npz"
     assert main(["trials", strategy, "--out", str(results), "--rerun", "0", "--trace", str(trace)]) == 0
     out = capsys.readouterr().out
@@ -74,6 +73,6 @@ def test_trials_rerun_writes_the_trace_where_asked(results: Path, tmp_path: Path
 def test_bad_replays_are_usage_errors(results: Path, argv: list[str], words: str,
                                       capsys: pytest.CaptureFixture[str]) -> None:
     fill = {"results": str(results), "missing": str(results.with_name("none.jsonl")),
-            "strategy": str(results.with_name("s.etr"))}
+            "strategy": str(results.with_name("s.yaml"))}
     assert main([a.format(**fill) for a in argv]) == 2
     assert words in capsys.readouterr().err
