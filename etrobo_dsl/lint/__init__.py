@@ -3,7 +3,7 @@
 Public API (the binder calls :func:`check_strategy`, so it refuses exactly what the
 linter refuses)::
 
-    lint_file(path, overrides=("back_up=20mm",)) -> LintReport
+    lint_file(path, overrides=("back_up=20mm",), robot="my_robot.yaml") -> LintReport
     lint_paths([paths...]) -> list[LintReport]       # directories, cross-file rules
     check_strategy(strategy, overrides={...}) -> tuple[Diagnostic, ...]
     format_diagnostics(reports, "text" | "json" | "github" | "sarif")

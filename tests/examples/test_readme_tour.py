@@ -47,15 +47,27 @@ def _run(command: str, capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
     return code, capsys.readouterr().out
 
 
+def _fix_as_the_readme_says(tour: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """"`etrobo-dsl lint --fix my_first.etr` writes `profile=gentle`; ... write `6000 mm`
+    yourself" (or, in an older wording, fix both lines by hand)."""
+    if "lint --fix my_first.etr" in TOUR:
+        main(["lint", "--fix", tour.name])
+        capsys.readouterr()
+        assert "profile=gentle)" in tour.read_text(encoding="utf-8")
+    else:
+        tour.write_text(tour.read_text(encoding="utf-8").replace("profile=gentel", "profile=gentle"),
+                        encoding="utf-8")
+    tour.write_text(tour.read_text(encoding="utf-8").replace(">= 6000\n", ">= 6000 mm\n"),
+                    encoding="utf-8")
+
+
 def test_the_tour_runs_as_written(tour: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sessions = _sessions()
     first_lint, shown = sessions[0]
     code, out = _run(first_lint, capsys)
     assert code == 1
     assert out.rstrip("\n").splitlines() == shown  # every line, line numbers included
-    # "Fix the two lines (`profile=gentle`, `6000 mm`)"
-    fixed = tour.read_text(encoding="utf-8").replace("profile=gentel", "profile=gentle")
-    tour.write_text(fixed.replace(">= 6000\n", ">= 6000 mm\n"), encoding="utf-8")
+    _fix_as_the_readme_says(tour, capsys)
     for command, shown in sessions[1:]:
         if command.startswith("etrobo-dsl trials"):
             continue  # below, with its explanation of the failures
@@ -73,8 +85,7 @@ def test_the_tour_runs_as_written(tour: Path, capsys: pytest.CaptureFixture[str]
 def test_trials_on_the_tour_strategy_explains_both_failures(tour: Path,
                                                              capsys: pytest.CaptureFixture[str]) -> None:
     (command,) = [c for c, _ in _sessions() if c.startswith("etrobo-dsl trials")]
-    fixed = tour.read_text(encoding="utf-8").replace("profile=gentel", "profile=gentle")
-    tour.write_text(fixed.replace(">= 6000\n", ">= 6000 mm\n"), encoding="utf-8")
+    _fix_as_the_readme_says(tour, capsys)
     code, out = _run(command + " --workers 2", capsys)
     assert code == 0
     assert "completed               28/30" in out
