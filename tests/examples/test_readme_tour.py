@@ -94,3 +94,16 @@ def test_trials_on_the_tour_strategy_explains_both_failures(tour: Path,
     assert reasons[1].startswith("    trial 21: front wheel left the mat at 0.9 s in lap, x ")
     assert reasons[2] == "  plan ended before the goal gate: 1  (trials 28)"
     assert reasons[3].startswith("    trial 28: plan ended at 18.3 s at odometry 6000 mm (course s ")
+
+
+def test_the_tutorial_paths_commands_run(monkeypatch: pytest.MonkeyPatch,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    path = README[README.index("## Tutorial path"):README.index("## The language, both syntaxes")]
+    commands = [line[2:].split("  #")[0].strip() for line in path.splitlines() if line.startswith("$ ")]
+    assert len(commands) >= 3
+    for row in re.findall(r"\| `(examples/[^`]+)`", path):
+        assert (ROOT / row.split(" ")[0]).exists(), row
+    monkeypatch.chdir(ROOT)
+    for command in commands:
+        code, out = _run(command, capsys)
+        assert code == 0, (command, out)
