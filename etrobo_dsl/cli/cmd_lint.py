@@ -32,6 +32,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         metavar="NAME=VALUE", help="override a param (validated like its default)")
     parser.add_argument("--requirements", metavar="FILE",
                         help="requirements file to check `req` ids against")
+    parser.add_argument("--course", metavar="COURSE",
+                        help="check against this course (a shipped name or a course file) "
+                        "instead of each strategy's `course`")
+    parser.add_argument("--robot", metavar="ROBOT",
+                        help="check against this robot profile (a shipped name or a profile "
+                        "file) instead of each strategy's `robot`")
     parser.add_argument("--fix", action="store_true",
                         help="apply the machine-applicable fixes (did-you-mean replacements) "
                         "in place, then report what is left")
@@ -78,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
         status = _fix(files, args, config)
         if args.diff:
             return status
-    reports = lint_paths(files, overrides=args.overrides, config=config)
+    reports = lint_paths(files, overrides=args.overrides, config=config,
+                         robot=args.robot, course=args.course)
     color = args.color == "always" or (args.color == "auto" and args.format == "text"
                                        and sys.stdout.isatty())
     sys.stdout.write(format_diagnostics(reports, args.format, color=color))

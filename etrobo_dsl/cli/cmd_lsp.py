@@ -15,8 +15,6 @@ from etrobo_dsl.errors import UsageError
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--stdio", action="store_true",
                         help="talk over stdin/stdout (the default and only transport)")
-    parser.epilog = ("Exit codes: 0 when the editor ends the session, 2 when the [lsp] "
-                     "extra is not installed.")
 
 
 def run(args: argparse.Namespace) -> int:

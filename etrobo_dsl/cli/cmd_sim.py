@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from etrobo_dsl.errors import StrategyError
@@ -30,26 +31,44 @@ def seed_value(text: str) -> int:
     return value
 
 
+def add_color(parser: argparse.ArgumentParser) -> None:
+    """``--color``, as ``lint`` has it."""
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour the output (auto: only on a terminal)")
+
+
 def add_common(parser: argparse.ArgumentParser) -> None:
     """Options ``sim`` and ``score`` share."""
+    add_color(parser)
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
                         help="simulator seed, 0 or more (default 0)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
-    parser.add_argument("--randomize", action="append", default=[], metavar="WHAT",
-                        help="randomize battery,light,noise,motor,pose,train,layout or all (comma list)")
+    parser.add_argument("--randomize", action="append", default=[], metavar="KEYS",
+                        help="comma-separated: battery,light,noise,motor,pose,train,layout; or all "
+                        "or none (default: none, one nominal run; trials and sweep default to all)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("strategies", nargs="+", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
-    parser.add_argument("--course", help="course to run on (default: the strategy's `course`)")
+    parser.add_argument("strategies", nargs="*", metavar="STRATEGY", help="strategy files (.etr/.yaml)")
+    parser.add_argument("--trial", metavar="FILE.jsonl:K",
+                        help="replay trial K of a trials results file (its strategy, seed, "
+                        "randomization and settings); the trace goes to --trace or FILE.trialK.npz")
+    parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's `course`)")
     add_common(parser)
-    parser.add_argument("--trace", metavar="FILE", help="write a trace of the run to exactly FILE (an .npz archive, for 'etrobo-dsl plot')")
+    parser.add_argument("--trace", metavar="FILE",
+                        help="write a trace of the run to exactly FILE (an .npz archive, for "
+                        "'etrobo-dsl plot'); with several strategies, one each: FILE's name with "
+                        "-STRATEGY_STEM before its suffix (run-r_course.npz), each printed")
     parser.add_argument("--plot", metavar="FILE.png",
-                        help="draw the run (course, path, signals) to FILE.png")
+                        help="draw the run (course, path, signals) to FILE.png; with several "
+                        "strategies named like --trace's files")
     parser.add_argument("--events", action="store_true",
                         help="list the event log (with --json: in the object)")
+    from etrobo_dsl.cli.cmd_trials import add_start_arguments
+
+    add_start_arguments(parser)
 
 
 def per_run_path(path: str | None, index: int, count: int, name: str) -> str | None:
@@ -97,7 +116,9 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             try:
                 run = simulate(path, course=course, seed=args.seed, overrides=args.overrides,
                                randomize=args.randomize, trace_path=trace_i,
-                               events=bool(getattr(args, "events", False)))
+                               events=bool(getattr(args, "events", False)),
+                               start=getattr(args, "start", None),
+                               from_item=getattr(args, "from_item", None))
             except StrategyError as err:
                 print_refusal(path, err)
                 raise Refused() from None
@@ -139,9 +160,45 @@ def print_refusal(path: str, err: StrategyError) -> None:
     print(f"etrobo-dsl sim: {path}: not simulated (fix the errors above)")
 
 
+def replay_trial(results: str, index: int, *, strategy: str | None = None, trace: str | None = None,
+                 as_json: bool = False, events: bool = False) -> int:
+    """Replay trial ``index`` of ``results``, print it as ``sim`` does, keep its trace."""
+    from etrobo_dsl.tracefile import check_output_path
+    from etrobo_dsl.trials.replay import default_trace_path, find_trial, replay
+
+    record = find_trial(results, index)
+    trace = trace or default_trace_path(results, index)
+    check_output_path(trace, "trace")
+    try:
+        run = replay(record, strategy=strategy, trace_path=trace, events=events)
+    except StrategyError as err:
+        print_refusal(strategy or str(record["path"]), err)
+        return 1
+    if as_json:
+        print(json.dumps(run, indent=2, default=str))
+    else:
+        print(f"trial {index} of {results}:")
+        print_run(run, events=events)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    from etrobo_dsl.errors import UsageError
     from etrobo_dsl.simulate import combine
 
+    COLOR["mode"] = args.color
+    if args.trial:
+        from etrobo_dsl.trials.replay import parse_trial_ref
+
+        if len(args.strategies) > 1 or args.course or args.overrides or args.randomize \
+                or args.seed or args.plot:
+            raise UsageError("--trial replays the trial's own setting: give no --course, --seed, "
+                             "--set, --randomize or --plot, and at most the strategy file")
+        results, index = parse_trial_ref(args.trial)
+        return replay_trial(results, index, strategy=args.strategies[0] if args.strategies else None,
+                            trace=args.trace, as_json=args.json, events=bool(args.events))
+    if not args.strategies:
+        raise UsageError("give a strategy file (or --trial FILE.jsonl:K)")
     try:
         runs = simulate_all(args, args.strategies, args.course, args.trace, args.plot)
     except Refused:
@@ -182,11 +239,24 @@ class _PipeConsole(Console):
         raise BrokenPipeError
 
 
+#: ``--color`` of the command that is printing (auto: colour only on a terminal)
+COLOR = {"mode": "auto"}
+
+
 def _console() -> Console:
-    con = _PipeConsole(highlight=False)
-    if not con.is_terminal:  # piped or captured: wide enough for the tables, no wrapping
-        con = _PipeConsole(highlight=False, width=120)
+    mode = COLOR["mode"]
+    force = True if mode == "always" else (False if mode == "never" else None)
+    con = _PipeConsole(highlight=False, force_terminal=force)
+    if not con.is_terminal or mode == "always" and not _stdout_tty():
+        # piped or captured: wide enough for the tables, no wrapping
+        con = _PipeConsole(highlight=False, width=120, force_terminal=force)
     return con
+
+
+def _stdout_tty() -> bool:
+    import sys
+
+    return bool(getattr(sys.stdout, "isatty", lambda: False)())
 
 
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
@@ -200,6 +270,8 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
         con.print("  overrides: " + ", ".join(r["overrides"]))
     con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
               f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
+    if r.get("reason"):
+        con.print("  why: " + escape(r["reason"]))
     plan = [s for s in r["sections"] if s.get("kind") == "plan"]
     if plan:
         t = Table(title="plan", title_justify="left", show_edge=False, pad_edge=False)
@@ -221,7 +293,7 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
             t.add_column(col, justify="right" if col == "bonus" else "left")
         for s in difficult:
             ok = "[green]cleared[/]" if s["cleared"] else "[red]not cleared[/]"
-            t.add_row(s["name"], ok, _s(s["bonus_s"]), str(s.get("why") or ""))
+            t.add_row(s["name"], ok, _s(s["bonus_s"]), escape(str(s.get("reason") or s.get("why") or "")))
         con.print(t)
     f = r.get("failure")
     if f:
@@ -275,10 +347,29 @@ def timing(r: Mapping[str, Any]) -> str:
     return f"{text}; {count} events"
 
 
+def course_label(run: Mapping[str, Any]) -> str:
+    """``R`` for a shipped course, the file's stem for a course file."""
+    from etrobo_dsl.locate import is_path
+
+    course = str(run.get("course"))
+    return Path(course).stem if is_path(course) else course
+
+
+def combined_title(runs: Sequence[Mapping[str, Any]]) -> str:
+    """What the table adds up: the team result only for one L and one R run."""
+    courses = [course_label(r) for r in runs]
+    if len(courses) == 1:
+        return f"result ({courses[0]})"
+    if sorted(courses) == ["L", "R"]:
+        return "combined result (L + R)"
+    return (f"combined result ({' + '.join(courses)}): not a team result, which is one L "
+            "and one R run")
+
+
 def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:
     """The team result: each course's run time, bonus and result, and their sum."""
     con = _console()
-    t = Table(title="combined result (L + R)", title_justify="left", show_edge=False, pad_edge=False)
+    t = Table(title=combined_title(runs), title_justify="left", show_edge=False, pad_edge=False)
     for col in ("course", "strategy", "run time", "bonus", "result", "sections", "budgets"):
         t.add_column(col, justify="left" if col in ("course", "strategy") else "right")
     for r in runs:

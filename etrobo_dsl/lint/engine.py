@@ -125,6 +125,7 @@ def run_project_rules(contexts: Sequence[LintContext], config: LintConfig) -> li
 
 
 def make_context(strategy: Strategy, *, overrides: Mapping[str, Expr], source: str, path: str,
-                 requirements: Requirements | None, robot: str | None = None) -> LintContext:
+                 requirements: Requirements | None, robot: str | None = None,
+                 course: str | None = None) -> LintContext:
     return LintContext(strategy, overrides=overrides, requirements=requirements, source=source,
-                       path=path, robot=robot)
+                       path=path, robot=robot, course=course)
