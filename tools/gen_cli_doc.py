@@ -40,6 +40,7 @@ EXAMPLES: dict[str, str] = {
     "run": "etrobo-dsl run strategies/r_course.etr --device nxt --address usb --trace robot.npz",
     "courses": "etrobo-dsl courses",
     "help": "etrobo-dsl help language",
+    "lsp": "etrobo-dsl lsp --stdio",
 }
 
 from etrobo_dsl.cli.exitcodes import EXIT_CODES  # noqa: E402 - the one table, shared with --help
