@@ -2,6 +2,10 @@
 
 Shipped profiles live in ``etrobo_dsl/data/robots/NAME.yaml``; a path to a YAML file
 works too. Pure YAML, no numpy: the linter uses this for robot-dependent limits.
+
+A profile declares its ``drive`` (docs/robots.md): ``steered_trike`` (two driven rear
+wheels and a steered front wheel, the NXTrike; the default) or ``differential`` (two
+driven wheels and a free caster; it turns by wheel speeds and can spin on the spot).
 """
 
 from __future__ import annotations
@@ -17,6 +21,14 @@ import yaml
 from etrobo_dsl.errors import CourseError
 
 
+STEERED_TRIKE = "steered_trike"
+DIFFERENTIAL = "differential"
+#: the drives a profile may declare
+DRIVES: tuple[str, ...] = (STEERED_TRIKE, DIFFERENTIAL)
+#: geometry a differential profile must give (the simulator and odometry need them)
+_DIFFERENTIAL_NEEDS = ("wheel_diameter_mm", "tread_mm", "caster_mm")
+
+
 @dataclass(frozen=True)
 class RobotProfile:
     name: str
@@ -25,6 +37,15 @@ class RobotProfile:
     @property
     def period_s(self) -> float:
         return float(self.data.get("period_ms", 4)) / 1000.0
+
+    @property
+    def drive(self) -> str:
+        """``steered_trike`` or ``differential`` (validated when the profile loads)."""
+        return str(self.data.get("drive", STEERED_TRIKE))
+
+    @property
+    def differential(self) -> bool:
+        return self.drive == DIFFERENTIAL
 
     @property
     def limits(self) -> dict[str, float]:
@@ -62,4 +83,27 @@ def load_robot(name_or_path: str) -> RobotProfile:
         raise CourseError(f"robot profile {name_or_path!r} is not valid YAML: {exc}") from None
     if not isinstance(data, dict) or "name" not in data:
         raise CourseError(f"robot profile {name_or_path!r} must be a mapping with a 'name'")
+    _check_drive(name_or_path, data)
     return RobotProfile(str(data["name"]), data)
+
+
+def _check_drive(where: str, data: dict[str, Any]) -> None:
+    """The ``drive:`` key and the geometry its kind needs, with a clear message."""
+    drive = data.get("drive", STEERED_TRIKE)
+    if drive not in DRIVES:
+        raise CourseError(f"robot profile {where!r}: drive: {drive!r} is not a drive",
+                          hint="use one of: " + ", ".join(DRIVES))
+    if drive != DIFFERENTIAL:
+        return
+    geo = data.get("geometry")
+    geo = geo if isinstance(geo, dict) else {}
+    for key in _DIFFERENTIAL_NEEDS:
+        value = geo.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise CourseError(f"robot profile {where!r}: geometry.{key} must be a number for a "
+                              "differential drive", hint="see docs/robots.md for the profile format")
+        if key != "caster_mm" and value <= 0:
+            raise CourseError(f"robot profile {where!r}: geometry.{key} must be positive")
+    if geo["caster_mm"] == 0:
+        raise CourseError(f"robot profile {where!r}: geometry.caster_mm must not be 0 "
+                          "(the caster sits ahead of (+) or behind (-) the wheel axle)")

@@ -6,7 +6,7 @@ register against these names in the runtime; a test fails for an entry without o
 
 from __future__ import annotations
 
-from etrobo_dsl.catalog.spec import Kind, ParamSpec, Primitive, RobotLimit
+from etrobo_dsl.catalog.spec import TRIKE_ONLY, Kind, ParamSpec, Primitive, RobotLimit
 from etrobo_dsl.units import Dim
 
 P = ParamSpec
@@ -28,18 +28,20 @@ ACTIONS: tuple[Primitive, ...] = (
          _power("speed", None, "base power; overrides the profile's max", signed=False),
          P("threshold", Dim.PERCENT, None, min=0.0, max=100.0,
            doc="edge threshold in % of the white-black span; default: calibration")),
-        "Follow one edge of the line with a PID or Advanced-PID controller; the front "
-        "steering angle follows the rear wheels' output ratio (REQ03-06, REQ03-07).",
+        "Follow one edge of the line with a PID or Advanced-PID controller: the output "
+        "becomes a wheel-speed difference; a trike's front steering angle follows the "
+        "wheels' ratio (REQ03-06, REQ03-07).",
         completes=False, sensors=("light",), technology="line trace / Advanced PID"),
     Primitive(
         "drive", Kind.ACTION,
-        (P("steer", Dim.ANGLE, 0.0, min=STEER_MIN, max=STEER_MAX, doc="front steering angle, + right"),
+        (P("steer", Dim.ANGLE, 0.0, min=STEER_MIN, max=STEER_MAX, doc="front steering angle, + right",
+           drives=TRIKE_ONLY),
          _power("left", required=True, doc="rear-left power"),
          _power("right", required=True, doc="rear-right power"),
          P("distance", Dim.LENGTH, None, min=0.0, doc="stop after this much travel (magnitude)"),
          P("time", Dim.TIME, None, min=0.0, doc="stop after this long")),
-        "Open-loop drive: fixed steering and wheel powers, for a distance or a time "
-        "(seed Figure L: back up 0 deg, -30/-30 for 15 mm; turn 55 deg, 80/0 for 50 mm).",
+        "Open-loop drive: fixed wheel powers (and a trike's steering), for a distance or a "
+        "time (seed Figure L: back up 0 deg, -30/-30 for 15 mm; turn 55 deg, 80/0 for 50 mm).",
         # mechanisms/running/drive.py stops only on one of them: without both it runs on
         completes=True, completes_when=("distance", "time"), technology="running mechanism"),
     Primitive(
@@ -52,16 +54,19 @@ ACTIONS: tuple[Primitive, ...] = (
         "turn", Kind.ACTION,
         (P("angle", Dim.ANGLE, None, True, doc="heading change, + = right"),
          _power("speed", 40.0, "outer wheel power", signed=False),
-         P("steer", Dim.ANGLE, None, min=0.0, max=STEER_MAX, doc="steering magnitude; default: the limit")),
-        "Turn on the spot as far as the robot can (tightest radius) until the heading "
-        "has changed by angle.",
+         P("steer", Dim.ANGLE, None, min=0.0, max=STEER_MAX, doc="steering magnitude; default: the limit",
+           drives=TRIKE_ONLY)),
+        "Turn as tightly as the robot can until the heading has changed by angle: a "
+        "differential robot pivots on the spot (wheels opposite), a trike turns at full "
+        "steering (its tightest radius).",
         completes=True, technology="self-position estimation"),
     Primitive(
         "circle_turn", Kind.ACTION,
         (P("angle", Dim.ANGLE, None, True, doc="heading change, + = right"),
          P("radius", Dim.LENGTH, None, True, min=0.0, doc="radius of the path of the robot's centre"),
          _power("speed", 50.0, "outer wheel power", signed=False)),
-        "Steady-circle turn: inner/outer wheel ratio a/(a+d) for the radius, steering to match.",
+        "Steady-circle turn: inner/outer wheel ratio a/(a+d) for the radius (a trike steers "
+        "to match; its steering limit bounds the radius).",
         completes=True, technology="steady-circle turning"),
     Primitive(
         "climb_step", Kind.ACTION,
@@ -146,6 +151,8 @@ CONDITIONS: tuple[Primitive, ...] = (
               value=Dim.ANGLE, sensors=("encoders",)),
     Primitive("right_encoder", Kind.CONDITION, (), "Rear-right encoder since the state began.",
               value=Dim.ANGLE, sensors=("encoders",)),
+    Primitive("steering", Kind.CONDITION, (), "Measured front steering angle, + right.",
+              value=Dim.ANGLE, sensors=("steering",), drives=TRIKE_ONLY),
     Primitive("sonar", Kind.CONDITION, (), "Sonar distance (255 cm = nothing).",
               value=Dim.LENGTH, sensors=("sonar",)),
     Primitive("light", Kind.CONDITION, (), "Normalised light, 0 % black .. 100 % white.",

@@ -12,7 +12,12 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Iterable
 
+from etrobo_dsl.robot import DIFFERENTIAL, DRIVES, STEERED_TRIKE
 from etrobo_dsl.units import Dim
+
+#: a primitive or argument that only a steered trike has (a front steering angle)
+TRIKE_ONLY: tuple[str, ...] = (STEERED_TRIKE,)
+__all__ = ["Kind", "RobotLimit", "ParamSpec", "Primitive", "DRIVES", "TRIKE_ONLY", "DIFFERENTIAL"]
 
 
 class Kind(str, Enum):
@@ -50,6 +55,8 @@ class ParamSpec:
     choices: tuple[str, ...] = ()
     kind: str = "quantity"  # quantity | enum | profile | value | bool | string
     doc: str = ""
+    #: the robot drives (``drive:`` of the profile) this argument applies to
+    drives: tuple[str, ...] = DRIVES
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,6 +82,8 @@ class Primitive:
     sensors: tuple[str, ...] = ()
     #: requirement ids / element technologies this primitive realises (traceability)
     technology: str = ""
+    #: the robot drives (``drive:`` of the profile) this primitive works on
+    drives: tuple[str, ...] = DRIVES
 
     def completes_with(self, given: Iterable[str]) -> bool:
         """Whether the action completes when called with the arguments named ``given``."""

@@ -29,11 +29,12 @@ def describe(p: Any) -> dict[str, Any]:
         "events": list(p.events), "sensors": list(p.sensors),
         "value": p.value.value if hasattr(p.value, "value") else p.value,
         "produces": p.produces, "sensor_event": p.sensor_event, "technology": p.technology,
+        "drives": list(p.drives),
         "params": [{"name": a.name, "kind": a.kind,
                     "dimension": a.dim.value if a.dim is not None else None,
                     "unit": _unit(a.dim), "default": a.default, "required": a.required,
                     "min": _bound(a.min), "max": _bound(a.max), "choices": list(a.choices),
-                    "doc": a.doc} for a in p.params],
+                    "doc": a.doc, "drives": list(a.drives)} for a in p.params],
     }
 
 
@@ -63,6 +64,8 @@ def _param_line(a: dict[str, Any]) -> str:
         lo = "" if a["min"] is None else a["min"]
         hi = "" if a["max"] is None else a["max"]
         extra.append(f"range {lo}..{hi}")
+    if a.get("only"):
+        extra.append(f"only {a['only']}")
     tail = f" ({', '.join(extra)})" if extra else ""
     doc = f" - {a['doc']}" if a["doc"] else ""
     return f"    {a['name']}: {what}{tail}{doc}"
@@ -96,10 +99,12 @@ def run(args: argparse.Namespace) -> int:
             flags.append(f"produces {item['produces']}")
         if item["sensors"]:
             flags.append("sensors: " + ", ".join(item["sensors"]))
+        flags.append("drives: " + ", ".join(item["drives"]))
         sig = ", ".join(a["name"] for a in item["params"])
         print(f"{item['name']}({sig})  [{item['kind']}; {'; '.join(flags)}]")
         print(f"    {item['doc']}")
         for a in item["params"]:
-            print(_param_line(a))
+            only = ", ".join(a["drives"]) if a["drives"] != item["drives"] else ""
+            print(_param_line({**a, "only": only}))
         print()
     return 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from etrobo_dsl.catalog import Catalog, Kind, Primitive, default_catalog
+from etrobo_dsl.catalog.spec import DRIVES
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 GOAL_DOC = ("this item passes the goal gate: the target counts the budgets up to and "
@@ -25,10 +26,18 @@ def _signature(p: Primitive) -> str:
     return f"{p.name}({args})"
 
 
+def _drives(p: Primitive) -> str:
+    """`` (drives: steered_trike)`` for a primitive or argument not on every drive."""
+    only = [f"{a.name}=: {', '.join(a.drives)}" for a in p.params if a.drives != DRIVES]
+    if p.drives != DRIVES:
+        only.insert(0, ", ".join(p.drives))
+    return f" (drives: {'; '.join(only)})" if only else ""
+
+
 def _call_of(kinds: tuple[Kind, ...], catalog: Catalog, what: str, machines: bool) -> dict[str, Any]:
     prims = [p for k in kinds for p in catalog.of_kind(k)]
     names = "|".join(p.name for p in prims)
-    listing = "\n".join(f"- {_signature(p)}: {p.doc}" for p in prims)
+    listing = "\n".join(f"- {_signature(p)}: {p.doc}{_drives(p)}" for p in prims)
     choice: dict[str, Any] = {
         "type": "string",
         "description": f"{what}\n\n{listing}",

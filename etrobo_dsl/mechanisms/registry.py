@@ -17,7 +17,7 @@ from etrobo_dsl.mechanisms.base import Action, Detector
 from etrobo_dsl.mechanisms.control.advanced_pid import AdvancedPID
 from etrobo_dsl.mechanisms.control.pid import PID
 from etrobo_dsl.mechanisms.detection.distance import (
-    CourseDistance, Distance, Elapsed, Heading, LeftEncoder, RightEncoder, RunTime, Touched)
+    CourseDistance, Distance, Elapsed, Heading, LeftEncoder, RightEncoder, RunTime, Steering, Touched)
 from etrobo_dsl.mechanisms.detection.grey_marker import GreyMarker
 from etrobo_dsl.mechanisms.detection.line import Light, LineFound, LineLost
 from etrobo_dsl.mechanisms.detection.sonar import Sonar, TrainPassed
@@ -63,6 +63,7 @@ DETECTORS: dict[str, type[Detector]] = {
     "heading": Heading,
     "left_encoder": LeftEncoder,
     "right_encoder": RightEncoder,
+    "steering": Steering,
     "sonar": Sonar,
     "light": Light,
     "wheel_stall": WheelStall,

@@ -36,7 +36,8 @@ DEFAULTS: dict[str, float] = {
 
 def robot_constants(profile_data: Mapping[str, Any]) -> dict[str, float]:
     """Flatten a robot profile's ``geometry``, ``limits``, ``motor`` and ``steering``
-    numbers into the dict the mechanisms take (``period_ms`` becomes ``period_s``)."""
+    numbers into the dict the mechanisms take (``period_ms`` becomes ``period_s``). A
+    ``drive: differential`` profile adds ``differential = 1`` and a steering limit of 0."""
     out = dict(DEFAULTS)
     for section in ("geometry", "limits", "motor", "steering"):
         values = profile_data.get(section) or {}
@@ -46,6 +47,10 @@ def robot_constants(profile_data: Mapping[str, Any]) -> dict[str, float]:
                     out[str(key)] = float(value)
     if isinstance(profile_data.get("period_ms"), (int, float)):
         out["period_s"] = float(profile_data["period_ms"]) / 1000.0
+    if profile_data.get("drive") == "differential":
+        # no steering motor: the front end sends 0 deg; mechanisms turn by wheel speeds
+        out["differential"] = 1.0
+        out["steer_limit_deg"] = 0.0
     return out
 
 

@@ -21,7 +21,6 @@ if TYPE_CHECKING:  # pragma: no cover
 DEG = math.pi / 180.0
 NOISE_N = 65536  # length of the simulator's Gaussian noise table (a power of two)
 NOISE_MASK = NOISE_N - 1
-WHEELS = ("front", "rear-left", "rear-right")
 _cos, _sin, _tan = math.cos, math.sin, math.tan
 
 
@@ -41,7 +40,7 @@ def constants2(s: "Simulator") -> tuple[Any, ...]:
     """Encoder scale, mat size, the wheels' reach (a wheelbase), time limit, zone grid."""
     w, h = s.course.mat_mm
     z = s.zones
-    return (s.dt_s / (s.r_wheel * DEG), w, h, s.wheelbase + 1.0, s.course.time_limit_s - 1e-9,
+    return (s.dt_s / (s.r_wheel * DEG), w, h, abs(s.wheelbase) + 1.0, s.course.time_limit_s - 1e-9,
             z.cells, z.nx, len(z.cells))
 
 
@@ -144,7 +143,7 @@ def step(s: "Simulator") -> None:
             for i, (ahead, left) in enumerate(((wheelbase, 0.0), (0.0, half), (0.0, -half))):
                 px, py = _wheel(nx, ny, nth, ahead, left)
                 if not (0.0 <= px <= mat_w and 0.0 <= py <= mat_h):
-                    s._end("course_out", f"{WHEELS[i]} wheel left the mat", px, py)
+                    s._end("course_out", f"{s.wheel_names[i]} wheel left the mat", px, py)
                     return
     if zone & Z_SPACE:
         s._parking_check()
@@ -238,7 +237,7 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
             if edge in board.descent:
                 levels[i] = -1
             else:
-                s._end("fall", f"{WHEELS[i]} wheel fell off {board.name} ({board.edge_name(edge)})", bx, by)
+                s._end("fall", f"{s.wheel_names[i]} wheel fell off {board.name} ({board.edge_name(edge)})", bx, by)
                 return 1
         else:  # straight from one board onto a touching one
             levels[i] = new
@@ -246,7 +245,7 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
         for i in range(3):
             if levels[i] != s.levels[i]:
                 name = ter.names[levels[i]] if levels[i] >= 0 else "mat"
-                s.mark(t, "wheel", f"{WHEELS[i]} wheel onto {name}", "sim")
+                s.mark(t, "wheel", f"{s.wheel_names[i]} wheel onto {name}", "sim")
                 if i:
                     s.push_since[i] = -1.0
         s.levels = levels

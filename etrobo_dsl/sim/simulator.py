@@ -1,4 +1,4 @@
-"""The simulated NXTrike: implements the device port (``etrobo_dsl.devices.port``) on a course.
+"""The simulated robot (the NXTrike; a differential drive in ``sim/differential.py``): implements the device port (``etrobo_dsl.devices.port``) on a course.
 
 Model (numbers from the robot profile; assumptions documented there):
 
@@ -34,6 +34,7 @@ import numpy as np
 from etrobo_dsl.devices.port import Reading, Surface
 from etrobo_dsl.errors import CourseError, UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
+from etrobo_dsl.sim import differential
 from etrobo_dsl.sim.course import Course, load_course
 from etrobo_dsl.sim.geometry import Pose, point_in_polygon
 from etrobo_dsl.sim.physics import NOISE_MASK, NOISE_N, constants, constants2, step
@@ -109,6 +110,9 @@ class Simulator:
         foot = (float(sim.get("body_rear_mm", 60)), float(sim.get("body_front_mm", 250)),
                 float(sim.get("body_width_mm", 180)))
         self.footprint = foot
+        self.wheel_names = WHEELS
+        if self.robot.differential:  # two driven wheels and a caster (sim/differential.py)
+            differential.configure(self, geo)
         # the world
         self.raster = raster_for(self.course, float(lt.get("spot_mm", 8)))
         self.terrain = Terrain(self.course, float(sim.get("wheel_width_mm", 20)))

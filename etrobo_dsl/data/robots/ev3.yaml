@@ -3,6 +3,7 @@
 # yours and override them here.
 name: ev3
 doc: Two rear EV3 large motors, a steered front wheel on a medium motor, EV3 colour, ultrasonic, gyro and touch sensors.
+drive: steered_trike        # a steered front wheel (docs/robots.md)
 period_ms: 10                # FACTS: EV3/SPIKE class platforms run 5-10 ms control periods
 geometry:
   wheel_diameter_mm: 81.6    # assumption: the NXTrike's wheels fit the EV3 large motor hub

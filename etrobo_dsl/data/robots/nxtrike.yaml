@@ -2,6 +2,7 @@
 # Numbers from shared FACTS.md; "assumption" marks values nobody published.
 name: nxtrike
 doc: Two rear NXT drive motors, worm-gear steered front wheel, NXT light and ultrasonic sensors.
+drive: steered_trike        # two driven rear wheels, a worm-gear steered front wheel (docs/robots.md)
 period_ms: 4                 # nxtOSEK 4 ms tasks
 geometry:
   wheel_diameter_mm: 81.6    # FACTS: rear wheel 81.6 mm

@@ -17,12 +17,12 @@ from etrobo_dsl.lint.rules import (bad_config, budget_not_time, budget_over_targ
                                    unknown_primitive, unknown_profile, unknown_requirement,
                                    unknown_robot, unknown_state, unreachable_state,
                                    unused_definition, unused_suppression, value_before_produced,
-                                   value_never_produced, wrong_dimension, wrong_type)
+                                   value_never_produced, wrong_dimension, wrong_drive, wrong_type)
 
 RULE_MODULES = (
     # E1xx references
     unknown_primitive, unknown_profile, unknown_name, unknown_state, unknown_robot,
-    unknown_argument, duplicate_name, missing_sensor, unused_definition,
+    unknown_argument, duplicate_name, missing_sensor, wrong_drive, unused_definition,
     # E2xx flow and liveness
     initial_state, no_final_state, no_path_to_final, dead_end_state, done_never_fires,
     machine_recursion, value_never_produced, unreachable_state, unbounded_wait,

@@ -46,8 +46,8 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
                     prim = None
             else:
                 continue
-            if prim is None:
-                continue
+            if prim is None or robot.drive not in prim.drives:
+                continue  # a primitive of another drive: wrong-drive reports it
             missing = [s for s in prim.sensors if s not in have]
             if missing:
                 yield Diagnostic(CODE, NAME, SEVERITY,

@@ -124,3 +124,17 @@ class Touched(Detector):
 
     def update(self, tick: Tick) -> bool:
         return tick.touch
+
+
+class Steering(Detector):
+    """``steering``: the measured front steering angle (deg, + right); a steered trike's
+    only (the catalog declares it trike-only, the linter refuses it elsewhere)."""
+
+    __slots__ = ()
+
+    def __init__(self, args: Mapping[str, object] | None = None,
+                 robot: Mapping[str, float] | None = None) -> None:
+        pass
+
+    def update(self, tick: Tick) -> float:
+        return tick.steer_deg

@@ -42,7 +42,7 @@ from typing import Mapping, Sequence
 
 from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_arg
 from etrobo_dsl.mechanisms.base import Action, Tick
-from etrobo_dsl.mechanisms.running.common import finish
+from etrobo_dsl.mechanisms.running.common import Geometry, finish
 
 #: FACTS.md: area II is a 4 x 4 grid of 260 mm cells
 GRID_SIZE = 4
@@ -82,8 +82,9 @@ BOARD_MARGIN_MM = 8.0
 @dataclass(frozen=True, slots=True)
 class Board:
     """The board the route starts on, centred on the entry line: ``width_mm`` across,
-    its far end ``gap_mm`` before the area's entry side; the robot's wheels: the front
-    one ``wheelbase_mm`` ahead of the rear axle, the rear ones ``tread_mm`` apart."""
+    its far end ``gap_mm`` before the area's entry side; the robot's wheels: the third
+    one (a trike's front wheel, a caster) ``wheelbase_mm`` ahead of the driven wheels'
+    axle (negative: behind it), the driven ones ``tread_mm`` apart."""
 
     width_mm: float
     gap_mm: float
@@ -376,13 +377,12 @@ class PlanRoute(Action):
         self.args = args  # the layout is produced by an earlier state: read it at start
         self.exit_side = str(args.get("exit_side") or "right")
         self.approach_mm = num(args, "approach", APPROACH_CELLS * CELL_MM)
-        # the body's front: light sensor ahead of the front axle, plus a bumper margin
-        self.overhang_mm = (robot_value(robot, "wheelbase_mm", 170.0)
-                            + robot_value(robot, "sensor_offset_mm", 60.0) + 20.0)
+        # the body's front: the light sensor, plus a bumper margin
+        geo = Geometry(robot)
+        self.overhang_mm = geo.light_ahead + 20.0
         width = num(args, "board_width", 0.0)
-        self.board = (Board(width, num(args, "board_gap", 0.0),
-                            robot_value(robot, "wheelbase_mm", 170.0),
-                            robot_value(robot, "tread_mm", 150.0)) if width > 0.0 else None)
+        self.board = (Board(width, num(args, "board_gap", 0.0), geo.third_wheel, geo.tread)
+                      if width > 0.0 else None)
 
     def start(self, tick: Tick) -> None:
         layout = value_arg(self.args, "layout")

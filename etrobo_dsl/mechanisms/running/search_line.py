@@ -2,7 +2,9 @@
 
 The NXTrike cannot turn on the spot, so a swing is an arc at full steering: forward
 towards the ``first`` side until the heading has changed by ``swing`` deg, back along
-the same arc to the start heading, then the same to the other side, and again.
+the same arc to the start heading, then the same to the other side, and again. A
+differential robot swings the same angles pivoting on the spot (the sensor sweeps an
+arc round the axle centre).
 Done (and ``line_found``) the moment the light falls below the threshold. Seed: a
 60 deg swing found the line within one back-and-forth, 30/30.
 """
@@ -52,6 +54,11 @@ class SearchLine(Action):
         elif self._dir < 0.0 and turned <= 0.0:
             self._dir, self._side, self.leg = 1.0, -self._side, self.leg + 1
         g = self.geo
+        if g.differential:  # pivot towards the side (out) or back (in): wheels opposite
+            turn = self._side * self._dir * self.speed
+            tick.steer_deg_cmd = 0.0
+            tick.left_pct, tick.right_pct = -turn, turn
+            return
         steer = -self._side * g.steer_limit
         tick.steer_deg_cmd = steer
         # the outer wheel runs at ``speed`` (the ratio keeps the arc of the full angle)

@@ -1,9 +1,10 @@
-"""Turn by a heading angle at the tightest radius the steering allows.
+"""Turn by a heading angle at the tightest radius the robot allows.
 
-The NXTrike cannot spin on the spot (worm-gear front steering, FACTS.md): the front
-wheel goes to ``steer`` (default the limit) and the rear wheels get the ratio of that
-radius (outer wheel = ``speed``) until the odometry heading has changed by ``angle``
-(+ = right).
+The NXTrike cannot spin on the spot (worm-gear front steering, docs/robots.md): the
+front wheel goes to ``steer`` (default the limit) and the rear wheels get the ratio of
+that radius (outer wheel = ``speed``) until the odometry heading has changed by
+``angle`` (+ = right). A differential robot pivots on the spot: the wheels run at
+``speed`` in opposite directions (``steer`` does not apply; the linter refuses it).
 """
 
 from __future__ import annotations
@@ -26,6 +27,10 @@ class Turn(HeadingTurn):
         geo = Geometry(robot)
         angle = num(args, "angle", 0.0)
         outer = abs(num(args, "speed", 40.0))
+        if geo.differential:  # pivot: the inner wheel backwards as fast as the outer goes on
+            left = outer if angle >= 0.0 else -outer
+            super().__init__(angle, left, -left, 0.0)
+            return
         steer = opt_num(args, "steer")
         mag = min(abs(steer) if steer is not None else geo.steer_limit, geo.steer_limit)
         radius = abs(radius_from_steer(mag, geo.wheelbase)) if mag > 0.0 else math.inf
