@@ -119,3 +119,21 @@ def test_05_sweep_command_in_the_tutorial_runs(capsys: pytest.CaptureFixture[str
     out = capsys.readouterr().out
     assert code == 0, out
     assert "on_board=" in out
+
+
+def test_06_spike_laps_the_oval_and_climbs_the_step(capsys: pytest.CaptureFixture[str],
+                                                    tmp_path: Path) -> None:
+    etr = EXAMPLES / "06_spike.etr"
+    _lint(capsys, etr)
+    assert load_file(etr).strategy.robot == "spike"
+    r = simulate(etr, events=True)
+    assert r["failure"] is None and r["completed"]  # one lap, through the goal gate
+    assert _difficult(r)["step"]["cleared"]
+    # the same plan with a trike's steer= is refused at the argument
+    bad = tmp_path / "steer.etr"
+    bad.write_text(etr.read_text(encoding="utf-8").replace(
+        "do climb_step()", "do drive(steer=10 deg, left=50 %, right=50 %, distance=100 mm)"),
+        encoding="utf-8")
+    assert main(["lint", str(bad)]) == 1
+    out = capsys.readouterr().out
+    assert "E109" in out and "steer=" in out and "spike turns by wheel speeds" in out

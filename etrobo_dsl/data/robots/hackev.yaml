@@ -44,7 +44,7 @@ sim:                         # simulator model; every value here is an assumptio
   body_width_mm: 170
   traction_accel_mm_s2: 6300
   yaw_radius_mm: 80
-  surge_power_pct: 90
+  surge_power_pct: 80        # below 90: a full pack runs at 7.4/8.3 of the power asked (battery compensation)
   surge_from_pct: 50
   surge_window_s: 0.3
   rear_climb_pct: 60

@@ -55,8 +55,9 @@ sim:                         # simulator model (etrobo_dsl/sim/differential.py);
   body_width_mm: 150         # footprint width (tread + tyres)
   traction_accel_mm_s2: 6300 # traction limit: mu 0.8 x g x 80 % of the weight on the driven wheels
   yaw_radius_mm: 70          # radius of gyration for yaw about the axle centre
-  surge_power_pct: 90        # step model: the caster gets onto a step only after the mean power
-  surge_from_pct: 50         #   rose from below 50 % to at least 90 % within the last 0.3 s
+  surge_power_pct: 80        # step model: the caster gets onto a step only after the mean power
+  surge_from_pct: 50         #   rose from below 50 % to at least 80 % within the last 0.3 s (80: a
+                             #   full pack runs at 7.3/8.3 of the power asked, battery compensation)
   surge_window_s: 0.3
   rear_climb_pct: 60         # a driven wheel climbs when its power is >= 60 % while pushed
   rear_push_s: 0.1           #   against the edge for 0.1 s

@@ -11,6 +11,14 @@ until the second is blocked, so the wheels' average (and a surge's wheel spin) w
 end the climb with one wheel still below the edge; a block in CLIMB (encoders still for
 ``REBLOCK_S``) therefore restarts the count. Straight ahead throughout (front
 angle 0).
+
+A differential robot whose caster trails the driven wheels (``caster_mm`` < 0) meets
+the edge twice: the surge and the first climb put the driven wheels on top, then the
+caster stops against the edge; a second SQUARE and CLIMB (low power until the wheels
+stall again, then the climb power, itself a surge) lifts the caster. It is done once
+the wheels have rolled ``ON_TOP_MM`` after that second climb, or when that second
+SQUARE rolls on past the caster's distance behind the axle plus ``ON_TOP_MM`` without a
+stall (the wheels were already up before the manoeuvre began: the caster was first).
 """
 
 from __future__ import annotations
@@ -20,7 +28,7 @@ from typing import Mapping
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.detection.wheel_stall import WheelStall
-from etrobo_dsl.mechanisms.running.common import finish
+from etrobo_dsl.mechanisms.running.common import Geometry, finish
 
 SETTLE, SURGE, SQUARE, CLIMB = 0, 1, 2, 3
 PHASES = ("settle", "surge", "square", "climb")
@@ -36,8 +44,8 @@ REBLOCK_S = 0.04
 class ClimbStep(Action):
     """``climb_step(surge, surge_time, low, climb, stall, climb_time)``."""
 
-    __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase",
-                 "_stall", "_reblock", "_t0", "_l0", "_r0")
+    __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase", "climbs",
+                 "_left", "_caster_mm", "_stall", "_reblock", "_t0", "_l0", "_r0")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.surge = num(args, "surge", 100.0)
@@ -48,12 +56,18 @@ class ClimbStep(Action):
         self._stall = WheelStall({"for": num(args, "stall", 0.2),
                                   "min_power": min(10.0, self.low)})
         self._reblock = WheelStall({"for": REBLOCK_S, "min_power": min(10.0, self.climb)})
+        geo = Geometry(robot)
+        #: edges to climb: a trailing caster meets the edge after the driven wheels
+        self.climbs = 2 if geo.differential and geo.third_wheel < 0.0 else 1
+        self._caster_mm = -geo.third_wheel + ON_TOP_MM
+        self._left = self.climbs
         self.phase = SETTLE
         self._t0 = self._l0 = self._r0 = 0.0
 
     def start(self, tick: Tick) -> None:
         self.done = False
         self.phase = SETTLE
+        self._left = self.climbs
         self._t0 = tick.t_s
 
     def _enter(self, phase: int, tick: Tick) -> None:
@@ -74,6 +88,10 @@ class ClimbStep(Action):
             self._enter(SQUARE, tick)
         elif phase == SQUARE and self._stall.update(tick):
             self._enter(CLIMB, tick)
+        elif phase == SQUARE and self._left < self.climbs and min(
+                tick.odo.left_mm - self._l0, tick.odo.right_mm - self._r0) >= self._caster_mm:
+            finish(self, tick)  # no second edge: the caster is up already
+            return
         elif phase == CLIMB and self._reblock.update(tick):
             # blocked again: count the travel from here (climb_time still runs from the
             # first block, so a step the wheels never get up ends the climb anyway)
@@ -81,8 +99,11 @@ class ClimbStep(Action):
             self._reblock.reset(tick)
         elif phase == CLIMB and (t >= self.climb_time or min(
                 tick.odo.left_mm - self._l0, tick.odo.right_mm - self._r0) >= ON_TOP_MM):
-            finish(self, tick)
-            return
+            self._left -= 1
+            if self._left <= 0:
+                finish(self, tick)
+                return
+            self._enter(SQUARE, tick)  # the trailing caster is next at the edge
         power = (0.0, self.surge, self.low, self.climb)[self.phase]
         tick.steer_deg_cmd = 0.0
         tick.left_pct = tick.right_pct = power
