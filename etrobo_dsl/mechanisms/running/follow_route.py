@@ -6,7 +6,8 @@ action's ``cell``) are laid out from the pose the robot has when the action star
 sampled every ``SAMPLE_MM``, and tracked by pure pursuit on the odometry pose: the
 front angle that puts the rear axle on a circle through the path point
 ``LOOKAHEAD_MM`` ahead (curvature 2 y / L^2; on a straight leg that is 0, on an arc
-the arc's own curvature), with the rear wheels' ratio matching it (REQ03-07). Pure
+the arc's own curvature), with the rear wheels' ratio matching it (REQ03-07; a
+differential robot gets that ratio alone, with no steering limit). Pure
 pursuit absorbs the worm-gear steering's lag, which would otherwise leave every
 arc short. Done when the end of the route is reached.
 """
@@ -109,6 +110,7 @@ class FollowRoute(Action):
         d2 = dx * dx + dy * dy
         g = self.geo
         steer = math.degrees(math.atan(g.wheelbase * 2.0 * lat / d2)) if d2 > 0.0 else 0.0
-        steer = max(-g.steer_limit, min(g.steer_limit, steer))
-        tick.steer_deg_cmd = steer
+        if not g.differential:  # a differential robot has no limit: the ratio alone turns it
+            steer = max(-g.steer_limit, min(g.steer_limit, steer))
+        tick.steer_deg_cmd = 0.0 if g.differential else steer
         tick.left_pct, tick.right_pct = wheels_for_steer(self.speed, steer, g.tread, g.wheelbase)
