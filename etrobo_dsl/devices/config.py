@@ -9,6 +9,10 @@ control period the backend runs at, and which sensors that robot really has::
         ports: {left_motor: outB, right_motor: outC, steer_motor: outA,
                 light: in3, sonar: in4, gyro: in2, touch: in1}
 
+A ``drive: differential`` robot has no steering motor: its ``steer_motor`` is ``null``
+(or left out) and the adapter sends 0 deg and reports 0 deg. An ``arm_motor`` may be
+named (the official simulator's robot has one on A); the adapters leave it alone.
+
 A port set to ``null`` (or left out, for a sensor) means "not fitted": the adapter
 then reports the port's neutral value (sonar 255 = nothing, gyro 0, touch released)
 and the sensor is missing from :attr:`DeviceConfig.sensors`, so ``run`` refuses a
@@ -23,15 +27,17 @@ from typing import Any
 from etrobo_dsl.errors import DeviceError
 from etrobo_dsl.robot import RobotProfile
 
-#: roles a profile may assign to a port; the three motors are required
+#: roles a profile may assign to a port; the drive motors are required, the steering
+#: motor on a steered trike only (a differential robot has none); the arm is optional
 MOTOR_ROLES = ("left_motor", "right_motor", "steer_motor")
+OTHER_ROLES = ("arm_motor",)
 SENSOR_ROLES = ("light", "sonar", "gyro", "touch")
 
 #: the battery changes slowly: adapters read it once a second, not every period
 BATTERY_EVERY_S = 1.0
 
 #: port sensor names the adapters always provide when the motors are there
-_ALWAYS = ("encoders", "steering", "battery")
+_ALWAYS = ("encoders", "battery")
 
 
 @dataclass(frozen=True)
@@ -50,7 +56,8 @@ class DeviceConfig:
     def sensors(self) -> tuple[str, ...]:
         """Profile sensor names this robot has on this backend."""
         fitted = tuple(r for r in SENSOR_ROLES if r in self.ports)
-        return _ALWAYS + fitted
+        steering = ("steering",) if "steer_motor" in self.ports else ()
+        return _ALWAYS[:1] + steering + _ALWAYS[1:] + fitted
 
     def port(self, role: str) -> str | None:
         return self.ports.get(role)
@@ -79,15 +86,20 @@ def device_config(profile: RobotProfile, backend: str, defaults: dict[str, str])
     given = raw.get("ports", {}) or {}
     if not isinstance(given, dict):
         raise DeviceError(f"robot profile {profile.name!r}: devices.{backend}.ports must be a mapping")
+    if profile.differential:
+        ports.pop("steer_motor", None)  # no default steering motor on a differential drive
     for role, port in given.items():
-        if role not in MOTOR_ROLES + SENSOR_ROLES:
-            known = ", ".join(MOTOR_ROLES + SENSOR_ROLES)
+        if role not in MOTOR_ROLES + OTHER_ROLES + SENSOR_ROLES:
+            known = ", ".join(MOTOR_ROLES + OTHER_ROLES + SENSOR_ROLES)
             raise DeviceError(
                 f"robot profile {profile.name!r}: unknown port role {role!r} in devices.{backend}.ports",
                 hint=f"known roles: {known}",
             )
         ports[role] = None if port is None else str(port)
-    for role in MOTOR_ROLES:
+    if profile.differential and ports.get("steer_motor"):
+        raise DeviceError(f"robot profile {profile.name!r}: devices.{backend}.ports.steer_motor: a "
+                          "differential drive has no steering motor", hint="set it to null or remove it")
+    for role in MOTOR_ROLES[:2] if profile.differential else MOTOR_ROLES:
         if not ports.get(role):
             raise DeviceError(f"robot profile {profile.name!r}: devices.{backend}.ports needs {role}")
     period_ms = _as_float(raw, "period_ms", profile.period_s * 1000.0)

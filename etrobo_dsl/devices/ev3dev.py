@@ -11,6 +11,9 @@ NXT's raw value is the other way round); it is reported raw, and the runtime's
 calibration (black and white samples) normalises either direction. The ultrasonic
 sensor's centimetres are clamped to the port's 0..255 (255 = nothing).
 
+A ``drive: differential`` profile (``hackev``) has two drive motors and no steering
+motor: the steering target is ignored and the measured angle reads 0.
+
 The motors run in ``run-direct`` mode (duty cycle = our % power, takes effect at
 once); the steering motor is position-controlled with the NXTrike rule
 (:mod:`etrobo_dsl.devices.steering`). ``stop_all`` sends ``stop`` with the ``brake``
@@ -116,6 +119,8 @@ class EV3DevDevice(PacedAdapter):
             motor_classes = {
                 "left_motor": lib.motor.LargeMotor, "right_motor": lib.motor.LargeMotor, "steer_motor": lib.motor.Motor,
             }
+            if not self.config.port("steer_motor"):  # a differential drive: two motors only
+                del motor_classes["steer_motor"]
             sensor_classes = {
                 "light": lib.sensor.lego.ColorSensor, "sonar": lib.sensor.lego.UltrasonicSensor,
                 "gyro": lib.sensor.lego.GyroSensor, "touch": lib.sensor.lego.TouchSensor,
@@ -172,7 +177,8 @@ class EV3DevDevice(PacedAdapter):
         m, s = self._m, self._s
         left = float(m["left_motor"].position - self._enc0["left_motor"])
         right = float(m["right_motor"].position - self._enc0["right_motor"])
-        steer = self.steering.angle_deg(m["steer_motor"].position - self._enc0["steer_motor"])
+        steer = (self.steering.angle_deg(m["steer_motor"].position - self._enc0["steer_motor"])
+                 if "steer_motor" in m else 0.0)
         light = float(self._value(s["light"], "COL-REFLECT")) if "light" in s else 0.0
         gyro = float(self._value(s["gyro"], "GYRO-RATE")) if "gyro" in s else 0.0
         touch = bool(self._value(s["touch"], "TOUCH")) if "touch" in s else False
@@ -204,7 +210,8 @@ class EV3DevDevice(PacedAdapter):
         m = self._m
         m["left_motor"].duty_cycle_sp = motor_power(left_pct)
         m["right_motor"].duty_cycle_sp = motor_power(right_pct)
-        m["steer_motor"].duty_cycle_sp = motor_power(self.steering.pwm(steer_deg, self._steer_now))
+        if "steer_motor" in m:
+            m["steer_motor"].duty_cycle_sp = motor_power(self.steering.pwm(steer_deg, self._steer_now))
         if not self._running:
             for motor in m.values():
                 motor.command = "run-direct"

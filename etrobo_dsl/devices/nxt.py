@@ -102,6 +102,10 @@ class NXTDevice(PacedAdapter):
         connect_timeout_s: float = CONNECT_TIMEOUT_S,
     ) -> None:
         self.lib = _import_nxt()
+        if profile.differential:
+            raise DeviceError(f"nxt: robot profile {profile.name!r} is a differential drive; the nxt "
+                              "backend drives a steered trike (three motors)",
+                              hint="run a two-wheel robot with the ev3dev backend")
         self._init_pacing(profile, DEFAULT_PORTS, clock=clock, sleep=sleep, prompt=prompt, period_s=period_s)
         self.address = address or "any address (USB, then Bluetooth)"
         self._connect = connect or (None if brick is not None else self._locate(address))

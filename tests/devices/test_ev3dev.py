@@ -164,3 +164,40 @@ def test_shorter_value_after_a_longer_one_is_exact(ev3: EV3DevDevice, ev3_fake: 
     ev3.sync()
     assert ev3_fake.motors["outB"].duty_sp == -5
     assert ev3_fake.motors["outC"].duty_sp == 7
+
+
+def test_a_differential_profile_drives_two_motors_and_no_steering(fake_root: Path) -> None:
+    """hackev: motors on outC (left) and outB (right), no steering motor plugged in."""
+    from tests.devices.conftest import Confirm
+
+    fake = FakeEV3Sysfs(fake_root / "diff", motors={"outB": "lego-ev3-l-motor", "outC": "lego-ev3-l-motor"},
+                        sensors={"in1": "lego-ev3-touch", "in2": "lego-ev3-color", "in3": "lego-ev3-us",
+                                 "in4": "lego-ev3-gyro"})
+    profile = load_robot("hackev")
+    dev = EV3DevDevice(profile, sysfs_root=fake.root, clock=fake.clock, sleep=fake.sleep, prompt=Confirm())
+    try:
+        assert "steering" not in dev.config.sensors and "steer_motor" not in dev.config.ports
+        for _ in range(20):
+            dev.read()
+            dev.write(50.0, -30.0, 25.0)  # a steering target is ignored
+            dev.sync()
+        r = dev.read()
+        assert fake.motors["outC"].duty_sp == 50 and fake.motors["outB"].duty_sp == -30
+        assert r.enc_left_deg > 0 > r.enc_right_deg
+        assert r.steer_deg == 0.0
+        dev.stop_all()
+        fake.poll()
+        assert {m.command for m in fake.motors.values()} == {"stop"}
+    finally:
+        dev.close()
+
+
+def test_a_differential_profile_may_not_name_a_steering_motor(fake_root: Path) -> None:
+    import dataclasses
+
+    profile = load_robot("hackev")
+    data = {**profile.data, "devices": {"ev3dev": {"ports": {"steer_motor": "outA"}}}}
+    fake = FakeEV3Sysfs(fake_root / "diff2")
+    with pytest.raises(DeviceError, match="no steering motor"):
+        EV3DevDevice(dataclasses.replace(profile, data=data), sysfs_root=fake.root, clock=fake.clock,
+                     sleep=fake.sleep)
