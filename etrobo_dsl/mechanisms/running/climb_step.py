@@ -19,6 +19,8 @@ stall again, then the climb power, itself a surge) lifts the caster. It is done 
 the wheels have rolled ``ON_TOP_MM`` after that second climb, or when that second
 SQUARE rolls on past the caster's distance behind the axle plus ``ON_TOP_MM`` without a
 stall (the wheels were already up before the manoeuvre began: the caster was first).
+With no front wheel to keep it straight, a differential robot holds its start heading
+by the wheel ratio throughout (unequal motors at full power would skew it).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from typing import Mapping
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.detection.wheel_stall import WheelStall
-from etrobo_dsl.mechanisms.running.common import Geometry, finish
+from etrobo_dsl.mechanisms.running.common import Geometry, finish, hold_heading
 
 SETTLE, SURGE, SQUARE, CLIMB = 0, 1, 2, 3
 PHASES = ("settle", "surge", "square", "climb")
@@ -45,7 +47,7 @@ class ClimbStep(Action):
     """``climb_step(surge, surge_time, low, climb, stall, climb_time)``."""
 
     __slots__ = ("surge", "surge_time", "low", "climb", "climb_time", "phase", "climbs",
-                 "_left", "_caster_mm", "_stall", "_reblock", "_t0", "_l0", "_r0")
+                 "_left", "_caster_mm", "_geo", "_h0", "_stall", "_reblock", "_t0", "_l0", "_r0")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.surge = num(args, "surge", 100.0)
@@ -56,7 +58,8 @@ class ClimbStep(Action):
         self._stall = WheelStall({"for": num(args, "stall", 0.2),
                                   "min_power": min(10.0, self.low)})
         self._reblock = WheelStall({"for": REBLOCK_S, "min_power": min(10.0, self.climb)})
-        geo = Geometry(robot)
+        geo = self._geo = Geometry(robot)
+        self._h0 = 0.0
         #: edges to climb: a trailing caster meets the edge after the driven wheels
         self.climbs = 2 if geo.differential and geo.third_wheel < 0.0 else 1
         self._caster_mm = -geo.third_wheel + ON_TOP_MM
@@ -68,6 +71,7 @@ class ClimbStep(Action):
         self.done = False
         self.phase = SETTLE
         self._left = self.climbs
+        self._h0 = tick.odo.heading_deg
         self._t0 = tick.t_s
 
     def _enter(self, phase: int, tick: Tick) -> None:
@@ -105,5 +109,8 @@ class ClimbStep(Action):
                 return
             self._enter(SQUARE, tick)  # the trailing caster is next at the edge
         power = (0.0, self.surge, self.low, self.climb)[self.phase]
+        if self._geo.differential and power > 0.0:
+            hold_heading(tick, power, self._h0, self._geo)
+            return
         tick.steer_deg_cmd = 0.0
         tick.left_pct = tick.right_pct = power

@@ -141,7 +141,7 @@ def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
 class _Plan:
     """Places the S-bends of lane sequences and checks the body clears every obstacle.
 
-    Cell units throughout. The body is the rectangle from ``REAR_CELLS`` behind the rear
+    Cell units throughout. The body is the rectangle from ``rear`` (``REAR_CELLS``) behind the rear
     axle to ``overhang`` ahead of it, ``HALF_WIDTH_MM`` each side; an obstacle is the
     circle round its square plus ``MARGIN_MM``. Each bend is placed as early as the
     previous one and the obstacles allow: sideways before the obstacle that blocks
@@ -149,8 +149,10 @@ class _Plan:
     """
 
     def __init__(self, layout: Sequence[int], overhang: float,
-                 approach: float = APPROACH_CELLS, board: Board | None = None) -> None:
+                 approach: float = APPROACH_CELLS, board: Board | None = None,
+                 rear: float = REAR_CELLS) -> None:
         self.layout = tuple(layout)
+        self.rear = rear
         self.board = board
         self.approach = approach
         self.n = len(self.layout)
@@ -158,7 +160,7 @@ class _Plan:
         self.hw = HALF_WIDTH_MM / CELL_MM
         clear = (OBSTACLE_MM / 2.0 * math.sqrt(2.0) + MARGIN_MM) / CELL_MM
         self.clear2 = clear * clear
-        body = math.hypot(max(overhang, REAR_CELLS), self.hw)
+        body = math.hypot(max(overhang, rear), self.hw)
         self.reach = (body + clear) ** 2
         self.side = self.hw + clear  # closest lateral distance that passes an obstacle
         self._bends: dict[float, list[tuple[float, float, float]]] = {}
@@ -192,7 +194,7 @@ class _Plan:
             if dx * dx + dy * dy > reach:
                 continue  # outside the body's bounding circle
             ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
-            px = -REAR_CELLS if ax < -REAR_CELLS else (self.front if ax > self.front else ax)
+            px = -self.rear if ax < -self.rear else (self.front if ax > self.front else ax)
             py = -self.hw if ay < -self.hw else (self.hw if ay > self.hw else ay)
             if (ax - px) ** 2 + (ay - py) ** 2 < self.clear2:
                 return True
@@ -234,7 +236,7 @@ class _Plan:
             if e * e >= c2:
                 continue
             m = math.sqrt(c2 - e * e)
-            if x0 - REAR_CELLS - m < ox < x1 + self.front + m:
+            if x0 - self.rear - m < ox < x1 + self.front + m:
                 return False
         return True
 
@@ -327,8 +329,8 @@ class _Plan:
 
 
 def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float,
-          board: Board | None = None) -> Route | None:
-    plan = _Plan(layout, overhang, approach, board)
+          board: Board | None = None, rear: float = REAR_CELLS) -> Route | None:
+    plan = _Plan(layout, overhang, approach, board, rear)
     found = plan.best(0, plan.n / 2.0, -approach, exit_y)
     if found is None:
         return None
@@ -348,19 +350,22 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
 
 
 def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
-               approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None) -> Route:
+               approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None,
+               rear_mm: float = REAR_CELLS * CELL_MM) -> Route:
     """The route through the grid for ``layout`` (a row per column), starting
-    ``approach_mm`` before the entry side, on ``board`` when given."""
+    ``approach_mm`` before the entry side, on ``board`` when given; the body reaches
+    ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it."""
     lay = tuple(int(v) for v in layout)
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
     overhang = overhang_mm / CELL_MM
     approach = approach_mm / CELL_MM
-    route = _best(lay, exit_y, overhang, approach, board)
+    rear = rear_mm / CELL_MM
+    route = _best(lay, exit_y, overhang, approach, board, rear)
     if route is not None:
         return route
     for alt in _corrections(lay):
-        route = _best(alt, exit_y, overhang, approach, board)
+        route = _best(alt, exit_y, overhang, approach, board, rear)
         if route is not None:
             return Route(route.legs, route.lanes, alt, corrected=True)
     # nothing passes: go straight along the middle and let the contact escape act
@@ -371,7 +376,7 @@ class PlanRoute(Action):
     """``plan_route(layout, exit_side, approach, board_width, board_gap) -> route``;
     completes at once."""
 
-    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board")
+    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board", "rear_mm")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.args = args  # the layout is produced by an earlier state: read it at start
@@ -380,6 +385,8 @@ class PlanRoute(Action):
         # the body's front: the light sensor, plus a bumper margin
         geo = Geometry(robot)
         self.overhang_mm = geo.light_ahead + 20.0
+        # behind the axle: the trike's wheels and frame, or a trailing caster plus a margin
+        self.rear_mm = max(REAR_CELLS * CELL_MM, -geo.third_wheel + 20.0)
         width = num(args, "board_width", 0.0)
         self.board = (Board(width, num(args, "board_gap", 0.0), geo.third_wheel, geo.tread)
                       if width > 0.0 else None)
@@ -390,7 +397,7 @@ class PlanRoute(Action):
             raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
                                  hint="read the barcode first: read_barcode() -> layout")
         self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm,
-                                 self.board)
+                                 self.board, self.rear_mm)
         finish(self, tick)
 
     def step(self, tick: Tick) -> None:
