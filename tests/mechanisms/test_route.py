@@ -32,7 +32,8 @@ def test_bend_shape_moves_sideways_by_h(h: float) -> None:
     assert 0 < angle <= 60.0
 
 
-def _body_hits(x: float, y: float, h: float, layout: tuple[int, ...]) -> bool:
+def _body_hits(x: float, y: float, h: float, layout: tuple[int, ...],
+               rear_mm: float = REAR_CELLS * CELL_MM, front_mm: float = OVERHANG_MM) -> bool:
     """Independent check in mm: the body rectangle against the true obstacle squares."""
     c, s = math.cos(h), math.sin(h)
     half = OBSTACLE_MM / 2
@@ -47,7 +48,7 @@ def _body_hits(x: float, y: float, h: float, layout: tuple[int, ...]) -> bool:
                       (half - 2 * half * f, half), (-half, half - 2 * half * f)][side]
             dx, dy = ox + px - x, oy + py - y
             ax, ay = dx * c + dy * s, -dx * s + dy * c
-            if -REAR_CELLS * CELL_MM <= ax <= OVERHANG_MM and abs(ay) <= HALF_WIDTH_MM:
+            if -rear_mm <= ax <= front_mm and abs(ay) <= HALF_WIDTH_MM:
                 return True
     return False
 
@@ -172,3 +173,27 @@ def test_plan_route_action_reads_the_board() -> None:
                        {"wheelbase_mm": 170.0, "tread_mm": 150.0, "sensor_offset_mm": 60.0})
     assert action.board == L_BOARD
     assert PlanRoute({"layout": (1, 3, 0, 2)}, {}).board is None
+
+
+def test_a_trailing_caster_is_part_of_the_body() -> None:
+    """spike: the sensor 70 mm ahead (body front 90 mm), the caster 90 mm behind the axle
+    (body rear 110 mm): plan_route keeps that body clear, which a trike's 65 mm rear
+    does not (99 of the 256 layouts plan differently)."""
+    from etrobo_dsl.mechanisms.running.route import PlanRoute
+    from etrobo_dsl.mechanisms.sensing import robot_constants
+    from etrobo_dsl.robot import load_robot
+
+    action = PlanRoute({"layout": (0, 0, 0, 3)}, robot_constants(load_robot("spike").data))
+    assert action.rear_mm == pytest.approx(110.0) and action.overhang_mm == pytest.approx(90.0)
+    trike = PlanRoute({"layout": (0, 0, 0, 3)}, robot_constants(load_robot("nxtrike").data))
+    assert trike.rear_mm == pytest.approx(REAR_CELLS * CELL_MM) and trike.overhang_mm == pytest.approx(250.0)
+    changed = 0
+    for layout in LAYOUTS[::3]:
+        route = plan_route(layout, "right", 90.0, rear_mm=110.0)
+        pts = path_points(route.legs, -APPROACH_CELLS * CELL_MM, 2.0 * CELL_MM, 0.0)
+        path = [(x1, y1, math.atan2(y1 - y0, x1 - x0)) for (x0, y0), (x1, y1) in zip(pts, pts[1:])]
+        if route.corrected:
+            continue
+        assert not any(_body_hits(x, y, h, route.layout, 110.0, 90.0) for x, y, h in path), layout
+        changed += route.legs != plan_route(layout, "right", 90.0).legs
+    assert changed > 0
