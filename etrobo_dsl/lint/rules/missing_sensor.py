@@ -20,11 +20,9 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from etrobo_dsl.catalog import Kind
 from etrobo_dsl.diagnostics import Diagnostic, Severity
-from etrobo_dsl.ir import Call, Name
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import walk_expr
+from etrobo_dsl.lint.util import primitive_uses
 
 CODE = "E108"
 NAME = "missing-sensor"
@@ -36,21 +34,12 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     if robot is None:
         return
     have = set(robot.sensors)
-    for expr, _machine in ctx.all_exprs():
-        for node in walk_expr(expr):
-            if isinstance(node, Call):
-                prim = ctx.catalog.get(node.func)
-            elif isinstance(node, Name):
-                prim = ctx.catalog.get(node.id)
-                if prim is not None and prim.kind is not Kind.CONDITION:
-                    prim = None
-            else:
-                continue
-            if prim is None or robot.drive not in prim.drives:
-                continue  # a primitive of another drive: wrong-drive reports it
-            missing = [s for s in prim.sensors if s not in have]
-            if missing:
-                yield Diagnostic(CODE, NAME, SEVERITY,
-                                 f"{prim.name} needs the {', '.join(missing)} sensor(s), which "
-                                 f"robot '{robot.name}' does not have", node.span,
-                                 f"robot '{robot.name}' has: {', '.join(sorted(have)) or 'none'}")
+    for node, prim, _machine in primitive_uses(ctx.all_exprs(), ctx.catalog):
+        if robot.drive not in prim.drives:
+            continue  # a primitive of another drive: wrong-drive reports it
+        missing = [s for s in prim.sensors if s not in have]
+        if missing:
+            yield Diagnostic(CODE, NAME, SEVERITY,
+                             f"{prim.name} needs the {', '.join(missing)} sensor(s), which "
+                             f"robot '{robot.name}' does not have", node.span,
+                             f"robot '{robot.name}' has: {', '.join(sorted(have)) or 'none'}")

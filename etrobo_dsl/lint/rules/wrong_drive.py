@@ -48,12 +48,12 @@ from __future__ import annotations
 import math
 from typing import Iterator
 
-from etrobo_dsl.catalog import Kind, ParamSpec, Primitive
+from etrobo_dsl.catalog import ParamSpec, Primitive
 from etrobo_dsl.diagnostics import Diagnostic, Severity
-from etrobo_dsl.ir import Arg, Call, Machine, Name
+from etrobo_dsl.ir import Arg, Call, Machine, Span
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.types import name_span
-from etrobo_dsl.lint.util import walk_expr
+from etrobo_dsl.lint.util import primitive_uses
 from etrobo_dsl.robot import RobotProfile
 
 CODE = "E109"
@@ -67,25 +67,14 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     robot = ctx.robot
     if robot is None:
         return
-    for expr, machine in ctx.all_exprs():
-        for node in walk_expr(expr):
-            if isinstance(node, Call):
-                prim = ctx.catalog.get(node.func)
-            elif isinstance(node, Name):
-                prim = ctx.catalog.get(node.id)
-                if prim is not None and prim.kind is not Kind.CONDITION:
-                    prim = None
-            else:
-                continue
-            if prim is None:
-                continue
-            if robot.drive not in prim.drives:
-                yield Diagnostic(CODE, NAME, SEVERITY,
-                                 f"{prim.name} is for {_KIND.get(prim.drives[0], prim.drives[0])}; robot "
-                                 f"'{robot.name}' is {_KIND.get(robot.drive, robot.drive)}",
-                                 name_span(node.span, prim.name), _primitive_hint(prim, robot))
-            elif isinstance(node, Call):
-                yield from _arguments(ctx, node, prim, robot, machine)
+    for node, prim, machine in primitive_uses(ctx.all_exprs(), ctx.catalog):
+        if robot.drive not in prim.drives:
+            yield Diagnostic(CODE, NAME, SEVERITY,
+                             f"{prim.name} is for {_KIND.get(prim.drives[0], prim.drives[0])}; robot "
+                             f"'{robot.name}' is {_KIND.get(robot.drive, robot.drive)}",
+                             name_span(node.span, prim.name), _primitive_hint(prim, robot))
+        elif isinstance(node, Call):
+            yield from _arguments(ctx, node, prim, robot, machine)
 
 
 def _arguments(ctx: LintContext, call: Call, prim: Primitive, robot: RobotProfile,
@@ -106,7 +95,7 @@ def _arguments(ctx: LintContext, call: Call, prim: Primitive, robot: RobotProfil
                 yield Diagnostic(CODE, NAME, SEVERITY, problem[0], _arg_span(arg), problem[1])
 
 
-def _arg_span(arg: Arg):  # type: ignore[no-untyped-def]
+def _arg_span(arg: Arg) -> Span | None:
     return name_span(arg.span, arg.name) if arg.name is not None else arg.span
 
 

@@ -42,6 +42,16 @@ class SinceReset(Detector):
         return self.value(tick) - self._base
 
 
+class Instant(Detector):
+    """A reading of the tick as it is now, with no arguments and no memory."""
+
+    __slots__ = ()
+
+    def __init__(self, args: Mapping[str, object] | None = None,
+                 robot: Mapping[str, float] | None = None) -> None:
+        pass
+
+
 class Distance(SinceReset):
     """``distance``: signed travel since reset (mm)."""
 
@@ -51,14 +61,10 @@ class Distance(SinceReset):
         return travel_mm(tick)
 
 
-class CourseDistance(Detector):
+class CourseDistance(Instant):
     """``course_distance``: travel since the start, re-anchorable (mm)."""
 
     __slots__ = ()
-
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        pass
 
     def update(self, tick: Tick) -> float:
         return tick.odo.distance_mm
@@ -73,14 +79,10 @@ class Elapsed(SinceReset):
         return tick.t_s
 
 
-class RunTime(Detector):
+class RunTime(Instant):
     """``run_time``: the device clock since the run started (s)."""
 
     __slots__ = ()
-
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        pass
 
     def update(self, tick: Tick) -> float:
         return tick.t_s
@@ -113,28 +115,20 @@ class RightEncoder(SinceReset):
         return tick.enc_right_deg
 
 
-class Touched(Detector):
+class Touched(Instant):
     """``touched``: the touch button is pressed."""
 
     __slots__ = ()
-
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        pass
 
     def update(self, tick: Tick) -> bool:
         return tick.touch
 
 
-class Steering(Detector):
+class Steering(Instant):
     """``steering``: the measured front steering angle (deg, + right); a steered trike's
     only (the catalog declares it trike-only, the linter refuses it elsewhere)."""
 
     __slots__ = ()
-
-    def __init__(self, args: Mapping[str, object] | None = None,
-                 robot: Mapping[str, float] | None = None) -> None:
-        pass
 
     def update(self, tick: Tick) -> float:
         return tick.steer_deg
