@@ -56,8 +56,9 @@ class Rehearsal:
         self._dir = scratch_dir("etrobo-rehearsal-")
         # the tree lives in RAM: remove it at exit even if nobody calls close()
         self._cleanup = weakref.finalize(self, shutil.rmtree, self._dir, True)
-        motors = {self.ports["left_motor"]: "lego-ev3-l-motor", self.ports["right_motor"]: "lego-ev3-l-motor",
-                  self.ports["steer_motor"]: "lego-ev3-m-motor"}
+        motors = {self.ports["left_motor"]: "lego-ev3-l-motor", self.ports["right_motor"]: "lego-ev3-l-motor"}
+        if "steer_motor" in self.ports:  # a differential robot has none
+            motors[self.ports["steer_motor"]] = "lego-ev3-m-motor"
         sensors = {self.ports[r]: d for r, d in _SENSOR_DRIVERS.items() if r in self.ports}
         self.alive = True
         self.calibrating: Surface | None = None
@@ -89,10 +90,12 @@ class Rehearsal:
         m = fake.motors
         left = m[self.ports["left_motor"]].effective_duty
         right = m[self.ports["right_motor"]].effective_duty
-        steer_duty = m[self.ports["steer_motor"]].effective_duty
-        # the steering motor turns the worm gear at a rate proportional to its duty
-        target = self._reading.steer_deg + steer_duty / self._pwm_max * self._rate * dt
-        target = max(-self._limit, min(self._limit, target))
+        target = 0.0
+        if "steer_motor" in self.ports:
+            steer_duty = m[self.ports["steer_motor"]].effective_duty
+            # the steering motor turns the worm gear at a rate proportional to its duty
+            target = self._reading.steer_deg + steer_duty / self._pwm_max * self._rate * dt
+            target = max(-self._limit, min(self._limit, target))
         self.sim.write(float(left), float(right), target)
         for _ in range(max(1, round(dt / self.sim.period_s))):
             if not self.sim.sync():
@@ -105,7 +108,8 @@ class Rehearsal:
         fake, p = self.fake, self.ports
         fake.motors[p["left_motor"]].position = r.enc_left_deg
         fake.motors[p["right_motor"]].position = r.enc_right_deg
-        fake.motors[p["steer_motor"]].position = r.steer_deg * self._counts
+        if "steer_motor" in p:
+            fake.motors[p["steer_motor"]].position = r.steer_deg * self._counts
         values = {"light": ("COL-REFLECT", max(0.0, min(100.0, r.light_raw))),
                   "sonar": ("US-DIST-CM", r.sonar_cm), "gyro": ("GYRO-RATE", r.gyro_dps),
                   "touch": ("TOUCH", 1.0 if r.touch else 0.0)}

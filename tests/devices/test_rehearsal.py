@@ -59,3 +59,30 @@ def test_run_command_rehearses_and_writes_a_plottable_trace(tmp_path: Path,
     # odometry went round: the path spans the oval and heading turned a full lap
     assert t["x_mm"].max() - t["x_mm"].min() > 1000
     assert abs(t["heading_deg"][-1] - t["heading_deg"][0]) > 300
+
+
+def test_a_two_wheel_robot_rehearses_through_ev3dev2(tmp_path: Path) -> None:
+    """hackev (differential, no steering motor) laps the oval through the real library."""
+    from etrobo_dsl.devices.failsafe import FailSafe
+    from etrobo_dsl.lang import load_file
+    from etrobo_dsl.runtime import bind
+
+    path = tmp_path / "oval_hackev.etr"
+    path.write_text(Path(STRATEGY).read_text(encoding="utf-8").replace("robot ev3", "robot hackev")
+                    .replace("kp=0.6, ki=0.0, kd=0.04, speed=40 %", "kp=0.4, ki=0, kd=0, speed=30 %"),
+                    encoding="utf-8")
+    strategy = load_file(path).strategy
+    assert strategy is not None and strategy.robot == "hackev"
+    profile = load_robot("hackev")
+    rehearsal = Rehearsal("oval", profile)
+    device = rehearsal.device()
+    try:
+        assert sorted(rehearsal.fake.motors) == ["outB", "outC"]  # no steering motor
+        with FailSafe(device) as safe:
+            result = bind(strategy, robot=profile, check=False).run(safe, time_limit_s=60)
+        assert result.end_reason == "plan_complete"
+        assert rehearsal.score()["completed"], rehearsal.sim.failure
+        assert all(rehearsal.fake.is_stopped(p) for p in ("outB", "outC"))
+    finally:
+        device.close()
+        rehearsal.close()
