@@ -84,14 +84,15 @@ AT_REST: dict[str, float | bool] = {
     "distance": 0.0, "course_distance": 0.0, "elapsed": 0.0, "run_time": 0.0, "heading": 0.0,
     "left_encoder": 0.0, "right_encoder": 0.0, "sonar": 2550.0, "light": 100.0,
     "wheel_stall": False, "t_junction": False, "line_lost": False, "line_found": False,
-    "grey_marker": False, "train_passed": False, "touched": False}
+    "grey_marker": False, "train_passed": False, "touched": False, "steering": 0.0}
 CHANGED: dict[str, tuple[dict[str, object], float]] = {
     "elapsed": ({"t_s": 1.5}, 1.5), "run_time": ({"t_s": 1.5}, 1.5),
     "left_encoder": ({"enc_left_deg": 455.0}, 455.0), "right_encoder": ({"enc_right_deg": 100.0}, 100.0),
     "sonar": ({"sonar_cm": 30.0}, 300.0), "light": ({"light": 0.25}, 25.0),
     "heading": ({"heading_deg": 30.0}, 30.0),
     "distance": ({"left_mm": 100.0, "right_mm": 140.0}, 120.0),  # the mean of the wheels
-    "course_distance": ({"distance_mm": 120.0}, 120.0), "touched": ({"touch": True}, True)}
+    "course_distance": ({"distance_mm": 120.0}, 120.0), "touched": ({"touch": True}, True),
+    "steering": ({"steer_deg": 25.0}, 25.0)}
 
 
 def test_every_condition_is_pinned() -> None:
