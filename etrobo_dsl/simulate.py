@@ -111,13 +111,13 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         sim.close()
     score = sim.score()
     run_wall_s = time.perf_counter() - run0
+    out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
+                   overrides=overrides, randomize=rand, events=events)
     saved = None
     if recorder is not None and trace_path:  # a recorder exactly when there is a trace path
         recorder.meta.update({"strategy": ir_strategy.name, "strategy_path": path,
-                              "overrides": list(overrides)})
+                              "overrides": list(overrides), "result": _trace_result(out)})
         saved = str(recorder.save(trace_path))
-    out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
-                   overrides=overrides, randomize=rand, events=events)
     out["wall_time_s"] = time.perf_counter() - wall0
     out["setup_s"] = run0 - wall0
     out["course_s"] = course_s
@@ -126,6 +126,14 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     if saved:
         out["trace"] = saved
     return out
+
+
+def _trace_result(out: Mapping[str, Any]) -> dict[str, Any]:
+    """The outcome a trace keeps (``replay`` highlights failed runs with it)."""
+    keep = ("completed", "run_time_s", "bonus_s", "result_time_s", "failure", "end_reason")
+    return {**{k: out.get(k) for k in keep},
+            "sections": [{"name": s.get("name"), "cleared": bool(s.get("cleared")), "why": s.get("why", "")}
+                         for s in out.get("sections", ()) if s.get("kind") == "difficult"]}
 
 
 #: runtime event kinds under the names the trace format uses for them

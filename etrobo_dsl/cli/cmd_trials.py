@@ -48,6 +48,8 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_common_arguments(parser)
+    parser.add_argument("--traces", metavar="DIR",
+                        help="write every trial's trace to DIR/STRATEGY-NNN.npz (for 'etrobo-dsl replay')")
     parser.epilog = EXIT_CODES_TEXT
 
 
@@ -165,7 +167,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
 
 
 def run(args: argparse.Namespace) -> int:
-    from etrobo_dsl.trials.spec import make_trials
+    from etrobo_dsl.trials.spec import make_trials, with_traces
     from etrobo_dsl.trials.summary import format_summary, summarize
 
     path, sets, randomize = prepare(args)
@@ -175,6 +177,8 @@ def run(args: argparse.Namespace) -> int:
     check_course(path, lint, args.course)
     trials = make_trials(path, args.trials, base_seed=args.seed, course=args.course,
                          overrides=sets, randomize=randomize)
+    if args.traces:
+        trials = with_traces(trials, args.traces)
     report = execute_all(args, trials, f"trials {path.name}")
     summary = summarize(report.records)
     if args.json:

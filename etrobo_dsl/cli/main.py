@@ -27,6 +27,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "sim": ("cmd_sim", "simulate a strategy and print its score"),
     "score": ("cmd_score", "simulate the L and R strategies and print the combined score"),
     "plot": ("cmd_plot", "draw a run from its trace file"),
+    "replay": ("cmd_replay", "write a self-contained HTML page that replays traces"),
+    "diff": ("cmd_diff", "compare two runs: where they part, event and duration differences"),
     "trials": ("cmd_trials", "run many randomized trials and summarise success rates"),
     "sweep": ("cmd_sweep", "run trials over a parameter grid"),
     "trace": ("cmd_trace", "print the requirements traceability matrix"),

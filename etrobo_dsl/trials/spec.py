@@ -10,6 +10,7 @@ hash, so the records do not depend on which engine or how many workers ran them.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -130,6 +131,21 @@ def make_trials(
               course=course, overrides=ovr, randomize=rand, strategy_sha=sha, source=source)
         for i in range(first_index, first_index + n)
     ]
+
+
+def with_traces(trials: Sequence[Trial], folder: str | Path) -> list[Trial]:
+    """The trials, each writing its trace to ``folder/<strategy>-<index>.npz`` (the
+    folder is made if missing). A trace is a trial function option, not part of the
+    trial's key: ``--resume`` still matches trials run without it."""
+    root = Path(folder).resolve()
+    if root.exists() and not root.is_dir():
+        raise UsageError(f"--traces {folder}: is a file, not a folder", hint="give a folder for the traces")
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--traces {folder}: cannot make the folder: {exc.strerror or exc}") from None
+    return [dataclasses.replace(t, options=t.options + (
+        ("trace_path", str(root / f"{Path(t.strategy).stem}-{t.index:03d}.npz")),)) for t in trials]
 
 
 def _header(trial: Trial) -> dict[str, Any]:
