@@ -87,7 +87,7 @@ def timelines(trace: Trace) -> dict[str, Any]:
             iv = open_item.pop(e.text, None)
             if iv is not None:
                 iv[1] = e.t_s
-            close_machines(e.t_s, e.text)
+            close_machines(e.t_s)  # the item's machines end with it
         elif e.kind == "state":
             full = e.text.split(" ", 1)[0]
             machine, _, state = full.rpartition("/")
