@@ -87,6 +87,25 @@ def test_one_run_loads_clean_and_the_slider_moves_the_robot_to_the_traced_pose(
     assert page.console == []
 
 
+def test_between_decimated_samples_the_robot_is_where_the_full_trace_says(
+        tmp_path: Path, open_page: Any, sim_traces: dict[str, Path]) -> None:
+    trace = load_trace(sim_traces["nominal"])
+    data = build_replay([("nominal", trace)], limit_bytes=300_000)
+    stride = data["runs"][0]["stride"]
+    assert stride >= 3
+    page = open_page(write_replay(data, tmp_path / "decimated.html"))
+    worst = 0.0
+    for k in range(1, 200):
+        t = round((k * 61 + 1) * 0.004, 3)  # ticks between the kept samples, all along the run
+        if t > trace["t_s"][-1]:
+            break
+        page.move_slider(t)
+        robot = page.robot()
+        x, y, _h = _pose(trace, robot["t"])
+        worst = max(worst, float(np.hypot(robot["x"] - x, robot["y"] - y)))
+    assert worst < 2.0, f"{worst:.2f} mm from the traced pose with one sample every {stride} ticks"
+
+
 def test_keys_step_a_tick_play_and_jump_between_events(tmp_path: Path, open_page: Any,
                                                        sim_traces: dict[str, Path]) -> None:
     trace = load_trace(sim_traces["nominal"])
