@@ -325,11 +325,12 @@
       }
     }
   }
-  let eventRows = [];
+  let eventRows = [], nowRow = null;
   function buildEvents() {
     const box = $("events"), q = $("event-filter").value.trim().toLowerCase();
     box.textContent = "";
     eventRows = [];
+    nowRow = null;
     runs[state.run].events.forEach((ev, i) => {
       if (q && !(ev[1] + " " + ev[2]).toLowerCase().includes(q)) return;
       const row = html("div", "ev", undefined, box);
@@ -507,7 +508,8 @@
     const here = $("here");
     here.textContent = "";
     const item = intervalAt(run.timelines.plan, t);
-    html("span", "", `${run.name} · (${p.x.toFixed(0)}, ${p.y.toFixed(0)}) mm, ${p.h.toFixed(1)}° · `, here);
+    const shown = ((p.h % 360) + 540) % 360 - 180;  // traces carry the heading unwrapped
+    html("span", "", `${run.name} · (${p.x.toFixed(0)}, ${p.y.toFixed(0)}) mm, ${shown.toFixed(1)}° · `, here);
     if (item) { html("b", "", item[2], here); html("span", "src", " " + shortSource(item[3]), here); }
     for (const [m, ivs] of run.timelines.machines) {
       const iv = intervalAt(ivs, t);
@@ -516,8 +518,16 @@
     }
     if (tlCursor) { const x = tx(t); tlCursor.setAttribute("x1", x); tlCursor.setAttribute("x2", x); }
     let now = null;
-    for (const [et, row] of eventRows) { row.classList.remove("now"); if (et <= t + 1e-9) now = row; }
-    if (now) now.classList.add("now");
+    for (const [et, row] of eventRows) { if (et <= t + 1e-9) now = row; else break; }
+    if (now !== nowRow) {
+      if (nowRow) nowRow.classList.remove("now");
+      if (now) {
+        now.classList.add("now");
+        const box = $("events"), top = now.offsetTop - box.offsetTop;  // scroll the list, not the page
+        if (top < box.scrollTop || top > box.scrollTop + box.clientHeight - 20) box.scrollTop = top - box.clientHeight / 2;
+      }
+      nowRow = now;
+    }
     drawPlotCursors();
   }
   function seek(t) {
