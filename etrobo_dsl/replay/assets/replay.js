@@ -173,13 +173,14 @@
     drawLayout({ obstacles: C.obstacles, barcode: C.barcode });
   }
 
-  // path points a few mm apart (drawing only; the pose itself is never decimated here)
-  function thin(run, i0, i1) {
+  // path points `mm` apart (drawing only; the pose itself is never decimated here)
+  function thin(run, i0, i1, mm) {
+    const min2 = (mm || 3) * (mm || 3);
     const pts = [];
     let lx = Infinity, ly = Infinity;
     for (let i = i0; i <= i1; i++) {
       const x = run.x[i], y = run.y[i];
-      if (i === i0 || i === i1 || (x - lx) * (x - lx) + (y - ly) * (y - ly) >= 9) {
+      if (i === i0 || i === i1 || (x - lx) * (x - lx) + (y - ly) * (y - ly) >= min2) {
         pts.push(x.toFixed(1) + "," + y.toFixed(1)); lx = x; ly = y;
       }
     }
@@ -194,7 +195,7 @@
       const attrs = r.cls === "failed" ? { stroke: "#d32f2f", "stroke-width": 7, "stroke-opacity": 0.7 }
         : r.cls === "missed" ? { stroke: "#ef6c00", "stroke-width": 5, "stroke-opacity": 0.55 }
         : { stroke: "#607d8b", "stroke-width": 4, "stroke-opacity": 0.25 };
-      const e = el("polyline", Object.assign({ points: thin(r, 0, r.t.length - 1), fill: "none", class: "other " + r.cls, "data-run": r.index }, attrs), pathLayer);
+      const e = el("polyline", Object.assign({ points: thin(r, 0, r.t.length - 1, 10), fill: "none", class: "other " + r.cls, "data-run": r.index }, attrs), pathLayer);
       el("title", {}, e).textContent = r.name + (r.status.why ? " — " + r.status.why : "");
       e.addEventListener("click", () => select(r.index));
       if (r.cls === "failed") markEnd(r);
