@@ -24,6 +24,10 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
     "etrobo_dsl.catalog": ("etrobo_dsl.runtime", "etrobo_dsl.sim", "etrobo_dsl.mechanisms",
                            "etrobo_dsl.lint", "numpy", "pymunk"),
     "etrobo_dsl.runtime": ("etrobo_dsl.sim", "etrobo_dsl.cli", "etrobo_dsl.trials", "pymunk"),
+    # the replay page is built from traces and course geometry, never by running a strategy
+    "etrobo_dsl.replay": ("etrobo_dsl.lang", "etrobo_dsl.lint", "etrobo_dsl.runtime",
+                          "etrobo_dsl.mechanisms", "etrobo_dsl.devices", "etrobo_dsl.cli",
+                          "etrobo_dsl.trials", "pymunk"),
     "etrobo_dsl.sim": ("etrobo_dsl.lang", "etrobo_dsl.lint", "etrobo_dsl.runtime",
                        "etrobo_dsl.mechanisms", "etrobo_dsl.cli", "etrobo_dsl.trials"),
 }

@@ -34,6 +34,8 @@ EXAMPLES: dict[str, str] = {
     "sim": "etrobo-dsl sim strategies/r_course.etr --set back_up=20mm --trace r.npz --plot r.png",
     "score": "etrobo-dsl score strategies/l_course.etr strategies/r_course.etr --detail",
     "plot": "etrobo-dsl plot r.npz -o r.png --title 'R course, back_up 20 mm'",
+    "replay": "etrobo-dsl replay runs/*.npz -o l.html",
+    "diff": "etrobo-dsl diff runs/l_course-000.npz runs/l_course-006.npz --format json",
     "trials": "etrobo-dsl trials strategies/r_course.etr -n 100 --randomize battery,light --out r.jsonl",
     "sweep": "etrobo-dsl sweep strategies/r_course.etr --grid back_up=0mm..30mm:5mm -n 30 --section figure_l",
     "trace": "etrobo-dsl trace strategies/r_course.etr strategies/l_course.etr -r strategies/requirements.yaml",
@@ -60,6 +62,11 @@ EXIT_CODES: dict[str, dict[int, str]] = {
               2: "missing file, unknown course, bad option"},
     "plot": {0: "the picture was written",
              2: "the trace is missing or not a trace, unknown --course, -o cannot be written"},
+    "replay": {0: "the page was written",
+               2: "a trace is missing or not a trace, -o cannot be written or does not end in .html, "
+                  "the traces do not fit --max-size"},
+    "diff": {0: "the runs do not part (within --threshold, the same events)", 1: "the runs differ; or, "
+             "given strategies, one has lint errors", 2: "a file is missing or not a trace, a bad option"},
     "trials": {0: "the trials ran (the summary says how many succeeded; trials that raised are a warning)",
                1: "the strategy (with --set) has lint errors: no trial ran; or every trial raised: "
                   "nothing was measured",
