@@ -42,8 +42,16 @@ def _trace_of(path: str, args: argparse.Namespace, scratch: str, tag: str) -> An
     from etrobo_dsl.cli.cmd_trials import parse_randomize
     from etrobo_dsl.simulate import simulate
 
+    from etrobo_dsl.cli.cmd_sim import print_refusal
+    from etrobo_dsl.errors import StrategyError
+
     out = str(Path(scratch) / f"{tag}.npz")
-    simulate(path, course=args.course, seed=args.seed, randomize=parse_randomize(args.randomize), trace_path=out)
+    try:
+        simulate(path, course=args.course, seed=args.seed, randomize=parse_randomize(args.randomize),
+                 trace_path=out)
+    except StrategyError as err:
+        print_refusal(path, err)  # the findings, as lint prints them
+        raise
     return load_trace(out)
 
 

@@ -80,13 +80,12 @@ def timelines(trace: Trace) -> dict[str, Any]:
     for e in trace.events:
         if e.kind == "section":
             name = e.text.rsplit(" ", 1)[0] if " " in e.text else e.text
-            iv = [e.t_s, None, name, e.source]
-            plan.append(iv)
-            open_item[name] = iv
+            plan.append([e.t_s, None, name, e.source])
+            open_item[name] = plan[-1]
         elif e.kind == "item_end":
-            iv = open_item.pop(e.text, None)
-            if iv is not None:
-                iv[1] = e.t_s
+            item = open_item.pop(e.text, None)
+            if item is not None:
+                item[1] = e.t_s
             close_machines(e.t_s)  # the item's machines end with it
         elif e.kind == "state":
             full = e.text.split(" ", 1)[0]
@@ -106,8 +105,11 @@ def timelines(trace: Trace) -> dict[str, Any]:
     for iv in plan:
         iv[1] = t_end if iv[1] is None else iv[1]
     close_machines(t_end)
-    rnd = lambda ivs: [[round(a, 6), round(b, 6), n, s] for a, b, n, s in ivs]  # noqa: E731
-    return {"plan": rnd(plan), "machines": [[m, rnd(ivs)] for m, ivs in machines.items()]}
+    return {"plan": _rounded(plan), "machines": [[m, _rounded(ivs)] for m, ivs in machines.items()]}
+
+
+def _rounded(ivs: list[list[Any]]) -> list[list[Any]]:
+    return [[round(a, 6), round(b, 6), n, s] for a, b, n, s in ivs]
 
 
 def status(trace: Trace) -> dict[str, Any]:

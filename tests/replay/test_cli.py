@@ -131,3 +131,12 @@ def test_diff_bad_input_is_a_usage_error(args: list[str], two: tuple[Path, Path]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("etrobo-dsl: error:") and "Traceback" not in err
+
+
+def test_diff_of_a_strategy_with_lint_errors_prints_them_and_exits_1(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.etr"
+    bad.write_text(TINY.read_text(encoding="utf-8").replace("speed=50 %", "speed=50"), encoding="utf-8")
+    assert main(["diff", str(bad), str(TINY)]) == 1
+    out = capsys.readouterr().out
+    assert f"{bad}:10:" in out and "not simulated" in out
