@@ -47,6 +47,8 @@ def load_runs(paths: list[str]) -> list[tuple[str, Any]]:
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.fileio import check_output_path
     from etrobo_dsl.replay import build_replay, diff_traces, write_replay
+    from etrobo_dsl.replay.diff import terminal_safe
+    from etrobo_dsl.replay.page import MAX_TRACES
     from etrobo_dsl.sim.plot import course_of
 
     out = check_output_path(args.output, "replay")  # before reading: a bad -o costs nothing
@@ -54,6 +56,9 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{out}: the replay is an HTML page", hint="end the file name in .html")
     if args.max_size is not None and args.max_size <= 0:
         raise UsageError(f"--max-size must be a positive number of megabytes, got {args.max_size:g}")
+    if len(args.traces) > MAX_TRACES:  # before reading them: each one is held in memory
+        raise UsageError(f"{len(args.traces)} traces: one page shows at most {MAX_TRACES}",
+                         hint="replay the failed trials and a few good ones (the trials summary lists them)")
     runs = load_runs(args.traces)
     diff = None
     if len(runs) == 2:
@@ -65,6 +70,6 @@ def run(args: argparse.Namespace) -> int:
     failed = sum(1 for r in data["runs"] if r["status"]["failed"])
     stride = max(r["stride"] for r in data["runs"])
     every = f", samples every {stride} ticks" if stride > 1 else ""
-    print(f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB, {len(runs)} run{'s' if len(runs) > 1 else ''}, "
+    print(f"wrote {terminal_safe(str(path))} ({path.stat().st_size / 1e6:.2f} MB, {len(runs)} run{'s' if len(runs) > 1 else ''}, "
           f"{failed} failed{every})")
     return 0

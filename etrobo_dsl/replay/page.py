@@ -24,6 +24,8 @@ ONE_RUN_BYTES = 1_900_000
 MANY_RUNS_BYTES = 9_500_000
 #: the stride never makes samples sparser than this (seconds between drawn samples)
 MAX_SAMPLE_GAP_S = 0.2
+#: more traces than this on one page would not be readable (and would not fit)
+MAX_TRACES = 100
 
 
 def default_limit(n_runs: int) -> int:
@@ -80,6 +82,9 @@ def build_replay(runs: Sequence[tuple[str, Trace]], *, title: str = "", diff: di
     """The page's data for ``runs`` (name, trace), decimated to fit ``limit_bytes``."""
     if not runs:
         raise UsageError("replay needs at least one trace")
+    if len(runs) > MAX_TRACES:
+        raise UsageError(f"{len(runs)} traces: one page shows at most {MAX_TRACES}",
+                         hint="replay the failed trials and a few good ones (the trials summary lists them)")
     traces = [t for _n, t in runs]
     limit = default_limit(len(runs)) if limit_bytes is None else int(limit_bytes)
     course, geometry = _course_data(traces[0])
@@ -122,10 +127,21 @@ def _stride(traces: list[Trace], budget: int) -> int:
     return stride
 
 
+def _finite(value: Any) -> Any:
+    """``value`` with NaN and infinities as ``None`` (JSON has no such numbers)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
 def render_html(data: dict[str, Any]) -> str:
     """The page with ``data``, script and style inlined."""
     # "</" cannot end the script element early; U+2028/9 are valid JSON but not JS
-    payload = (json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    payload = (json.dumps(_finite(data), separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
                .replace("\u2028", "\\u2028").replace("\u2029", "\\u2029"))
     page = _asset("replay.html")
     parts = {"@@TITLE@@": html.escape(str(data.get("title", "replay"))), "@@STYLE@@": _asset("replay.css"),

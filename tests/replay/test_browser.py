@@ -206,3 +206,17 @@ def test_two_runs_show_their_diff(tmp_path: Path, open_page: Any, sim_traces: di
     assert page.state()["run"] == 0
     assert page.page.locator("#marks .diff-mark").count() >= 2
     page.page.screenshot(path=str(artifacts() / "diff.png"), full_page=True)
+
+
+def test_an_empty_and_a_damaged_trace_load_without_an_error(tmp_path: Path, open_page: Any) -> None:
+    from etrobo_dsl.tracefile import TraceRecorder
+
+    rec = TraceRecorder({"course": "L", "period_s": 0.004})
+    empty = rec.to_trace()
+    rec.mark(float("nan"), "odd", "no time")
+    rec.row(0.0, 1.0, 2.0, float("nan"), float("nan"), float("inf"), 0, 0, float("nan"), 0)
+    page = open_page(_page(tmp_path, [("empty", empty), ("damaged", rec.to_trace())], "edge"))
+    page.page.keyboard.press("j")
+    page.move_slider(0.0)
+    assert page.state()["run"] == 1
+    assert page.console == [] and page.requests == []

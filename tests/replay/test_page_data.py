@@ -114,3 +114,14 @@ def test_the_page_references_nothing_outside_itself(tmp_path: Path) -> None:
     assert "https://" not in text
     # user text cannot end the data element early
     assert text.count("</script>") == 2
+
+
+def test_non_finite_numbers_become_null_and_too_many_traces_are_refused() -> None:
+    from etrobo_dsl.replay.page import MAX_TRACES
+
+    trace = synthetic_trace(10)
+    trace.events.append(type(trace.events[0])(float("nan"), "odd", "x", ""))
+    text = render_html(build_replay([("r", trace)]))
+    assert '[null,"odd","x",""]' in text
+    with pytest.raises(UsageError, match=f"at most {MAX_TRACES}"):
+        build_replay([("r", trace)] * (MAX_TRACES + 1))

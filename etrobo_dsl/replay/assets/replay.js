@@ -79,6 +79,7 @@
     return { x: run.x[i] + f * (run.x[i + 1] - run.x[i]), y: run.y[i] + f * (run.y[i + 1] - run.y[i]), h: run.h[i] + f * dh };
   }
   function valueAt(run, arr, t) {
+    if (!arr.length) return NaN;
     const i = sampleAt(run, t);
     if (i >= arr.length - 1 || t <= run.t[0]) return arr[t <= run.t[0] ? 0 : arr.length - 1];
     const f = (t - run.t[i]) / (run.t[i + 1] - run.t[i] || 1);
@@ -490,15 +491,18 @@
     const p = poseAt(run, t);
     state.x = p.x; state.y = p.y; state.heading = p.h;
     state.label = labelAt(run, t);
-    robot.setAttribute("transform", `translate(${p.x.toFixed(2)} ${p.y.toFixed(2)}) rotate(${p.h.toFixed(3)})`);
+    const drawable = run.t.length > 0 && isFinite(p.x) && isFinite(p.y) && isFinite(p.h);
+    robot.style.display = drawable ? "" : "none";  // an empty or damaged trace: no robot
+    if (drawable) robot.setAttribute("transform", `translate(${p.x.toFixed(2)} ${p.y.toFixed(2)}) rotate(${p.h.toFixed(3)})`);
     robot.dataset.x = p.x.toFixed(2); robot.dataset.y = p.y.toFixed(2); robot.dataset.heading = p.h.toFixed(3);
     robot.dataset.t = t.toFixed(4); robot.dataset.run = run.index;
     const sc = run.ch.find((c) => c[0] === "steer_deg");
-    if (sc) $("front-wheel").setAttribute("transform", `rotate(${(-valueAt(run, sc[1], t)).toFixed(1)} ${D.robot.wheelbase} 0)`);
+    if (sc && isFinite(valueAt(run, sc[1], t))) $("front-wheel").setAttribute("transform", `rotate(${(-valueAt(run, sc[1], t)).toFixed(1)} ${D.robot.wheelbase} 0)`);
     ghostLayer.textContent = "";
     for (const r of runs) {
       if (r === run || !r.t.length) continue;
       const q = poseAt(r, Math.min(t, r.end));
+      if (!isFinite(q.x) || !isFinite(q.y)) continue;
       el("circle", { cx: q.x, cy: q.y, r: 22, fill: r.cls === "failed" ? "#d32f2f" : r.cls === "missed" ? "#ef6c00" : "#78909c", "fill-opacity": 0.5 }, ghostLayer);
     }
     if (state.follow) setView([p.x - view[2] / 2, H - p.y - view[3] / 2, view[2], view[3]]);
