@@ -8,7 +8,8 @@ events, labels and metadata, so ``numpy.load`` (or pandas via ``load_trace(...).
 reads it in milliseconds.
 
 Coordinates: the course frame (x right, y up, mm; heading counter-clockwise from +x in
-degrees); steering + = right; powers in % (+ = forward).
+degrees); steering + = right; powers in % (+ = forward). A recorder may add columns
+beyond :data:`COLUMNS` (the simulator adds ``gyro_dps``); readers keep any they find.
 """
 
 from __future__ import annotations
@@ -51,6 +52,8 @@ class TraceRecorder:
         self._label_index: dict[str, int] = {"": 0}
         self.label = 0
         self.meta: dict[str, Any] = dict(meta or {})
+        #: columns beyond COLUMNS (e.g. ``gyro_dps``), one value per row, by :meth:`extra`
+        self._extra: dict[str, array] = {}
 
     # -- recording ---------------------------------------------------------
     def row(self, t_s: float, x_mm: float, y_mm: float, heading_deg: float, light_raw: float,
@@ -59,6 +62,14 @@ class TraceRecorder:
         """Append one tick (the current label is added)."""
         self._rows.extend((t_s, x_mm, y_mm, heading_deg, light_raw, sonar_cm, left_pct, right_pct,
                            steer_deg, speed_mm_s, self.label))
+
+    def extra(self, name: str, value: float) -> None:
+        """The value of an extra column for the row just appended (a column that misses
+        rows is left out of the saved trace rather than misaligned)."""
+        col = self._extra.get(name)
+        if col is None:
+            col = self._extra[name] = array("d")
+        col.append(value)
 
     def set_label(self, text: str) -> None:
         """Label the following rows (e.g. ``"section first_straight"``; used for colouring)."""
@@ -79,7 +90,11 @@ class TraceRecorder:
     def columns(self) -> dict[str, np.ndarray]:
         data = np.frombuffer(self._rows, dtype=np.float64).reshape(-1, len(COLUMNS)) if len(self._rows) \
             else np.zeros((0, len(COLUMNS)))
-        return {name: data[:, i].copy() for i, name in enumerate(COLUMNS)}
+        cols = {name: data[:, i].copy() for i, name in enumerate(COLUMNS)}
+        for name, values in self._extra.items():
+            if len(values) == len(data) and name not in cols:
+                cols[name] = np.frombuffer(values, dtype=np.float64).copy()
+        return cols
 
     def to_trace(self) -> "Trace":
         return Trace(self.columns(), list(self.events), list(self.labels), dict(self.meta))

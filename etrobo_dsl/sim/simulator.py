@@ -215,6 +215,7 @@ class Simulator:
         if self.recorder is not None and self.ticks % self._every == 0:
             self.recorder.row(self.t, self.x, self.y, self.th / DEG, self._light, self.sonar, self.cmd_l,
                               self.cmd_r, self.delta, self.v)
+            self.recorder.extra("gyro_dps", -self.om / DEG)  # the yaw rate the gyro reads, less its noise
         return not self.ended
 
     # -- ground truth, score, trace -------------------------------------------------

@@ -43,6 +43,7 @@ def synthetic_trace(ticks: int = 15_000, *, period_s: float = 0.004, seed: int =
         rec.row(t, 2500 + r * math.cos(a), 1800 + r * math.sin(a), math.degrees(a) + 90,
                 560 + 20 * math.sin(7 * t) + rng.normal(0, 2), 255.0, 50 + rng.normal(0, 3),
                 50 + rng.normal(0, 3), 5 * math.sin(t), 470.0)
+        rec.extra("gyro_dps", 18.0 + rng.normal(0, 0.5))  # as the simulator records it
         if i % 250 == 0 and i:
             rec.mark(t, "gate", f"gate g{i // 250}", "sim")
         if extra_kind and i == ticks // 2:

@@ -79,6 +79,8 @@ def test_one_run_loads_clean_and_the_slider_moves_the_robot_to_the_traced_pose(
         assert robot["x"] == pytest.approx(x, abs=1.0) and robot["y"] == pytest.approx(y, abs=1.0), t
         dh = (robot["heading"] - np.degrees(h) + 180) % 360 - 180
         assert abs(dh) < 0.5, t
+    panels = page.page.locator("#plots .plot").evaluate_all("(ps) => ps.map((p) => p.dataset.panel)")
+    assert panels == ["light", "motors and steering", "speed and sonar", "gyro"]
     page.move_slider(20.0)
     page.page.screenshot(path=str(artifacts() / "one-run.png"), full_page=True)
     page.page.locator("#map-pane").screenshot(path=str(artifacts() / "one-run-map.png"))

@@ -80,11 +80,12 @@ def test_samples_are_the_trace_rows_at_the_stride() -> None:
 
 def test_a_column_a_newer_recorder_adds_is_plotted_as_a_channel() -> None:
     trace = synthetic_trace(500)
-    trace.columns["gyro_dps"] = np.linspace(-10, 10, len(trace))
     run = build_replay([("r", trace)])["runs"][0]
     names = [c[0] for c in run["channels"]]
     assert names[:6] == ["light_raw", "sonar_cm", "left_pct", "right_pct", "steer_deg", "speed_mm_s"]
     assert "gyro_dps" in names
+    trace.columns["new_sensor"] = np.ones(len(trace))
+    assert "new_sensor" in [c[0] for c in build_replay([("r", trace)])["runs"][0]["channels"]]
 
 
 def test_timelines_follow_the_events() -> None:

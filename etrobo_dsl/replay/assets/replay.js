@@ -401,9 +401,9 @@
 
   // -- the plots -----------------------------------------------------------------------
   const PANELS = [["light", ["light_raw"]], ["motors and steering", ["left_pct", "right_pct", "steer_deg"]],
-    ["speed and sonar", ["speed_mm_s", "sonar_cm"]]];
+    ["speed and sonar", ["speed_mm_s", "sonar_cm"]], ["gyro", ["gyro_dps"]]];
   const NAMES = { light_raw: "light raw", left_pct: "left %", right_pct: "right %", steer_deg: "steer deg",
-    speed_mm_s: "speed mm/s", sonar_cm: "sonar cm" };
+    speed_mm_s: "speed mm/s", sonar_cm: "sonar cm", gyro_dps: "gyro deg/s" };
   let plots = [];
   function buildPlots() {
     const box = $("plots");
