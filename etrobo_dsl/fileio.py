@@ -21,7 +21,8 @@ from etrobo_dsl.errors import UsageError
 
 __all__ = ["OutputError", "atomic_output", "cache_dir", "check_output_path", "write_text_atomic"]
 
-_EXAMPLE_NAME = {"plot": "run.png", "trace": "run.npz", "schema": "schema.json", "matrix": "matrix.md"}
+_EXAMPLE_NAME = {"plot": "run.png", "trace": "run.npz", "schema": "schema.json", "matrix": "matrix.md",
+                 "replay": "run.html"}
 
 
 class OutputError(UsageError, OSError):

@@ -90,10 +90,14 @@
     for (const [t0, li] of run.label_runs) { if (t0 <= t) name = run.labels[li] || ""; else break; }
     return name;
   }
+  // the interval running at t; at an interval's very end (the end of the run), that one
   function intervalAt(ivs, t) {
-    let found = null;
-    for (const iv of ivs) if (iv[0] <= t && (t < iv[1] || (iv[0] === iv[1] && iv[0] === t))) found = iv;
-    return found;
+    let found = null, ending = null;
+    for (const iv of ivs) {
+      if (iv[0] <= t && t < iv[1]) found = iv;
+      else if (iv[0] <= t && t <= iv[1] + 1e-9) ending = iv;
+    }
+    return found || ending;
   }
 
   // -- state -------------------------------------------------------------------------
