@@ -92,7 +92,8 @@ def build_replay(runs: Sequence[tuple[str, Trace]], *, title: str = "", diff: di
         "format": "etrobo-dsl-replay", "version": 1,
         "title": title or "replay: " + ", ".join(n for n, _t in runs[:4]) + (" …" if len(runs) > 4 else ""),
         "course": geometry, "robot": _robot(traces[0]), "diff": diff,
-        "runs": [run_data(t, n, 1) for n, t in runs],
+        # first without samples (one row each), to measure what the samples may take
+        "runs": [run_data(t, n, max(1, len(t))) for n, t in runs],
     }
     layouts = {json.dumps(t.meta.get("layout")) for t in traces}
     if len(layouts) > 1:
@@ -102,9 +103,8 @@ def build_replay(runs: Sequence[tuple[str, Trace]], *, title: str = "", diff: di
     without = json.dumps({**data, "runs": [{**r, "pose": {}, "channels": []} for r in data["runs"]]})
     budget = limit - fixed - len(without.encode("utf-8")) - 20_000
     stride = _stride(traces, budget)
-    if stride > 1:
-        for run, (_n, t) in zip(data["runs"], runs):
-            run.update(run_data(t, run["name"], stride))
+    for run, t in zip(data["runs"], traces):
+        run.update(run_data(t, run["name"], stride))
     return data
 
 
