@@ -173,6 +173,11 @@ def test_overlaid_trials_highlight_the_failures(tmp_path: Path, open_page: Any, 
     assert page.state()["run"] == 0
     assert page.page.locator("#paths polyline.other.failed").count() == 1
     assert page.page.locator("#marks .fail-mark").count() == 1
+    # the overview has a row per run; clicking one selects it at the time clicked
+    assert page.page.locator("#overview .ov-row").count() == 3
+    assert page.page.locator("#overview .ov-row.failed").count() == 1
+    page.page.locator("#overview .ov-row[data-run='1']").click(position={"x": 400, "y": 4})
+    assert page.state()["run"] == 1 and page.state()["t"] > 0
     page.move_slider(1.5)
     page.page.screenshot(path=str(artifacts() / "overlay.png"), full_page=True)
     assert page.console == []

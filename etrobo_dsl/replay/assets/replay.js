@@ -403,6 +403,40 @@
     tlCursor = el("line", { x1: 0, x2: 0, y1: 12, y2: height, stroke: "#d50000", "stroke-width": 1.5, "pointer-events": "none", id: "tl-cursor" }, tl);
   }
 
+  // -- every run's plan items, one row each (several runs) ------------------------------
+  let ovCursor = null;
+  function buildOverview() {
+    const ov = $("overview");
+    ov.textContent = "";
+    if (runs.length < 2) return;
+    $("overview-pane").hidden = false;
+    const RH = 9, height = 4 + runs.length * RH + 2;
+    ov.setAttribute("height", height);
+    ov.setAttribute("viewBox", `0 0 ${tlWidth} ${height}`);
+    for (const r of runs) {
+      const y = 3 + r.index * RH;
+      const row = el("g", { class: "ov-row " + r.cls, "data-run": r.index }, ov);
+      el("rect", { x: 0, y: y - 1, width: tlWidth, height: RH, fill: r.index === state.run ? "#d7e7f5" : "transparent" }, row);
+      const name = el("text", { x: 4, y: y + 7, fill: r.cls === "failed" ? "#c62828" : r.cls === "missed" ? "#ef6c00" : "#37474f",
+        "font-weight": r.index === state.run ? "bold" : "normal" }, row);
+      name.textContent = (r.cls === "failed" ? "✖ " : r.cls === "missed" ? "◐ " : "✔ ") + r.name;
+      for (const it of r.timelines.plan) {
+        const x0 = tx(it[0]);
+        el("rect", { x: x0, y: y, width: Math.max(1, tx(it[1]) - x0), height: RH - 2, fill: colourOf(it[2]),
+          "fill-opacity": r.cls === "ok" ? 0.45 : 0.9 }, row);
+      }
+      if (r.cls === "failed") el("rect", { x: tx(r.end) - 2, y: y - 1, width: 4, height: RH, fill: "#b71c1c" }, row);
+      el("title", {}, row).textContent = r.name + (r.status.why ? " — " + r.status.why : "");
+      row.addEventListener("click", (evt) => {
+        const b = ov.getBoundingClientRect();
+        const t = ((evt.clientX - b.left) * (tlWidth / b.width) - TL_LEFT) / (tlWidth - TL_LEFT - 10) * T_MAX;
+        select(r.index);
+        if (t > 0) seek(Math.min(t, r.end));
+      });
+    }
+    ovCursor = el("line", { x1: 0, x2: 0, y1: 0, y2: height, stroke: "#d50000", "stroke-width": 1.5, "pointer-events": "none" }, ov);
+  }
+
   // -- the plots -----------------------------------------------------------------------
   const PANELS = [["light", ["light_raw"]], ["motors and steering", ["left_pct", "right_pct", "steer_deg"]],
     ["speed and sonar", ["speed_mm_s", "sonar_cm"]], ["gyro", ["gyro_dps"]]];
@@ -525,7 +559,7 @@
       if (!iv) continue;
       html("span", "", " · " + m + "/", here); html("b", "", iv[2], here); html("span", "src", " " + shortSource(iv[3]), here);
     }
-    if (tlCursor) { const x = tx(t); tlCursor.setAttribute("x1", x); tlCursor.setAttribute("x2", x); }
+    for (const c of [tlCursor, ovCursor]) if (c) { const x = tx(t); c.setAttribute("x1", x); c.setAttribute("x2", x); }
     let now = null;
     for (const [et, row] of eventRows) { if (et <= t + 1e-9) now = row; else break; }
     if (now !== nowRow) {
@@ -553,7 +587,7 @@
       : run.cls === "missed" ? "missed: " + run.status.missed.join(", ") : "completed";
     $("slider").step = run.period_s;
     drawLayout(run.layout_parts || (C ? { obstacles: C.obstacles, barcode: C.barcode } : null));
-    drawPaths(); buildEvents(); buildTimeline(); buildPlots(); update();
+    drawPaths(); buildEvents(); buildTimeline(); buildOverview(); buildPlots(); update();
   }
 
   // -- controls ------------------------------------------------------------------------
@@ -613,7 +647,7 @@
     if (fn && !e.ctrlKey && !e.metaKey && !e.altKey) { e.preventDefault(); fn(); }
   });
   let resizeTimer = null;
-  window.addEventListener("resize", () => { clearTimeout(resizeTimer); resizeTimer = setTimeout(() => { buildTimeline(); drawPlotBases(); update(); }, 150); });
+  window.addEventListener("resize", () => { clearTimeout(resizeTimer); resizeTimer = setTimeout(() => { buildTimeline(); buildOverview(); drawPlotBases(); update(); }, 150); });
 
   // -- start ---------------------------------------------------------------------------
   $("title").textContent = D.title + (C ? ` · course ${C.name}` : "");
