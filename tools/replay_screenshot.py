@@ -48,7 +48,7 @@ def main() -> int:
         out = PICTURE if args.write else Path(tempfile.gettempdir()) / "replay.png"
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=chromium, args=["--no-sandbox"])
-            tab = browser.new_page(viewport={"width": 1400, "height": 1000})
+            tab = browser.new_page(viewport={"width": 1400, "height": 1150})
             tab.goto(page.resolve().as_uri())
             tab.wait_for_selector("body[data-ready='1']")
             # the failed run that got farthest before a fall or course-out, 3 s before its end
@@ -57,7 +57,7 @@ def main() -> int:
                 || replay.runs[replay.state.run]; return [f.index, f.name, f.end]; }""")
             tab.evaluate(f"replay.select({pick[0]}); replay.seek({max(0.0, pick[2] - 3.0)})")
             print(f"shown: {pick[1]}, {max(0.0, pick[2] - 3.0):.1f} s")
-            tab.screenshot(path=str(out), clip={"x": 0, "y": 0, "width": 1400, "height": 1000})
+            tab.screenshot(path=str(out), clip={"x": 0, "y": 0, "width": 1400, "height": 1150})
             browser.close()
         print(f"picture: {out}")
     return 0
