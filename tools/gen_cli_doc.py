@@ -34,6 +34,8 @@ EXAMPLES: dict[str, str] = {
     "sim": "etrobo-dsl sim strategies/r_course.etr --set back_up=20mm --trace r.npz --plot r.png",
     "score": "etrobo-dsl score strategies/l_course.etr strategies/r_course.etr --detail",
     "plot": "etrobo-dsl plot r.npz -o r.png --title 'R course, back_up 20 mm'",
+    "replay": "etrobo-dsl replay runs/*.npz -o l.html",
+    "diff": "etrobo-dsl diff runs/l_course-000.npz runs/l_course-006.npz --format json",
     "trials": "etrobo-dsl trials strategies/r_course.etr -n 100 --randomize battery,light --out r.jsonl",
     "sweep": "etrobo-dsl sweep strategies/r_course.etr --grid back_up=0mm..30mm:5mm -n 30 --section figure_l",
     "trace": "etrobo-dsl trace strategies/r_course.etr strategies/l_course.etr -r strategies/requirements.yaml",

@@ -76,6 +76,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "and settings) and write its trace; runs nothing else")
     parser.add_argument("--trace", metavar="FILE",
                         help="with --rerun: the trace file (default: OUT.trialK.npz beside --out)")
+    parser.add_argument("--traces", metavar="DIR",
+                        help="write every trial's trace to DIR/STRATEGY-NNN.npz (for 'etrobo-dsl replay')")
     parser.epilog = EXIT_CODES_TEXT
 
 
@@ -193,7 +195,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
 
 
 def run(args: argparse.Namespace) -> int:
-    from etrobo_dsl.trials.spec import make_trials
+    from etrobo_dsl.trials.spec import make_trials, with_traces
     from etrobo_dsl.trials.summary import format_summary, summarize
 
     if args.rerun is not None:
@@ -205,6 +207,8 @@ def run(args: argparse.Namespace) -> int:
     check_course(path, lint, args.course)
     trials = with_options(make_trials(path, args.trials, base_seed=args.seed, course=args.course,
                                       overrides=sets, randomize=randomize), start_options(args))
+    if args.traces:
+        trials = with_traces(trials, args.traces)
     report = execute_all(args, trials, f"trials {path.name}")
     summary = summarize(report.records)
     if args.json:

@@ -23,6 +23,11 @@ EXIT_CODES: dict[str, dict[int, str]] = {
               2: "missing file, unknown course, bad option"},
     "plot": {0: "the picture was written",
              2: "the trace is missing or not a trace, unknown --course, -o cannot be written"},
+    "replay": {0: "the page was written",
+               2: "a trace is missing or not a trace, -o cannot be written or does not end in .html, "
+                  "the traces do not fit --max-size"},
+    "diff": {0: "the runs do not part (within --threshold, the same events)", 1: "the runs differ; or, "
+             "given strategies, one has lint errors", 2: "a file is missing or not a trace, a bad option"},
     "trials": {0: "the trials ran (the summary says how many succeeded; trials that raised are a warning)",
                1: "the strategy (with --set) has lint errors: no trial ran; or every trial raised: "
                   "nothing was measured",
