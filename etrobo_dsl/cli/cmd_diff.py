@@ -26,7 +26,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--format", "-f", choices=("text", "json"), default="text", help="output format")
     parser.add_argument("--threshold", type=float, default=30.0, metavar="MM",
                         help="how far apart (mm) the runs are when they part (default 30)")
-    parser.add_argument("--seed", type=int, default=0, help="strategies: the seed both run with (default 0)")
+    parser.add_argument("--seed", type=int, default=0, metavar="N",
+                        help="strategies: the seed both run with (default 0)")
     parser.add_argument("--randomize", default="none", metavar="KEYS",
                         help="strategies: disturbances to randomize, as for 'trials' (default none)")
     parser.add_argument("--course", metavar="COURSE", help="strategies: the course (default: each one's)")
