@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 from typing import Any
@@ -26,11 +27,27 @@ RUNS = [(name, seed, rand) for name in ("r_course.etr", "l_course.etr")
         for seed, rand in ((0, ""), (1, "all"), (2, "all"))]
 
 
+#: an absolute path to a seed strategy inside a record ("where" of events and sections)
+_SEED_PATH = re.compile(r"[^\s:]*/(strategies/[^/\s:]+\.etr)")
+
+
+def portable(value: Any) -> Any:
+    """``value`` with every absolute path to a seed strategy made relative to the checkout,
+    so that a record compares equal in any clone or worktree."""
+    if isinstance(value, str):
+        return _SEED_PATH.sub(r"\1", value)
+    if isinstance(value, list):
+        return [portable(v) for v in value]
+    if isinstance(value, dict):
+        return {k: portable(v) for k, v in value.items()}
+    return value
+
+
 def record(strategy: str, seed: int, randomize: str) -> dict[str, Any]:
     from etrobo_dsl.simulate import simulate
 
     out = simulate(ROOT / "strategies" / strategy, seed=seed, randomize=randomize or (), events=True)
-    return {k: v for k, v in out.items() if k not in WALL_KEYS}
+    return portable({k: v for k, v in out.items() if k not in WALL_KEYS})
 
 
 def key(strategy: str, seed: int, randomize: str) -> str:
@@ -51,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
         PINNED.write_text(json.dumps(now, indent=1, sort_keys=True) + "\n", encoding="utf-8")
         print(f"pinned {len(now)} runs in {PINNED.relative_to(ROOT)}")
         return 0
-    pinned = json.loads(PINNED.read_text(encoding="utf-8"))
+    pinned = portable(json.loads(PINNED.read_text(encoding="utf-8")))
     bad = [k for k in sorted(set(now) | set(pinned)) if now.get(k) != pinned.get(k)]
     for k in bad:
         print(f"differs: {k}")

@@ -20,7 +20,7 @@ assert _spec and _spec.loader
 pin = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(pin)
 
-PINNED: dict[str, Any] = json.loads(pin.PINNED.read_text(encoding="utf-8"))
+PINNED: dict[str, Any] = pin.portable(json.loads(pin.PINNED.read_text(encoding="utf-8")))
 
 
 @pytest.mark.parametrize("run", pin.RUNS, ids=[pin.key(*r) for r in pin.RUNS])
