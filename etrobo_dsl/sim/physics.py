@@ -112,10 +112,11 @@ def step(s: "Simulator") -> None:
             if piv is not None:
                 nx, ny, nth, phi = piv
                 blocked = 0
-    if zone & Z_OBSTACLE or (zone & Z_TRACK and s.world.train_near(t, nx, ny)):
-        if zone & Z_TRACK:
+    near = zone & Z_TRACK and s.world.train_near(t, nx, ny)  # a car could touch the robot
+    if near or zone & Z_OBSTACLE:
+        if near:
             s.world.place_train(t)
-        names, train = s.world.contacts(nx, ny, nth)
+        names, train = s.world.contacts(nx, ny, nth, near)
         if names or train:
             new = [m for m in names + (["train"] if train else []) if m not in s.contacts]
             for m in new:
@@ -150,10 +151,9 @@ def step(s: "Simulator") -> None:
         s._parking_check()
     if t >= s._next_sonar:
         s._next_sonar = t + s.sonar_period - 1e-9
-        s.world.place_train(t)
         sa = s.sonar_ahead
         d = s.world.sonar_mm(s.x + sa * _cos(s.th), s.y + sa * _sin(s.th), s.th, s.sonar_cone,
-                             s.sonar_max * 10.0)
+                             s.sonar_max * 10.0, t)
         if d == math.inf:
             s.sonar = 255.0
         else:  # whole cm with a little jitter; 3 cm is the closest the sensor reports
@@ -204,15 +204,16 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
     levels = list(s.levels)
     blocked = 0
     cl = s.climb
+    c1, s1 = _cos(nth), _sin(nth)  # _wheel's arithmetic, its trigonometry once per pose
     for i, (ahead, left) in enumerate(offs):
-        ax, ay = _wheel(x, y, th, ahead, left)
-        bx, by = _wheel(nx, ny, nth, ahead, left)
+        bx, by = nx + c1 * ahead - s1 * left, ny + s1 * ahead + c1 * left
         old = levels[i]
         new = ter.board_at(bx, by)
         if new == old:
             if i:
                 s.push_since[i] = -1.0
             continue
+        ax, ay = _wheel(x, y, th, ahead, left)
         if old < 0:  # meeting a board from the mat
             board = ter.boards[new]
             edge = ter.edge(new, ax, ay, bx, by)

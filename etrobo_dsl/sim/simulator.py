@@ -109,6 +109,10 @@ class Simulator:
         foot = (float(sim.get("body_rear_mm", 60)), float(sim.get("body_front_mm", 250)),
                 float(sim.get("body_width_mm", 180)))
         self.footprint = foot
+        rear, front, width = foot
+        self._parking_offsets = ((0, self.tread / 2), (0, -self.tread / 2), (self.wheelbase, 0),
+                                 (-rear, width / 2), (-rear, -width / 2), (front, width / 2),
+                                 (front, -width / 2))
         # the world
         self.raster = raster_for(self.course, float(lt.get("spot_mm", 8)))
         self.terrain = Terrain(self.course, float(sim.get("wheel_width_mm", 20)))
@@ -289,11 +293,10 @@ class Simulator:
         if not self.course.parking:
             return
         still = abs(self.v) < self.still_mm_s
-        p = Pose(self.x, self.y, self.th / DEG)
-        rear, front, width = self.footprint
-        pts = [p.point(a, b) for a, b in ((0, self.tread / 2), (0, -self.tread / 2), (self.wheelbase, 0),
-                                          (-rear, width / 2), (-rear, -width / 2), (front, width / 2),
-                                          (front, -width / 2))]
+        # the wheels and the body's corners, as Pose.point places them (the same arithmetic)
+        h = math.radians(self.th / DEG)
+        c, sn, x, y = _cos(h), _sin(h), self.x, self.y
+        pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in self._parking_offsets]
         for name, poly in self.course.parking.items():
             inside = all(point_in_polygon(px, py, poly) for px, py in pts)
             self.scorer.parking(self.t, name, inside, still)

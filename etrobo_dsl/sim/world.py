@@ -18,6 +18,8 @@ from etrobo_dsl.sim.course import Course, Train
 CAT_OBSTACLE = 0b01
 CAT_TRAIN = 0b10
 N_CARS = 4  # the train as 4 rigid cars so it follows the curves of its track
+ALL = pymunk.ShapeFilter()
+OBSTACLES = pymunk.ShapeFilter(mask=CAT_OBSTACLE)  # what a ray sees when no car is near it
 
 
 class TrainState:
@@ -30,17 +32,20 @@ class TrainState:
         self.track = train.track
         self.n = len(train.track)
         self.step_mm = train.perimeter_mm / self.n
+        # per track segment i → i + 1: its start, its extent and its angle (rad)
+        ends = list(zip(self.track, self.track[1:] + self.track[:1]))
+        self._segments = [(x0, y0, x1 - x0, y1 - y0, math.atan2(y1 - y0, x1 - x0))
+                          for (x0, y0), (x1, y1) in ends]
 
     def head_mm(self, t_s: float) -> float:
         return (self.phase + self.speed * t_s) % (self.n * self.step_mm)
 
     def pose_at(self, p_mm: float) -> tuple[float, float, float]:
         """Point and tangent angle (rad) at arc length ``p_mm`` on the track."""
-        i = int(p_mm / self.step_mm) % self.n
-        j = (i + 1) % self.n
-        (x0, y0), (x1, y1) = self.track[i], self.track[j]
-        f = (p_mm / self.step_mm) - math.floor(p_mm / self.step_mm)
-        return x0 + (x1 - x0) * f, y0 + (y1 - y0) * f, math.atan2(y1 - y0, x1 - x0)
+        q = p_mm / self.step_mm
+        x0, y0, dx, dy, angle = self._segments[int(q) % self.n]
+        f = q - math.floor(q)
+        return x0 + dx * f, y0 + dy * f, angle
 
 
 class World:
@@ -70,6 +75,11 @@ class World:
                 self.cars.append(body)
                 self.car_shapes.add(shape)
             self.car_len = car_len
+            # a car's centre farther than this from the rear axle cannot touch the robot:
+            # the footprint's and the car's bounding circles, plus 1 mm
+            self._car_radius2 = (math.hypot(car_len * 0.95 / 2, train.train.width_mm / 2) + 1.0) ** 2
+            self._car_reach2 = (max(math.hypot(rear, width / 2), math.hypot(front, width / 2))
+                                + math.hypot(car_len * 0.95 / 2, train.train.width_mm / 2) + 1.0) ** 2
         self.robot = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         # footprint box centred (front - rear) / 2 ahead of the rear axle
         length = rear + front
@@ -77,30 +87,44 @@ class World:
         self.robot_shape = pymunk.Poly(self.robot, [(cx - length / 2, -width / 2), (cx + length / 2, -width / 2),
                                                     (cx + length / 2, width / 2), (cx - length / 2, width / 2)])
         self._train_t = -1.0
+        self._poses_t = -1.0
+        self._poses: list[tuple[float, float, float]] = []
+
+    def car_poses(self, t_s: float) -> list[tuple[float, float, float]]:
+        """Centre and angle (rad) of each car at ``t_s`` (computed once per time)."""
+        if t_s != self._poses_t and self.train is not None:
+            head = self.train.head_mm(t_s)
+            self._poses = [self.train.pose_at(head - (k + 0.5) * self.car_len) for k in range(N_CARS)]
+            self._poses_t = t_s
+        return self._poses
 
     def place_train(self, t_s: float) -> None:
         """Move the train's cars to where the train is at ``t_s`` (idempotent per time)."""
         if self.train is None or t_s == self._train_t:
             return
         self._train_t = t_s
-        head = self.train.head_mm(t_s)
-        for k, body in enumerate(self.cars):
-            x, y, a = self.train.pose_at(head - (k + 0.5) * self.car_len)
+        for body, (x, y, a) in zip(self.cars, self.car_poses(t_s)):
             body.position = (x, y)
             body.angle = a
         for body in self.cars:
             self.space.reindex_shapes_for_body(body)
 
     def train_near(self, t_s: float, x: float, y: float) -> bool:
-        """Could the train touch a robot whose rear axle is at (x, y)? (cheap pre-check)"""
+        """Could a car of the train touch a robot whose rear axle is at (x, y)? Cheap and
+        conservative: the whole train's circle first, then each car's."""
         if self.train is None:
             return False
         hx, hy, _ = self.train.pose_at(self.train.head_mm(t_s) - 0.5 * self.train.train.length_mm)
         reach = 0.5 * self.train.train.length_mm + 320.0  # half the train + the robot's reach
-        return (hx - x) * (hx - x) + (hy - y) * (hy - y) < reach * reach
+        if (hx - x) * (hx - x) + (hy - y) * (hy - y) >= reach * reach:
+            return False
+        r2 = self._car_reach2
+        return any((cx - x) * (cx - x) + (cy - y) * (cy - y) < r2 for cx, cy, _ in self.car_poses(t_s))
 
-    def contacts(self, x: float, y: float, heading_rad: float) -> tuple[list[str], bool]:
-        """Obstacles touched and whether the train is touched by the footprint at this pose."""
+    def contacts(self, x: float, y: float, heading_rad: float, train_near: bool = True) -> tuple[list[str], bool]:
+        """Obstacles touched and whether the train is touched by the footprint at this pose.
+        ``train_near=False`` (the caller knows no car can touch, see :meth:`train_near`)
+        ignores the cars, wherever they were last placed."""
         self.robot.position = (x, y)
         self.robot.angle = heading_rad
         hits = self.space.shape_query(self.robot_shape)
@@ -108,24 +132,46 @@ class World:
         train = False
         for h in hits:
             if h.shape in self.car_shapes:
-                train = True
+                train = train_near
             else:
                 name = self.obstacle_of.get(h.shape)
                 if name is not None:
                     names.append(name)
         return names, train
 
-    def sonar_mm(self, x: float, y: float, heading_rad: float, cone_deg: float, reach_mm: float) -> float:
+    def sonar_mm(self, x: float, y: float, heading_rad: float, cone_deg: float, reach_mm: float,
+                 t_s: float | None = None) -> float:
         """Distance to the nearest echo within the beam (three rays: centre and both cone
-        edges), ``inf`` when nothing is within ``reach_mm``."""
+        edges), ``inf`` when nothing is within ``reach_mm``. With ``t_s``, the train is
+        where it is at ``t_s`` (placed only when a ray passes near a car; a ray that
+        passes no car ignores the cars); without, where it was last placed."""
         best = math.inf
         for off in (0.0, -cone_deg, cone_deg):
             a = heading_rad + math.radians(off)
-            hit = self.space.segment_query_first((x, y), (x + reach_mm * math.cos(a), y + reach_mm * math.sin(a)),
-                                                 0.0, pymunk.ShapeFilter())
+            bx, by = x + reach_mm * math.cos(a), y + reach_mm * math.sin(a)
+            which = ALL
+            if t_s is not None and self.train is not None and t_s != self._train_t:
+                if self._ray_near_car(t_s, x, y, bx, by):
+                    self.place_train(t_s)
+                else:
+                    which = OBSTACLES
+            hit = self.space.segment_query_first((x, y), (bx, by), 0.0, which)
             if hit is not None and hit.alpha * reach_mm < best:
                 best = hit.alpha * reach_mm
         return best
+
+    def _ray_near_car(self, t_s: float, ax: float, ay: float, bx: float, by: float) -> bool:
+        """Could the segment A→B meet a car at ``t_s``? (each car's bounding circle + 1 mm)"""
+        r2 = self._car_radius2
+        dx, dy = bx - ax, by - ay
+        dd = dx * dx + dy * dy
+        for cx, cy, _ in self.car_poses(t_s):
+            u = ((cx - ax) * dx + (cy - ay) * dy) / dd if dd > 0.0 else 0.0
+            u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+            ex, ey = ax + u * dx - cx, ay + u * dy - cy
+            if ex * ex + ey * ey < r2:
+                return True
+        return False
 
     def step(self, dt: float) -> None:
         """The bare pymunk step (kinematic bodies only; kept for the benchmark and callbacks)."""
