@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Mapping, Sequence
 
 from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_arg
@@ -118,6 +119,7 @@ def passable(a: tuple[float, float], b: tuple[float, float]) -> bool:
     return (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 >= 5.0 - 1e-9
 
 
+@lru_cache(maxsize=1024)  # pure; the route search asks for the same few shapes
 def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
                max_angle_deg: float = BEND_ANGLE_DEG) -> tuple[float, float, float]:
     """(angle_deg, straight, forward) of an S-bend moving ``|h|`` sideways.
@@ -166,17 +168,24 @@ class _Plan:
                              for i in range(int((self.n - 1) / LANE_STEP_CELLS) + 1))
         self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[float, ...],
                                                          tuple[tuple[float, float, float], ...]] | None] = {}
+        # the search asks the same pure questions many times: answers kept per plan
+        self._straight: dict[tuple[float, float, float], bool] = {}
+        self._bend: dict[tuple[float, float, float], bool] = {}
+        if board is not None:  # the wheels (cells from the rear axle) and the board's end
+            self._wheels = tuple((ahead / CELL_MM, left / CELL_MM) for ahead, left in (
+                (board.wheelbase_mm, 0.0), (0.0, board.tread_mm / 2.0), (0.0, -board.tread_mm / 2.0)))
+            self._end = -board.gap_mm / CELL_MM
+            self._half = (board.width_mm / 2.0 - BOARD_MARGIN_MM) / CELL_MM
+            # a rear axle this far along has every wheel past the board's end
+            self._past = self._end + max(math.hypot(a, l) for a, l in self._wheels) + 1e-6
 
     def off_board(self, x: float, y: float, h: float) -> bool:
         """Does a wheel at rear-axle pose (x, y, h) leave the start board by its side?"""
-        b = self.board
-        if b is None:
+        if self.board is None or x >= self._past:
             return False
-        end, mid = -b.gap_mm / CELL_MM, self.n / 2.0
-        half = (b.width_mm / 2.0 - BOARD_MARGIN_MM) / CELL_MM
+        end, mid, half = self._end, self.n / 2.0, self._half
         c, s = math.cos(h), math.sin(h)
-        for ahead, left in ((b.wheelbase_mm, 0.0), (0.0, b.tread_mm / 2.0), (0.0, -b.tread_mm / 2.0)):
-            a, l = ahead / CELL_MM, left / CELL_MM
+        for a, l in self._wheels:
             wx, wy = x + a * c - l * s, y + a * s + l * c
             if wx < end and abs(wy - mid) > half + 1e-9:
                 return True
@@ -224,6 +233,13 @@ class _Plan:
         Exact for the swept rectangle: an obstacle circle at lateral excess e beyond
         the body's side reaches m = sqrt(clear^2 - e^2) past its ends.
         """
+        key = (x0, x1, y)
+        known = self._straight.get(key)
+        if known is None:
+            known = self._straight[key] = self._straight_clear(x0, x1, y)
+        return known
+
+    def _straight_clear(self, x0: float, x1: float, y: float) -> bool:
         if self.off_board(x0, y, 0.0):
             return False  # a lane off the middle while a wheel is still on the board
         hw, c2 = self.hw, self.clear2
@@ -242,9 +258,14 @@ class _Plan:
         lateral y1, and the straight after it along y1 up to x = ``until`` are clear."""
         if not self.straight_clear(earliest, x0, y0):
             return False
-        for dx, dy, h in self.bend_poses(y1 - y0):
-            if self.hits(x0 + dx, y0 + dy, h) or self.off_board(x0 + dx, y0 + dy, h):
-                return False
+        key = (x0, y0, y1)
+        clear = self._bend.get(key)
+        if clear is None:
+            clear = self._bend[key] = not any(
+                self.hits(x0 + dx, y0 + dy, h) or self.off_board(x0 + dx, y0 + dy, h)
+                for dx, dy, h in self.bend_poses(y1 - y0))
+        if not clear:
+            return False
         end = x0 + bend_shape(y1 - y0)[2]
         return end >= until or self.straight_clear(end, until, y1)
 
