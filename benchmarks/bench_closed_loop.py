@@ -1,117 +1,29 @@
-"""Benchmark: the full closed loop (engine + mechanisms + simulator) against the
-simulator alone, in the same run.
+"""Benchmark: the full closed loop (engine + mechanisms + simulator) on the whole R and L
+courses, beside the simulator alone and the bare pymunk floor, in one run.
 
-    python benchmarks/bench_closed_loop.py [STRATEGY] [--course R] [--repeat 3] [--profile]
+    python benchmarks/bench_closed_loop.py [STRATEGY ...] [--repeat 3] [--profile]
 
-1. Binds the strategy (default ``strategies/r_course.etr`` on its course) and runs it
-   on the simulator once with a recording device wrapper to capture the command of
-   every tick (untimed).
-2. Times the closed loop (``Program.run`` on a fresh simulator, no wrapper).
-3. Times the simulator alone on a fresh simulator of the same seed, replaying the
-   captured commands (``read → write → sync`` per tick: the same trajectory, the same
-   sensing and physics work, no interpreter).
-
-Prints µs per tick and × real time for both, and the ratio closed loop / simulator
-alone (issue 4 target: ≥ 300× real time, ratio ≤ 2). Times are CPU seconds of this
-process (``time.process_time``): the machine is shared, and wall time then measures
-the neighbours as much as the loop; wall figures are printed beside them. Set-up (lint, bind, the course
-raster) is timed apart: it is paid once per run, not per tick. ``--profile`` runs the
-closed loop under pyinstrument and prints where the time goes.
+For each seed strategy (default: R and L, each on its course, seed 0; see
+``loop_common.py``): the closed loop (``Program.run`` on a fresh simulator), the
+simulator alone replaying the same commands (the same trajectory and sensing, no
+interpreter), the bare pymunk step of the same scene (the floor), and the engine alone
+on a device, front end and actions that do nothing. Prints µs per tick (CPU time of this
+process, best of ``--repeat``), × real time, the ratios, and the targets (issue 17):
+closed loop ≤ 8 µs per tick (≥ 500× real time at 4 ms) and ≤ 1.5× the simulator alone.
+``--profile`` runs each closed loop once more under pyinstrument (``[bench]`` extra) and
+prints where the time goes. Set-up (load, bind, the course raster) is paid once per
+run, not per tick: ``bench_sim_startup.py`` measures it.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-import time
-from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
-CLOCK = time.process_time
+from loop_common import CLOCK, STRATEGIES, Run, best, machine, verdict
 
-
-class Recording:
-    """A device wrapper that keeps every command written (for the replay)."""
-
-    def __init__(self, device: Any) -> None:
-        self.device = device
-        self.period_s = device.period_s
-        self.commands: list[tuple[float, float, float]] = []
-
-    def read(self) -> Any:
-        return self.device.read()
-
-    def write(self, left: float, right: float, steer: float) -> None:
-        self.commands.append((left, right, steer))
-        self.device.write(left, right, steer)
-
-    def sync(self) -> bool:
-        return self.device.sync()
-
-    def stop_all(self) -> None:
-        self.device.stop_all()
-
-    def calibration_sample(self, surface: str) -> float:
-        return self.device.calibration_sample(surface)
-
-    def close(self) -> None:
-        self.device.close()
-
-
-def setup(strategy: str, course: str | None, seed: int) -> tuple[Any, Any, Any, str]:
-    from etrobo_dsl.lang import load_file
-    from etrobo_dsl.robot import load_robot
-
-    loaded = load_file(strategy)
-    if loaded.strategy is None:
-        raise SystemExit(f"{strategy}: does not load")
-    s = loaded.strategy
-    course_name = course or s.course or "R"
-    return s, load_robot(s.robot or "nxtrike"), seed, course_name
-
-
-def program(s: Any, robot: Any) -> Any:
-    from etrobo_dsl.runtime import bind
-
-    return bind(s, robot=robot, check=False)
-
-
-def simulator(course: str, robot: Any, seed: int) -> Any:
-    from etrobo_dsl.sim import Simulator
-
-    return Simulator(course=course, robot=robot, seed=seed)
-
-
-def closed_loop(s: Any, robot: Any, course: str, seed: int) -> tuple[float, float, int]:
-    """(wall s, simulated s, ticks) of one closed-loop run (set-up excluded)."""
-    sim = simulator(course, robot, seed)
-    prog = program(s, robot)
-    limit = float(sim.course.time_limit_s)
-    t0 = CLOCK()
-    result = prog.run(sim, time_limit_s=limit)
-    wall = CLOCK() - t0
-    return wall, result.t_end_s, result.ticks
-
-
-def sim_alone(commands: list[tuple[float, float, float]], course: str, robot: Any,
-              seed: int) -> tuple[float, float, int]:
-    """(wall s, simulated s, ticks) of the simulator replaying ``commands``."""
-    sim = simulator(course, robot, seed)
-    for surface in ("black", "white"):
-        sim.calibration_sample(surface)  # the same noise draws as the closed loop
-    read, write, sync = sim.read, sim.write, sim.sync
-    n = 0
-    t0 = CLOCK()
-    read()
-    for left, right, steer in commands:
-        write(left, right, steer)
-        n += 1
-        if not sync():
-            break
-        read()
-    wall = CLOCK() - t0
-    return wall, sim.t, n
+TARGET_US, TARGET_X, TARGET_RATIO = 8.0, 500.0, 1.5
 
 
 def engine_alone(s: Any, robot: Any, ticks: int) -> float:
@@ -170,80 +82,53 @@ def engine_alone(s: Any, robot: Any, ticks: int) -> float:
     return 1e6 * (CLOCK() - t0) / max(1, result.ticks)
 
 
-def bench_sim_figure() -> float | None:
-    """The simulator engineer's full-step figure (µs), from ``benchmarks/bench_sim.py``."""
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
+def profile(run: Run) -> None:
     try:
-        import bench_sim  # type: ignore[import-not-found]
+        from pyinstrument import Profiler
     except ImportError:
-        return None
-    finally:
-        sys.path.pop(0)
-    per, _steps, _score = bench_sim.bench_full(bench_sim.drive_to_goal(), False)
-    return float(per) * 1e6
+        print("  --profile needs pyinstrument: pip install -e '.[bench]'")
+        return
+    profiler = Profiler(interval=0.001)
+    sim, prog = run.simulator(), run.program()
+    profiler.start()
+    prog.run(sim, time_limit_s=run.limit_s)
+    profiler.stop()
+    print(profiler.output_text(unicode=True, color=False, show_all=False))
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("strategy", nargs="?", default=str(ROOT / "strategies" / "r_course.etr"))
-    ap.add_argument("--course", default=None)
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("strategies", nargs="*", default=STRATEGIES)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--profile", action="store_true")
-    ap.add_argument("--wall", action="store_true", help="time wall clock instead of CPU time")
     args = ap.parse_args(argv)
-    global CLOCK
-    if args.wall:
-        CLOCK = time.perf_counter
-
-    t0 = time.perf_counter()
-    s, robot, seed, course = setup(args.strategy, args.course, args.seed)
-    t_load = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    sim = simulator(course, robot, seed)
-    t_sim_init = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    prog = program(s, robot)
-    t_bind = time.perf_counter() - t0
-    rec = Recording(sim)
-    prog.run(rec, time_limit_s=float(sim.course.time_limit_s))
-    commands = rec.commands
-
-    best_loop = best_sim = float("inf")
-    sim_s = ticks = 0.0
-    for _ in range(args.repeat):
-        wall, sim_s, ticks = closed_loop(s, robot, course, seed)
-        best_loop = min(best_loop, wall)
-        wall_sim, _t, _n = sim_alone(commands, course, robot, seed)
-        best_sim = min(best_sim, wall_sim)
-
-    us_loop = 1e6 * best_loop / ticks
-    us_sim = 1e6 * best_sim / ticks
-    print(f"strategy {Path(args.strategy).name} on course {course}, seed {seed}: "
-          f"{ticks} ticks, {sim_s:.2f} s simulated (best of {args.repeat}, "
-          f"{'wall' if args.wall else 'CPU'} time)")
-    print(f"  set-up (once per run): load {t_load * 1e3:.0f} ms, simulator init "
-          f"{t_sim_init * 1e3:.0f} ms, bind {t_bind * 1e3:.1f} ms")
-    print(f"  closed loop   : {us_loop:7.2f} us/tick  {sim_s / best_loop:7.0f}x real time")
-    print(f"  simulator only: {us_sim:7.2f} us/tick  {sim_s / best_sim:7.0f}x real time")
-    print(f"  interpreter   : {us_loop - us_sim:7.2f} us/tick (engine + mechanisms + front end)")
-    print(f"  engine alone  : {engine_alone(s, robot, int(ticks)):7.2f} us/tick (no-op device, "
-          "front end and actions: the runtime's own share)")
-    print(f"  ratio closed loop / simulator alone: {best_loop / best_sim:.2f}  (target <= 2)")
-    print(f"  target >= 300x real time: {'met' if sim_s / best_loop >= 300 else 'NOT met'}")
-    sim_bench = bench_sim_figure()
-    if sim_bench is not None:
-        print(f"  (bench_sim.py's own replay, wall time, same run: {sim_bench:.2f} us/step, "
-              f"{prog.period_s / (sim_bench * 1e-6):.0f}x real time)")
-    if args.profile:
-        from pyinstrument import Profiler
-
-        profiler = Profiler(interval=0.001)
-        sim2, prog2 = simulator(course, robot, seed), program(s, robot)
-        profiler.start()
-        prog2.run(sim2, time_limit_s=float(sim2.course.time_limit_s))
-        profiler.stop()
-        print(profiler.output_text(unicode=True, color=False, show_all=False))
+    print(f"bench_closed_loop: whole courses, best of {args.repeat}; {machine()}")
+    ok = True
+    for strategy in args.strategies:
+        run = Run(strategy)
+        n, sim_s = run.ticks, run.sim_s
+        floor = best(run.pymunk_floor, args.repeat)
+        loop = best(run.closed_loop, args.repeat)
+        alone = best(run.sim_alone, args.repeat)
+        engine_us = engine_alone(run.strategy, run.robot, n)
+        print(f"{run.name} on {run.course}: {n} ticks, {sim_s:.2f} s simulated")
+        for label, cpu in (("closed loop", loop), ("simulator alone", alone),
+                           ("bare pymunk step (floor)", floor)):
+            print(f"  {label:26s} {1e6 * cpu / n:7.2f} us/tick {sim_s / cpu:7.0f}x real time "
+                  f"{cpu / floor:6.2f}x floor")
+        print(f"  {'interpreter (difference)':26s} {1e6 * (loop - alone) / n:7.2f} us/tick "
+              "(engine + mechanisms + front end)")
+        print(f"  {'engine alone':26s} {engine_us:7.2f} us/tick (no-op device, front end and "
+              "actions: the runtime's own share)")
+        us, x, ratio = 1e6 * loop / n, sim_s / loop, loop / alone
+        ok = ok and us <= TARGET_US and ratio <= TARGET_RATIO
+        print(f"  ratio closed loop / simulator alone: {ratio:.2f}")
+        print(f"  target closed loop <= {TARGET_US:g} us/tick (>= {TARGET_X:g}x real time): "
+              f"{verdict(us <= TARGET_US)}; <= {TARGET_RATIO:g}x the simulator alone: "
+              f"{verdict(ratio <= TARGET_RATIO)}")
+        if args.profile:
+            profile(run)
+    print(f"all targets: {verdict(ok)}")
     return 0
 
 

@@ -7,8 +7,10 @@ engine), on the local engine in-process, with a 1-process pool and with 2 worker
 and on a Dask LocalCluster with 1 and 2 workers; prints wall and CPU times, the
 1 → 2 worker scaling efficiency (target ≥ 85 %), each engine's per-trial overhead
 against the bare loop, the dispatch cost of a trial that does nothing, and whether
-every configuration gave the same records.  Target (issue 6): all 2·n trials in under
-20 s with 2 workers.
+every configuration gave the same records.  Targets (issue 17): all 60 trials (n = 30)
+in at most 5 s with 2 workers, and ≥ 85 % scaling from 1 to 2 workers.  The Dask rows
+need the ``[cluster]`` extra (``pip install -e '.[cluster]'``); without it the benchmark
+says so and runs the local engine only.
 
 Overhead is "extra worker-seconds per trial": (workers × wall − bare loop) / trials,
 and the same in CPU seconds (this process and every reaped worker).  It includes
@@ -60,6 +62,14 @@ def reap_children(timeout_s: float = 20.0) -> None:
 CPU: dict[str, float] = {}
 
 
+def dask_installed() -> bool:
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def timed(label: str, fn: Callable[[], list[dict[str, Any]]]) -> tuple[float, list[dict[str, Any]]]:
     cpu0 = cpu_s()
     start = time.perf_counter()
@@ -86,6 +96,10 @@ def main() -> int:
                     default=[str(ROOT / "strategies" / "r_course.etr"), str(ROOT / "strategies" / "l_course.etr")])
     ap.add_argument("--no-dask", action="store_true", help="skip the Dask engine")
     args = ap.parse_args()
+    if not args.no_dask and not dask_installed():
+        print("Dask is not installed (the [cluster] extra: pip install -e '.[cluster]'): "
+              "the Dask rows are skipped, the local engine is measured")
+        args.no_dask = True
 
     # snapshot the strategy files: the records of every configuration must come from
     # the same text even if someone edits the files while the benchmark runs
@@ -125,7 +139,10 @@ def main() -> int:
     eff = w1 / (2 * w2)
     print(f"scaling 1 -> 2 workers (local): speed-up {w1 / w2:.2f}x, efficiency {100 * eff:.0f} % "
           f"(target >= 85 %)")
-    print(f"all {n} trials with 2 workers: {w2:.2f} s (target < 20 s for 60)")
+    print(f"all {n} trials with 2 workers: {w2:.2f} s wall")
+    print(f"target {n} trials on 2 workers <= {5.0 * n / 60:.1f} s (5 s for 60): "
+          f"{'met' if w2 <= 5.0 * n / 60 else 'NOT met'}; scaling >= 85 %: "
+          f"{'met' if eff >= 0.85 else 'NOT met'}")
     cpu1, cpu2 = CPU["local, 1 worker (in-process)"], CPU["local pool, 2 workers"]
     # on a loaded machine the wall times measure the other users too; CPU time does not
     # (much): the extra work of running in parallel, and the wall time on 2 free cores
