@@ -11,12 +11,12 @@ import argparse
 import json
 import tempfile
 from pathlib import Path
-from typing import Any, Mapping, Sequence
-
-from rich.console import Console
-from rich.table import Table
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError
+
+if TYPE_CHECKING:  # rich is imported by the human output only (``--json`` needs none)
+    from rich.console import Console
 
 
 def seed_value(text: str) -> int:
@@ -166,23 +166,24 @@ def _s(value: Any, signed: bool = False) -> str:
     return f"{float(value):+.2f} s" if signed else f"{float(value):.2f} s"
 
 
-class _PipeConsole(Console):
-    """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
-    the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
-
-    def on_broken_pipe(self) -> None:
-        import os
-        import sys
-
-        self.quiet = True
-        try:  # nothing more reaches the closed pipe, not even the flush at exit
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        except (OSError, ValueError):  # stdout is not a file descriptor (captured)
-            pass
-        raise BrokenPipeError
-
-
 def _console() -> Console:
+    from rich.console import Console
+
+    class _PipeConsole(Console):
+        """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
+        the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
+
+        def on_broken_pipe(self) -> None:
+            import os
+            import sys
+
+            self.quiet = True
+            try:  # nothing more reaches the closed pipe, not even the flush at exit
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            except (OSError, ValueError):  # stdout is not a file descriptor (captured)
+                pass
+            raise BrokenPipeError
+
     con = _PipeConsole(highlight=False)
     if not con.is_terminal:  # piped or captured: wide enough for the tables, no wrapping
         con = _PipeConsole(highlight=False, width=120)
@@ -192,6 +193,8 @@ def _console() -> Console:
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
     """The human summary of one run: score, plan items against budgets, difficult
     sections cleared or not and why, the failure."""
+    from rich.table import Table
+
     con = _console()
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
     con.print(f"[bold]{r['strategy']}[/] ({r['path']}) on course [bold]{r['course']}[/], "
@@ -277,6 +280,8 @@ def timing(r: Mapping[str, Any]) -> str:
 
 def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:
     """The team result: each course's run time, bonus and result, and their sum."""
+    from rich.table import Table
+
     con = _console()
     t = Table(title="combined result (L + R)", title_justify="left", show_edge=False, pad_edge=False)
     for col in ("course", "strategy", "run time", "bonus", "result", "sections", "budgets"):

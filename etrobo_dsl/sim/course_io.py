@@ -10,8 +10,9 @@ import yaml
 from etrobo_dsl.errors import CourseError
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe loader that rejects duplicate keys and non-string keys (``on:`` → True)."""
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+    """Safe loader (libyaml's when PyYAML has it) that rejects duplicate keys and
+    non-string keys (``on:`` → True)."""
 
 
 def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False

@@ -112,7 +112,7 @@ def step(s: "Simulator") -> None:
             if piv is not None:
                 nx, ny, nth, phi = piv
                 blocked = 0
-    near = zone & Z_TRACK and s.world.train_near(t, nx, ny)  # a car could touch the robot
+    near = bool(zone & Z_TRACK) and s.world.train_near(t, nx, ny)  # a car could touch the robot
     if near or zone & Z_OBSTACLE:
         if near:
             s.world.place_train(t)
