@@ -211,10 +211,13 @@ class Simulator:
         """Advance one control period; False once the run has ended."""
         if self.ended:
             return False
-        for _ in range(self.substeps):
+        if self.substeps == 1:
             step(self)
-            if self.ended:
-                break
+        else:
+            for _ in range(self.substeps):
+                step(self)
+                if self.ended:
+                    break
         self.ticks += 1
         if self.recorder is not None and self.ticks % self._every == 0:
             self.recorder.row(self.t, self.x, self.y, self.th / DEG, self._light, self.sonar, self.cmd_l,

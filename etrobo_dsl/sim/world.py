@@ -77,6 +77,10 @@ class World:
             self.car_len = car_len
             # a car's centre farther than this from the rear axle cannot touch the robot:
             # the footprint's and the car's bounding circles, plus 1 mm
+            # the fastest any point of the train moves (mm/s): the cars are interpolated
+            # along segments that may be a little longer than their share of the perimeter
+            self._car_speed = abs(train.speed) * max(math.hypot(dx, dy) for _x, _y, dx, dy, _a
+                                                     in train._segments) / train.step_mm * 1.001 + 1.0
             self._car_radius2 = (math.hypot(car_len * 0.95 / 2, train.train.width_mm / 2) + 1.0) ** 2
             self._car_reach2 = (max(math.hypot(rear, width / 2), math.hypot(front, width / 2))
                                 + math.hypot(car_len * 0.95 / 2, train.train.width_mm / 2) + 1.0) ** 2
@@ -87,6 +91,9 @@ class World:
         self.robot_shape = pymunk.Poly(self.robot, [(cx - length / 2, -width / 2), (cx + length / 2, -width / 2),
                                                     (cx + length / 2, width / 2), (cx - length / 2, width / 2)])
         self._train_t = -1.0
+        # (t, x, y, room): at time t the robot at (x, y) was this much farther than
+        # train_near's reach from the train's middle (room <= 0: no such time yet)
+        self._far = (0.0, 0.0, 0.0, 0.0)
         self._poses_t = -1.0
         self._poses: list[tuple[float, float, float]] = []
 
@@ -114,9 +121,15 @@ class World:
         conservative: the whole train's circle first, then each car's."""
         if self.train is None:
             return False
+        t0, x0, y0, room = self._far
+        if room > 0.0:  # far at t0: still far while the robot and the cars cannot close the gap
+            moved = math.hypot(x - x0, y - y0) + self._car_speed * abs(t_s - t0)
+            if moved < room:
+                return False
         hx, hy, _ = self.train.pose_at(self.train.head_mm(t_s) - 0.5 * self.train.train.length_mm)
         reach = 0.5 * self.train.train.length_mm + 320.0  # half the train + the robot's reach
         if (hx - x) * (hx - x) + (hy - y) * (hy - y) >= reach * reach:
+            self._far = (t_s, x, y, math.sqrt((hx - x) * (hx - x) + (hy - y) * (hy - y)) - reach - 1.0)
             return False
         r2 = self._car_reach2
         return any((cx - x) * (cx - x) + (cy - y) * (cy - y) < r2 for cx, cy, _ in self.car_poses(t_s))
