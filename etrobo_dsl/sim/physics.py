@@ -200,8 +200,12 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
     for wheel i: 0 front, 1 rear-left, 2 rear-right), 0 when none; may end the run."""
     ter = s.terrain
     half = 0.5 * s.tread
+    lv = s.levels
+    if lv[0] < 0 and lv[1] < 0 and lv[2] < 0 and not ter.near_board(nx, ny, max(s.wheelbase, half) + 1.0):
+        s.push_since[1] = s.push_since[2] = -1.0  # every wheel on the mat and staying there
+        return 0
     offs = ((s.wheelbase, 0.0), (0.0, half), (0.0, -half))
-    levels = list(s.levels)
+    levels = list(lv)
     blocked = 0
     cl = s.climb
     c1, s1 = _cos(nth), _sin(nth)  # _wheel's arithmetic, its trigonometry once per pose

@@ -33,6 +33,13 @@ class Terrain:
                 return i
         return -1
 
+    def near_board(self, x: float, y: float, reach: float) -> bool:
+        """Could a point within ``reach`` of (x, y) be on a board? (its bounding box)"""
+        for x0, y0, x1, y1 in self.bboxes:
+            if x0 - reach <= x <= x1 + reach and y0 - reach <= y <= y1 + reach:
+                return True
+        return False
+
     def wheel_boards(self, levels: Sequence[int]) -> tuple[str, str, str]:
         """Names of the boards under the front, rear-left and rear-right wheel, given their
         :meth:`board_at` indices ("" = the mat)."""
