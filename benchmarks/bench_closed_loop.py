@@ -93,6 +93,8 @@ def profile(run: Run) -> None:
     profiler.start()
     prog.run(sim, time_limit_s=run.limit_s)
     profiler.stop()
+    print("  (pyinstrument samples wall time: on a loaded machine its shares are noisy; "
+          "loop_parts.py splits a tick in CPU time)")
     print(profiler.output_text(unicode=True, color=False, show_all=False))
 
 
