@@ -47,8 +47,8 @@ def _parts() -> list[tuple[str, Any, str]]:
     ]
 
 
-def measure(strategy: str) -> tuple[int, float, list[tuple[str, int, float]]]:
-    """(ticks, loop CPU s, [(part, calls, CPU s)]) of one timed run of ``strategy``."""
+def measure(strategy: str) -> list[tuple[str, int, float]]:
+    """[(part, calls, CPU s)] of one timed run of ``strategy``."""
     from etrobo_dsl.simulate import simulate
 
     stats: dict[str, list[float]] = {}
@@ -71,19 +71,18 @@ def measure(strategy: str) -> tuple[int, float, list[tuple[str, int, float]]]:
         saved.append((owner, attr, fn))
         setattr(owner, attr, timed(label, fn))
     try:
-        out = simulate(strategy)
+        simulate(strategy)
     finally:
         for owner, attr, fn in saved:
             setattr(owner, attr, fn)
-    ticks = int(round(out["sim_time_s"] / out.get("period_s", 0.004))) if "sim_time_s" in out else 0
-    return ticks, float(out.get("run_wall_s", 0.0)), [(k, int(v[0]), v[1]) for k, v in stats.items()]
+    return [(k, int(v[0]), v[1]) for k, v in stats.items()]
 
 
 def main(argv: list[str] | None = None) -> int:
     args = (argv if argv is not None else sys.argv[1:]) or [
         str(ROOT / "strategies" / "r_course.etr"), str(ROOT / "strategies" / "l_course.etr")]
     for strategy in args:
-        ticks, _wall, rows = measure(strategy)
+        rows = measure(strategy)
         n = max(1, dict((k, c) for k, c, _ in rows)["sim sync()"])
         print(f"{Path(strategy).name}: {n} ticks (CPU time per tick; the machine may be loaded)")
         for label, calls, cpu in rows:
