@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,22 @@ WALL_KEYS = ("wall_time_s", "setup_s", "course_s", "run_wall_s", "raster", "path
 #: (strategy file, seed, randomize): nominal, then two fully randomized runs
 RUNS = [(name, seed, rand) for name in ("r_course.etr", "l_course.etr")
         for seed, rand in ((0, ""), (1, "all"), (2, "all"))]
+
+
+#: an absolute path to a seed strategy inside a record ("where" of events and sections)
+_SEED_PATH = re.compile(r"[^\s:]*/(strategies/[^/\s:]+\.etr)")
+
+
+def portable(value: Any) -> Any:
+    """``value`` with every absolute path to a seed strategy made relative to the checkout,
+    so that a record compares equal in any clone or worktree."""
+    if isinstance(value, str):
+        return _SEED_PATH.sub(r"\1", value)
+    if isinstance(value, list):
+        return [portable(v) for v in value]
+    if isinstance(value, dict):
+        return {k: portable(v) for k, v in value.items()}
+    return value
 
 
 def record(strategy: str, seed: int, randomize: str) -> dict[str, Any]:
@@ -38,7 +55,7 @@ def record(strategy: str, seed: int, randomize: str) -> dict[str, Any]:
         out = simulate(f"strategies/{strategy}", seed=seed, randomize=randomize or (), events=True)
     finally:
         os.chdir(here)
-    return {k: v for k, v in out.items() if k not in WALL_KEYS}
+    return portable({k: v for k, v in out.items() if k not in WALL_KEYS})
 
 
 def key(strategy: str, seed: int, randomize: str) -> str:
@@ -59,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         PINNED.write_text(json.dumps(now, indent=1, sort_keys=True) + "\n", encoding="utf-8")
         print(f"pinned {len(now)} runs in {PINNED.relative_to(ROOT)}")
         return 0
-    pinned = json.loads(PINNED.read_text(encoding="utf-8"))
+    pinned = portable(json.loads(PINNED.read_text(encoding="utf-8")))
     bad = [k for k in sorted(set(now) | set(pinned)) if now.get(k) != pinned.get(k)]
     for k in bad:
         print(f"differs: {k}")

@@ -11,13 +11,12 @@ import argparse
 import json
 import tempfile
 from pathlib import Path
-from typing import Any, Mapping, Sequence
-
-from rich.console import Console
-from rich.markup import escape
-from rich.table import Table
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError
+
+if TYPE_CHECKING:  # rich is imported by the human output only (``--json`` needs none)
+    from rich.console import Console
 
 
 def seed_value(text: str) -> int:
@@ -223,27 +222,28 @@ def _s(value: Any, signed: bool = False) -> str:
     return f"{float(value):+.2f} s" if signed else f"{float(value):.2f} s"
 
 
-class _PipeConsole(Console):
-    """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
-    the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
-
-    def on_broken_pipe(self) -> None:
-        import os
-        import sys
-
-        self.quiet = True
-        try:  # nothing more reaches the closed pipe, not even the flush at exit
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        except (OSError, ValueError):  # stdout is not a file descriptor (captured)
-            pass
-        raise BrokenPipeError
-
-
 #: ``--color`` of the command that is printing (auto: colour only on a terminal)
 COLOR = {"mode": "auto"}
 
 
 def _console() -> Console:
+    from rich.console import Console
+
+    class _PipeConsole(Console):
+        """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
+        the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
+
+        def on_broken_pipe(self) -> None:
+            import os
+            import sys
+
+            self.quiet = True
+            try:  # nothing more reaches the closed pipe, not even the flush at exit
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            except (OSError, ValueError):  # stdout is not a file descriptor (captured)
+                pass
+            raise BrokenPipeError
+
     mode = COLOR["mode"]
     force = True if mode == "always" else (False if mode == "never" else None)
     con = _PipeConsole(highlight=False, force_terminal=force)
@@ -262,6 +262,9 @@ def _stdout_tty() -> bool:
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
     """The human summary of one run: score, plan items against budgets, difficult
     sections cleared or not and why, the failure."""
+    from rich.markup import escape
+    from rich.table import Table
+
     con = _console()
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
     con.print(f"[bold]{r['strategy']}[/] ({r['path']}) on course [bold]{r['course']}[/], "
@@ -368,6 +371,8 @@ def combined_title(runs: Sequence[Mapping[str, Any]]) -> str:
 
 def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:
     """The team result: each course's run time, bonus and result, and their sum."""
+    from rich.table import Table
+
     con = _console()
     t = Table(title=combined_title(runs), title_justify="left", show_edge=False, pad_edge=False)
     for col in ("course", "strategy", "run time", "bonus", "result", "sections", "budgets"):

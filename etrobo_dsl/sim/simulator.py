@@ -116,6 +116,10 @@ class Simulator:
         self.wheel_names = WHEELS
         if self.robot.differential:  # two driven wheels and a caster (sim/differential.py)
             differential.configure(self, geo)
+        rear, front, width = foot
+        self._parking_offsets = ((0, self.tread / 2), (0, -self.tread / 2), (self.wheelbase, 0),
+                                 (-rear, width / 2), (-rear, -width / 2), (front, width / 2),
+                                 (front, -width / 2))
         # the world
         self.raster = raster_for(self.course, float(lt.get("spot_mm", 8)))
         self.terrain = Terrain(self.course, float(sim.get("wheel_width_mm", 20)))
@@ -229,10 +233,13 @@ class Simulator:
         """Advance one control period; False once the run has ended."""
         if self.ended:
             return False
-        for _ in range(self.substeps):
+        if self.substeps == 1:
             step(self)
-            if self.ended:
-                break
+        else:
+            for _ in range(self.substeps):
+                step(self)
+                if self.ended:
+                    break
         self.ticks += 1
         if self.recorder is not None and self.ticks % self._every == 0:
             self.recorder.row(self.t, self.x, self.y, self.th / DEG, self._light, self.sonar, self.cmd_l,
@@ -351,11 +358,10 @@ class Simulator:
         if not self.course.parking:
             return
         still = abs(self.v) < self.still_mm_s
-        p = Pose(self.x, self.y, self.th / DEG)
-        rear, front, width = self.footprint
-        pts = [p.point(a, b) for a, b in ((0, self.tread / 2), (0, -self.tread / 2), (self.wheelbase, 0),
-                                          (-rear, width / 2), (-rear, -width / 2), (front, width / 2),
-                                          (front, -width / 2))]
+        # the wheels and the body's corners, as Pose.point places them (the same arithmetic)
+        h = math.radians(self.th / DEG)
+        c, sn, x, y = _cos(h), _sin(h), self.x, self.y
+        pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in self._parking_offsets]
         for name, poly in self.course.parking.items():
             inside = all(point_in_polygon(px, py, poly) for px, py in pts)
             self.scorer.parking(self.t, name, inside, still)
