@@ -138,20 +138,23 @@ def exit_status(report: Any) -> int:
 def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
     """Run the trials with the chosen engine, progress bar and results file."""
     from etrobo_dsl.trials.executor import make_executor
+    from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.progress import progress_bar
     from etrobo_dsl.trials.runner import run_trials
 
     fn = load_trial_fn(args.trial_fn)
-    with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
-        with progress_bar(label) as progress:
-            try:
-                report = run_trials(trials, fn=fn, executor=engine, out=args.out,
-                                    resume=args.resume, progress=progress)
-            except KeyboardInterrupt:
-                if args.out:
-                    print(f"etrobo-dsl: the finished trials are in {args.out}; "
-                          "run again with --resume to finish", file=sys.stderr)
-                raise
+    # Ctrl-C or SIGTERM: every worker ends now, the finished records stay (exit 130)
+    with stop_on_signals():
+        try:
+            with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
+                with progress_bar(label) as progress:
+                    report = run_trials(trials, fn=fn, executor=engine, out=args.out,
+                                        resume=args.resume, progress=progress)
+        except KeyboardInterrupt:
+            if args.out:
+                print(f"etrobo-dsl: the finished trials are in {args.out}; "
+                      "run again with --resume to finish", file=sys.stderr)
+            raise
     for bad in report.bad_lines:
         print(f"etrobo-dsl: warning: {bad}", file=sys.stderr)
     errored = sum(1 for r in report.records if r.get("status") == "error")

@@ -8,7 +8,9 @@ give the same records for the same trials.
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import itertools
 import logging
 import os
 import signal
@@ -21,6 +23,9 @@ from etrobo_dsl.trials.spec import Trial, TrialFn, error_record, execute
 
 #: seconds to wait for a Dask scheduler before saying it is unreachable
 DASK_CONNECT_TIMEOUT_S = 3.0
+#: most worker processes ``--workers`` may start (each holds its own simulator, tens
+#: of MB: a typo such as ``--workers 1500`` would otherwise fill the memory)
+MAX_WORKERS = 64
 
 
 def default_workers() -> int:
@@ -62,9 +67,42 @@ def _watch_parent(parent_pid: int) -> None:
 
 
 def _worker_init(parent_pid: int) -> None:
-    # Ctrl-C is the parent's to handle: it stops submitting and keeps what finished.
+    # Ctrl-C is the parent's to handle: it stops the run, keeps what finished and ends
+    # the workers; SIGTERM (how it ends them) kills at once, whatever the parent installed
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
+
+
+def _in_flight(workers: int) -> int:
+    """How many trials are handed out at once: each worker has one running and one
+    waiting, so none idles, and an absurd number of trials costs no memory up front."""
+    return 2 * max(1, workers)
+
+
+@contextlib.contextmanager
+def _children_ignore_sigint() -> Iterator[None]:
+    """Processes started inside inherit an ignored SIGINT (through ``exec`` too), so a
+    Ctrl-C at the terminal, which reaches the whole process group, is handled by this
+    process alone: Dask's worker processes would otherwise each print a traceback.
+    A Ctrl-C in these few seconds of start-up is ignored as well."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def check_workers(workers: int) -> int:
+    """``--workers`` as a number of worker processes: 1 to :data:`MAX_WORKERS`."""
+    if not 1 <= workers <= MAX_WORKERS:
+        raise UsageError(f"--workers must be 1 to {MAX_WORKERS}, got {workers}",
+                         hint=f"each worker is a process with its own simulator (tens of MB); "
+                              f"{MAX_WORKERS} is the limit")
+    return workers
 
 
 class LocalExecutor(Executor):
@@ -75,50 +113,77 @@ class LocalExecutor(Executor):
     """
 
     def __init__(self, workers: int | None = None, *, pool: bool | None = None) -> None:
-        self.workers = default_workers() if workers is None else int(workers)
-        if self.workers < 1:
-            raise UsageError(f"--workers must be at least 1, got {self.workers}")
+        self.workers = check_workers(default_workers() if workers is None else int(workers))
         self._use_pool = self.workers > 1 if pool is None else pool
         self._pool: Any = None
 
     def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
-        todo = list(trials)
-        if not self._use_pool or not todo:
-            for trial in todo:
+        todo = iter(trials)
+        first = list(itertools.islice(todo, _in_flight(self.workers)))
+        if not self._use_pool or not first:
+            for trial in itertools.chain(first, todo):
                 yield execute(fn, trial)
             return
         import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
         # fork: workers inherit the warmed-up simulator instead of each building it again
         method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
         prepare = getattr(fn, "prepare", None)
         if method == "fork" and callable(prepare):
             try:
-                prepare(todo)
+                prepare(first)  # the trials of a run share their strategy and course
             except Exception:  # noqa: BLE001 - only an optimisation: the trials report errors
                 pass
         self._pool = ProcessPoolExecutor(
-            max_workers=min(self.workers, len(todo)),
+            max_workers=min(self.workers, len(first)),
             mp_context=multiprocessing.get_context(method),
             initializer=_worker_init,
             initargs=(os.getpid(),),
         )
         call = functools.partial(execute, fn)
-        futures = {self._pool.submit(call, t): t for t in todo}
+        running: dict[Any, Trial] = {}
+
+        def submit(batch: Iterable[Trial]) -> None:
+            for trial in batch:
+                running[self._pool.submit(call, trial)] = trial
+
         try:
-            for future in as_completed(futures):
-                try:
-                    yield future.result()
-                except Exception as exc:  # noqa: BLE001 - a worker died (BrokenProcessPool)
-                    yield error_record(futures[future], exc)
+            submit(first)
+            while running:
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                for future in done:
+                    trial = running.pop(future)
+                    try:
+                        record = future.result()
+                    except Exception as exc:  # noqa: BLE001 - a worker died (BrokenProcessPool)
+                        record = error_record(trial, exc)
+                    yield record
+                submit(itertools.islice(todo, _in_flight(self.workers) - len(running)))
+            pool, self._pool = self._pool, None
+            pool.shutdown(wait=True)  # every trial is done: the workers are idle
         finally:
             self.close()
 
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
-            self._pool = None
+        """Cancel what has not started and end the workers now (Ctrl-C, an error, or
+        the caller stopped reading): a running trial is given up; it was not finished,
+        so ``--resume`` runs it again."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        # the pool's own processes (Python 3.14 adds ``terminate_workers`` for this)
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            with contextlib.suppress(Exception):
+                process.terminate()
+        for process in processes:
+            with contextlib.suppress(Exception):
+                process.join(5.0)
+                if process.is_alive():
+                    process.kill()
+        pool.shutdown(wait=True)
 
 
 def _import_distributed() -> Any:
@@ -156,15 +221,14 @@ class DaskExecutor(Executor):
             self._client = None
             self._client, self.workers = self._connect(distributed, scheduler, connect_timeout_s)
         else:
-            n = default_workers() if workers is None else int(workers)
-            if n < 1:
-                raise UsageError(f"--workers must be at least 1, got {n}")
+            n = check_workers(default_workers() if workers is None else int(workers))
             try:
-                self._cluster = distributed.LocalCluster(
-                    n_workers=n, threads_per_worker=1, processes=processes,
-                    host="127.0.0.1", protocol="tcp", dashboard_address=None,
-                    silence_logs=logging.ERROR,
-                )
+                with _children_ignore_sigint():
+                    self._cluster = distributed.LocalCluster(
+                        n_workers=n, threads_per_worker=1, processes=processes,
+                        host="127.0.0.1", protocol="tcp", dashboard_address=None,
+                        silence_logs=logging.ERROR,
+                    )
                 self._client = distributed.Client(self._cluster, set_as_default=False)
             except Exception as exc:  # noqa: BLE001 - dask raises many kinds here
                 raise EtroboError(
@@ -207,21 +271,35 @@ class DaskExecutor(Executor):
     def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
         from distributed import as_completed
 
-        todo = list(trials)
-        if not todo:
-            return
+        todo = iter(trials)
         call = functools.partial(execute, fn)
-        # pure=False: equal trials are still separate runs, never deduplicated by dask
-        futures = self._client.map(call, todo, pure=False, key=[f"trial-{t.key}" for t in todo])
-        owner = {f.key: t for f, t in zip(futures, todo)}
+        live: dict[str, tuple[Any, Trial]] = {}  # key -> (future, trial) not yet yielded
+
+        def submit(batch: Iterable[Trial]) -> list[Any]:
+            made = []
+            for trial in batch:
+                # pure=False: equal trials are still separate runs, never deduplicated
+                future = self._client.submit(call, trial, pure=False, key=f"trial-{trial.key}")
+                live[future.key] = (future, trial)
+                made.append(future)
+            return made
+
+        first = submit(itertools.islice(todo, _in_flight(self.workers)))
+        if not first:
+            return
+        pending = as_completed(first, loop=self._client.loop)
         try:
-            for future in as_completed(futures, loop=self._client.loop):
+            for future in pending:
+                _, trial = live.pop(future.key)
                 try:
-                    yield future.result()
+                    record = future.result()
                 except Exception as exc:  # noqa: BLE001 - a worker was lost
-                    yield error_record(owner[future.key], exc)
+                    record = error_record(trial, exc)
+                yield record
+                pending.update(submit(itertools.islice(todo, _in_flight(self.workers) - len(live))))
         finally:
-            self._client.cancel(futures)
+            if live:
+                self._client.cancel([f for f, _ in live.values()])
 
     def close(self) -> None:
         client, self._client = getattr(self, "_client", None), None
