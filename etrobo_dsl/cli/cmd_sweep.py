@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from etrobo_dsl.cli.cmd_trials import (EXIT_CODES_TEXT, add_common_arguments, check_course, execute_all,
@@ -24,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from etrobo_dsl.trials.spec import make_trials
+    from etrobo_dsl.trials.spec import check_trial_count, make_trials
     from etrobo_dsl.trials.sweep import (format_sweep, grid_points, parse_grid, shown_sections,
                                          sweep_json, sweep_rows)
 
@@ -32,6 +33,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("sweep needs at least one --grid", hint="e.g. --grid back_up=0mm..40mm:5mm")
     path, sets, randomize = prepare(args)
     grids = [parse_grid(spec) for spec in args.grid]
+    check_trial_count(args.trials, math.prod(len(g.values) for g in grids))
     clash = {g.name for g in grids} & {k for k, _ in sets}
     if clash:
         raise UsageError(f"'{sorted(clash)[0]}' is both --set and --grid", hint="drop one of them")

@@ -13,6 +13,8 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.trials.executor import MAX_WORKERS
+from etrobo_dsl.trials.spec import MAX_TRIALS
 
 #: the exit codes, shown by ``--help`` (``sweep`` shares them)
 EXIT_CODES_TEXT = (
@@ -26,15 +28,18 @@ EXIT_CODES_TEXT = (
 def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr or .yaml)")
     parser.add_argument("-n", "--trials", type=int, default=30, metavar="N",
-                        help="trials per setting (default 30, as the seed measured)")
+                        help=f"trials per setting (default 30, as the seed measured); at most "
+                             f"{MAX_TRIALS} in one run, every setting together")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
-    parser.add_argument("--seed", type=int, default=0, help="base seed; trial seeds derive from it (default 0)")
+    parser.add_argument("--seed", type=int, default=0, metavar="N",
+                        help="base seed, 0 or more; trial seeds derive from it (default 0)")
     parser.add_argument("--randomize", default="all", metavar="KEYS",
                         help="comma-separated: battery,light,noise,motor,pose,train,layout; "
                              "or all (default) or none")
     parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
-    parser.add_argument("--workers", type=int, metavar="N", help="parallel trials (default: all cores)")
+    parser.add_argument("--workers", type=int, metavar="N",
+                        help=f"parallel trials, 1 to {MAX_WORKERS} (default: all cores)")
     parser.add_argument("--engine", choices=("local", "dask"), default="local",
                         help="local process pool (default) or a Dask distributed cluster")
     parser.add_argument("--scheduler", metavar="ADDR",
@@ -87,6 +92,8 @@ def load_trial_fn(spec: str | None) -> Callable[..., Any]:
 
 def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tuple[str, ...]]:
     """Checks every run does before any trial: the file, the options, ``--set``."""
+    from etrobo_dsl.trials.executor import check_scheduler_address, check_workers
+    from etrobo_dsl.trials.spec import check_trial_count
     from etrobo_dsl.trials.store import check_results_path
 
     path = Path(args.strategy)
@@ -95,8 +102,13 @@ def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tupl
                          hint="give one .etr or .yaml file (`etrobo-dsl lint DIR` checks a whole folder)")
     if not path.is_file():
         raise UsageError(f"{path}: no such strategy file")
-    if args.trials < 1:
-        raise UsageError(f"-n must be at least 1, got {args.trials}")
+    check_trial_count(args.trials)
+    if args.seed < 0:  # as `sim --seed` (the simulator's random generator takes no other)
+        raise UsageError(f"--seed: must be 0 or more, got {args.seed}")
+    if args.workers is not None:
+        check_workers(args.workers)
+    if args.scheduler:
+        check_scheduler_address(args.scheduler)
     if args.resume and not args.out:
         raise UsageError("--resume needs --out FILE (the results file to continue)")
     if args.out:

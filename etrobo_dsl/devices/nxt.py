@@ -22,6 +22,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import re
+import struct
 from collections.abc import Callable
 from typing import Any
 
@@ -48,6 +49,7 @@ _MAC = re.compile(r"^[0-9A-Fa-f]{2}(:[0-9A-Fa-f]{2}){5}$")
 def _import_nxt() -> Any:
     try:
         import nxt.brick  # noqa: F401 - the hardware library, only on demand
+        import nxt.error
         import nxt.locator
         import nxt.motor
         import nxt.sensor
@@ -141,6 +143,8 @@ class NXTDevice(PacedAdapter):
                                    "and give --address 00:16:53:XX:XX:XX") from None
         except DeviceError:
             raise
+        except UnicodeDecodeError:  # nxt-server answers its handshake with a text
+            raise self._not_an_nxt("could not connect to", "its first answer is not text") from None
         except Exception as exc:  # noqa: BLE001 - backend errors (USB permissions, BT) as one message
             hint = ("USB needs libusb and pyusb, Bluetooth needs pybluez (pip install pyusb pybluez)"
                     if "backend" in str(exc).lower() else None)
@@ -164,8 +168,20 @@ class NXTDevice(PacedAdapter):
                               hint="motors are A, B, C; sensors S1..S4") from None
         except DeviceError:
             raise
+        except (lib.error.ProtocolError, struct.error, UnicodeDecodeError) as exc:
+            # the first direct commands' replies do not decode: something else answers
+            raise self._not_an_nxt("did not set up", f"its replies do not decode "
+                                                     f"({type(exc).__name__}: {exc})") from None
         except Exception as exc:  # noqa: BLE001
             raise DeviceError(f"nxt: the NXT at {self.address} did not set up: {type(exc).__name__}: {exc}") from None
+
+    def _not_an_nxt(self, what: str, why: str) -> DeviceError:
+        """Bytes came back, but not the NXT protocol: another server, or a garbled link."""
+        lead = f"could not connect to the NXT at {self.address}" if what.startswith("could") else \
+            f"the NXT at {self.address} did not set up"
+        return DeviceError(f"nxt: {lead}: the peer does not speak the NXT protocol: {why}",
+                           hint="check --address: HOST:PORT must be an `nxt-server` with a brick attached; "
+                                "over USB or Bluetooth, reconnect the brick")
 
     # -- the Device port -------------------------------------------------------
     def read(self) -> Reading:

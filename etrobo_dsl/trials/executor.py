@@ -186,6 +186,17 @@ class LocalExecutor(Executor):
         pool.shutdown(wait=True)
 
 
+def check_scheduler_address(scheduler: str) -> None:
+    """Refuse a malformed ``--scheduler`` before anything is contacted."""
+    from etrobo_dsl.trials.scheduler_probe import MalformedAddress, parse_scheduler_address
+
+    try:
+        parse_scheduler_address(scheduler)
+    except MalformedAddress as exc:
+        raise UsageError(f"--scheduler {scheduler!r}: malformed address: {exc}",
+                         hint="write tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786") from None
+
+
 def _import_distributed() -> Any:
     try:
         import distributed
@@ -245,6 +256,7 @@ class DaskExecutor(Executor):
 
         if timeout_s <= 0:
             raise UsageError(f"the scheduler connect timeout must be positive, got {timeout_s:g} s")
+        check_scheduler_address(scheduler)
         made: list[Any] = []
 
         def client() -> tuple[Any, int]:

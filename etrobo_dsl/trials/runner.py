@@ -81,14 +81,22 @@ def run_trials(
 ) -> RunReport:
     """Run the trials not yet in ``out`` and return every planned trial's record.
 
-    Each record is appended to ``out`` (flushed) the moment it arrives. On Ctrl-C the
-    exception propagates after the file is closed; every finished record is in it.
+    Each record is appended to ``out`` the moment it arrives; ``out`` is locked for
+    the run (a second run on it is refused). On Ctrl-C the exception propagates after
+    the file is closed; every finished record is in it. A full disk raises
+    :class:`~etrobo_dsl.trials.store.ResultsWriteError` the same way.
     """
     planned = list(trials)
     report = RunReport()
     have: dict[str, dict[str, Any]] = {}
+    # opened (and locked: another run on the same file is refused) before it is read
+    store = ResultStore(out, resume=resume) if out is not None else None
     if out is not None and resume:
-        loaded = load_results(out)
+        try:
+            loaded = load_results(out)
+        except BaseException:
+            store.close()  # type: ignore[union-attr]
+            raise
         report.bad_lines = loaded.bad_lines
         done = loaded.done()
         have = {k: r for k, r in loaded.records.items() if k in done}
@@ -97,7 +105,6 @@ def run_trials(
     fresh: dict[str, dict[str, Any]] = {}
     own = executor is None
     engine = executor if executor is not None else LocalExecutor()
-    store = ResultStore(out, resume=resume) if out is not None else None
     try:
         if progress is not None:
             progress(0, len(todo))

@@ -12,10 +12,59 @@ deadline passes.  Every way of failing becomes :class:`SchedulerUnreachable`.
 from __future__ import annotations
 
 import asyncio
+import socket
 import threading
 from typing import Any, Callable, TypeVar
 
 T = TypeVar("T")
+
+
+class MalformedAddress(ValueError):
+    """``--scheduler`` is not a ``tcp://HOST:PORT`` address; the text says why."""
+
+
+def parse_scheduler_address(address: str) -> tuple[str, int]:
+    """``(host, port)`` of ``tcp://HOST:PORT`` (or ``HOST:PORT``; an IPv6 host in
+    brackets), or :class:`MalformedAddress` saying what is wrong, before anything is
+    contacted."""
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme != "tcp":
+        raise MalformedAddress(f"the scheme '{scheme}' is not supported (only tcp://)")
+    if not rest or any(c.isspace() or not c.isprintable() for c in rest):
+        raise MalformedAddress("no host" if not rest else "a space or control character in it")
+    if rest.startswith("["):
+        host, bracket, tail = rest[1:].partition("]")
+        if not bracket or not tail.startswith(":"):
+            raise MalformedAddress("an IPv6 host is written [HOST]:PORT")
+        port_text = tail[1:]
+    else:
+        host, colon, port_text = rest.rpartition(":")
+        if not colon:
+            raise MalformedAddress("no port (HOST:PORT)")
+        if ":" in host:
+            raise MalformedAddress("an IPv6 host is written in brackets, [HOST]:PORT")
+    if not host:
+        raise MalformedAddress("no host before the port")
+    if not port_text.isdigit() or not 1 <= int(port_text) <= 65535:
+        raise MalformedAddress(f"the port '{port_text}' is not a number from 1 to 65535")
+    return host, int(port_text)
+
+
+def _tcp_reachable(host: str, port: int, timeout_s: float) -> None:
+    """Open (and close) a plain TCP connection, so that a refused port or an unknown
+    host is said as such at once (Dask's connect retries them until its timeout)."""
+    try:
+        socket.create_connection((host, port), timeout=timeout_s).close()
+    except ConnectionRefusedError:
+        raise SchedulerUnreachable("connection refused: nothing listens on that port") from None
+    except socket.gaierror as exc:
+        raise SchedulerUnreachable(f"unknown host '{host}' ({exc.strerror})") from None
+    except (socket.timeout, TimeoutError):
+        raise SchedulerUnreachable(f"no answer within {timeout_s:g} s") from None
+    except OSError as exc:
+        raise SchedulerUnreachable(exc.strerror or str(exc)) from None
 
 
 class SchedulerUnreachable(Exception):
@@ -82,6 +131,12 @@ async def _ask_identity(address: str, timeout_s: float) -> dict[str, Any]:
 def probe_scheduler(address: str, timeout_s: float) -> dict[str, Any]:
     """The scheduler's ``identity`` answer, or :class:`SchedulerUnreachable` within
     about ``timeout_s`` (connect and answer together) plus a second of slack."""
+
+    try:
+        host, port = parse_scheduler_address(address)
+    except MalformedAddress as exc:
+        raise SchedulerUnreachable(f"malformed address: {exc}") from None
+    within(timeout_s + 1.0, lambda: _tcp_reachable(host, port, timeout_s), "scheduler connect")
 
     def run() -> dict[str, Any]:
         return asyncio.run(asyncio.wait_for(_ask_identity(address, timeout_s), timeout_s))

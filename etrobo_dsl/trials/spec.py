@@ -31,6 +31,23 @@ WALL_CLOCK_FIELDS = ("wall_time_s", "worker",
                      "setup_s", "course_s", "run_wall_s", "raster")
 
 
+#: most trials one run may plan (``-n`` times the settings of a sweep): the summary
+#: keeps every record in memory, so this bounds the memory a run can take
+MAX_TRIALS = 50_000
+
+
+def check_trial_count(n: int, settings: int = 1) -> int:
+    """``n`` trials for each of ``settings`` settings, refused (a :class:`UsageError`)
+    unless ``n`` is at least 1 and the run plans at most :data:`MAX_TRIALS` trials."""
+    if n < 1:
+        raise UsageError(f"-n must be at least 1, got {n}")
+    if n * settings > MAX_TRIALS:
+        many = f"-n {n}" if settings == 1 else f"-n {n} times {settings} settings"
+        raise UsageError(f"{many} is more than {MAX_TRIALS} trials, the limit of one run",
+                         hint="split the run: --seed gives each part other trials")
+    return n
+
+
 #: what ``--randomize`` accepts if the simulator does not publish its own list
 FALLBACK_RANDOMIZE_KEYS = ("battery", "light", "noise", "motor", "pose", "train", "layout")
 
@@ -115,7 +132,9 @@ def make_trials(
     first_index: int = 0,
 ) -> list[Trial]:
     """The ``n`` trials of one setting. Every setting of a sweep uses the same seeds
-    (common random numbers), so settings are compared on the same disturbances."""
+    (common random numbers), so settings are compared on the same disturbances.
+    ``n`` is at most :data:`MAX_TRIALS`."""
+    check_trial_count(n)
     path = str(strategy)
     try:
         data = Path(path).read_bytes()

@@ -116,6 +116,30 @@ def test_a_refused_port_is_a_clear_error() -> None:
         port = s.getsockname()[1]
     error = _connect_in_thread(f"tcp://127.0.0.1:{port}")
     assert isinstance(error, UsageError) and "cannot reach the Dask scheduler" in str(error)
+    assert "connection refused" in str(error) and "Timed out" not in str(error), str(error)
+
+
+@pytest.mark.parametrize(("address", "why"), [
+    ("tcp://127.0.0.1:notaport", "the port 'notaport' is not a number"),
+    ("tcp://127.0.0.1:99999", "the port '99999' is not a number from 1 to 65535"),
+    ("tcp://127.0.0.1", "no port"),
+    ("nonsense", "no port"),
+    ("tcp://:::", "IPv6 host is written in brackets"),
+    ("tcp://[::1", "IPv6 host is written [HOST]:PORT"),
+    ("tcp://:8786", "no host"),
+    ("inproc://x", "the scheme 'inproc' is not supported"),
+    ("tcp://127.0.0.1:87\x1b[2J86", "control character"),
+])
+def test_a_malformed_address_is_refused_before_anything_is_contacted(
+        address: str, why: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    def no_contact(*_args: Any, **_kwargs: Any) -> Any:
+        raise AssertionError("a malformed address was contacted")
+
+    monkeypatch.setattr(socket, "create_connection", no_contact)
+    error = _connect_in_thread(address)
+    assert isinstance(error, UsageError), repr(error)
+    assert "malformed address" in str(error) and why in str(error), str(error)
+    assert "Dask protocol" not in str(error)
 
 
 def test_a_timeout_that_is_not_positive_is_refused() -> None:
