@@ -21,8 +21,12 @@ EXIT_CODES_TEXT = (
     "Exit codes: 0 the trials ran (a trial that raised is recorded with its cause, left out "
     "of the rates and counted in a warning); 1 the strategy or a --set value has lint "
     "errors (no trial ran), or every trial raised (nothing was measured); 2 usage error: a "
-    "missing file, a directory, an unknown course or robot, a bad option or an unwritable --out "
-    "(no trial ran); 130 interrupted (--out keeps the finished trials: --resume)."
+    "missing file, a directory, an unknown course or robot, a bad option, an unwritable --out, "
+    "an --out another run is writing (no trial ran), or --out stopped taking records (a full "
+    "disk: the run stops, the file keeps every whole record: --resume); 130 interrupted by "
+    "Ctrl-C or SIGTERM: every worker ends at once and --out keeps the finished trials "
+    f"(--resume). Limits: -n times the settings of a sweep at most {MAX_TRIALS} trials a run, "
+    f"--workers 1 to {MAX_WORKERS}, --seed 0 or more."
 )
 
 def add_common_arguments(parser: argparse.ArgumentParser) -> None:

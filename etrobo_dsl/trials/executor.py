@@ -23,8 +23,8 @@ from etrobo_dsl.trials.spec import Trial, TrialFn, error_record, execute
 
 #: seconds to wait for a Dask scheduler before saying it is unreachable
 DASK_CONNECT_TIMEOUT_S = 3.0
-#: most worker processes ``--workers`` may start (each holds its own simulator, tens
-#: of MB: a typo such as ``--workers 1500`` would otherwise fill the memory)
+#: most worker processes ``--workers`` may start (each holds its own simulator: a
+#: typo such as ``--workers 1500`` would otherwise fill the memory)
 MAX_WORKERS = 64
 
 
@@ -100,8 +100,8 @@ def check_workers(workers: int) -> int:
     """``--workers`` as a number of worker processes: 1 to :data:`MAX_WORKERS`."""
     if not 1 <= workers <= MAX_WORKERS:
         raise UsageError(f"--workers must be 1 to {MAX_WORKERS}, got {workers}",
-                         hint=f"each worker is a process with its own simulator (tens of MB); "
-                              f"{MAX_WORKERS} is the limit")
+                         hint="each worker is a process with its own simulator; "
+                              "more workers than cores only share the same cores")
     return workers
 
 
