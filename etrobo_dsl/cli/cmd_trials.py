@@ -35,7 +35,9 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"trials per setting (default 30, as the seed measured); at most "
                              f"{MAX_TRIALS} in one run, every setting together")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
-    parser.add_argument("--seed", type=int, default=0, metavar="N",
+    from etrobo_dsl.cli.cmd_sim import add_color, seed_value
+
+    parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
                         help="base seed, 0 or more; trial seeds derive from it (default 0)")
     parser.add_argument("--randomize", default="all", metavar="KEYS",
                         help="comma-separated: battery,light,noise,motor,pose,train,layout; "
@@ -53,10 +55,35 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     parser.add_argument("--trial-fn", metavar="MODULE:FUNCTION",
                         help="advanced: run this function (Trial -> result dict) instead of the simulator")
+    add_start_arguments(parser)
+    add_color(parser)
+
+
+def add_start_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--start`` and ``--from-item`` (sim, trials, sweep)."""
+    parser.add_argument("--start", metavar="WHERE",
+                        help="start there instead of at the course's start: s=14250mm (the rear "
+                        "axle on the line at that course distance) or X,Y,HEADING (1200mm,800mm,90deg)")
+    parser.add_argument("--from-item", metavar="NAME",
+                        help="start the plan at this item, skipping the ones before it (with --start)")
+
+
+def start_options(args: argparse.Namespace) -> tuple[tuple[str, str], ...]:
+    """``--start``/``--from-item`` as trial options (passed to the simulator); checked now."""
+    from etrobo_dsl.startpoint import parse_start
+
+    if args.start:
+        parse_start(args.start)
+    return tuple((k, v) for k, v in (("start", args.start), ("from_item", args.from_item)) if v)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_common_arguments(parser)
+    parser.add_argument("--rerun", type=int, metavar="K",
+                        help="replay trial K of the --out results file (its seed, randomization "
+                        "and settings) and write its trace; runs nothing else")
+    parser.add_argument("--trace", metavar="FILE",
+                        help="with --rerun: the trace file (default: OUT.trialK.npz beside --out)")
     parser.epilog = EXIT_CODES_TEXT
 
 
@@ -107,8 +134,6 @@ def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tupl
     if not path.is_file():
         raise UsageError(f"{path}: no such strategy file")
     check_trial_count(args.trials)
-    if args.seed < 0:  # as `sim --seed` (the simulator's random generator takes no other)
-        raise UsageError(f"--seed: must be 0 or more, got {args.seed}")
     if args.workers is not None:
         check_workers(args.workers)
     if args.scheduler:
@@ -163,7 +188,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
     with stop_on_signals():
         try:
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
-                with progress_bar(label) as progress:
+                with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
                     report = run_trials(trials, fn=fn, executor=engine, out=args.out,
                                         resume=args.resume, progress=progress)
         except KeyboardInterrupt:
@@ -187,13 +212,15 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.spec import make_trials
     from etrobo_dsl.trials.summary import format_summary, summarize
 
+    if args.rerun is not None:
+        return rerun(args)
     path, sets, randomize = prepare(args)
     lint = lint_or_report(path, sets)
     if lint is None:
         return 1
     check_course(path, lint, args.course)
-    trials = make_trials(path, args.trials, base_seed=args.seed, course=args.course,
-                         overrides=sets, randomize=randomize)
+    trials = with_options(make_trials(path, args.trials, base_seed=args.seed, course=args.course,
+                                      overrides=sets, randomize=randomize), start_options(args))
     report = execute_all(args, trials, f"trials {path.name}")
     summary = summarize(report.records)
     if args.json:
@@ -203,3 +230,22 @@ def run(args: argparse.Namespace) -> int:
         print(format_summary(summary, title=f"{path} (seed {args.seed}, randomize "
                              f"{','.join(randomize) or 'none'}{', ' + setting if setting else ''})"))
     return exit_status(report)
+
+
+def rerun(args: argparse.Namespace) -> int:
+    """``trials STRATEGY --out FILE --rerun K``: one trial again, with its trace."""
+    from etrobo_dsl.cli.cmd_sim import COLOR, replay_trial
+    from etrobo_dsl.errors import UsageError
+
+    COLOR["mode"] = args.color
+    if not args.out:
+        raise UsageError("--rerun needs the results file: --out FILE.jsonl")
+    return replay_trial(args.out, args.rerun, strategy=args.strategy, trace=args.trace,
+                        as_json=args.json)
+
+
+def with_options(trials: list[Any], options: tuple[tuple[str, str], ...]) -> list[Any]:
+    """The trials with ``options`` for the trial function (``--start``, ``--from-item``)."""
+    import dataclasses
+
+    return [dataclasses.replace(t, options=t.options + options) for t in trials] if options else trials

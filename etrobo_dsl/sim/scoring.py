@@ -1,11 +1,11 @@
-"""Contest scoring (FACTS.md, 2015 Advanced class) from the simulator's ground truth.
+"""Contest scoring (docs/facts.md, 2015 Advanced class) from the simulator's ground truth.
 
 - Gates are passed in file order by the rear-axle centre crossing them forwards.
 - Run time = time at the goal gate; 120 s (the limit) if it is never reached (assumption).
 - Bonus = sum of the bonuses of cleared sections, minus ``penalty_s`` of a section whose
   ``no_contact`` thing was touched at any time (Shinkansen: touching the train costs
   30 s). A contact before the section's exit also loses its bonus.
-  Sections after the goal still count while the time limit lasts (FACTS); a cleared
+  Sections after the goal still count while the time limit lasts (docs/facts.md); a cleared
   section counts even when the goal was not reached (assumption).
 - Result time = run time − bonus; the team result is L + R (:func:`combine_scores`).
 """
@@ -51,6 +51,14 @@ class Scorer:
         self.states = [SectionState(s) for s in course.sections]
         self.train_touched_t: float | None = None
         self.obstacles_touched: list[str] = []
+        self.start_s = 0.0  # the course distance the run started at (start_at)
+
+    def start_at(self, s_mm: float) -> None:
+        """A run that starts mid-course (``--start``): the gates behind ``s_mm`` are not
+        waited for; the sections keep their own entry and exit."""
+        while self.next_gate < len(self.gates) and self.gates[self.next_gate].s_mm <= s_mm:
+            self.next_gate += 1
+        self.start_s = s_mm
 
     @property
     def goal_t(self) -> float | None:
@@ -121,7 +129,7 @@ class Scorer:
         touched_in = bool(st.touched) and (st.t_exit is None or st.touched_t is None
                                            or st.touched_t <= st.t_exit)
         if st.t_enter is None and not touched_in:
-            why = "not reached"
+            why = "behind the start" if s.entry.s_mm < self.start_s else "not reached"
         elif touched_in:
             why = st.touched
         elif s.on_boards and not st.climbed:
@@ -152,7 +160,7 @@ class Scorer:
 
 
 def combine_scores(*scores: dict[str, Any]) -> dict[str, Any]:
-    """The team result: the sum over courses (FACTS: L + R)."""
+    """The team result: the sum over courses (docs/facts.md: L + R)."""
     return {"result_time_s": sum(s["result_time_s"] for s in scores),
             "run_time_s": sum(s["run_time_s"] for s in scores),
             "bonus_s": sum(s["bonus_s"] for s in scores),
