@@ -103,7 +103,9 @@ def test_an_interrupt_ends_every_worker_at_once_and_keeps_the_records(
     proc = _start(out, command, engine)
     _wait_for_records(out, 4, proc)
     _took, err = _interrupt(proc, sig, twice)
-    assert proc.returncode == 130, err
+    # 130; or, for a second Ctrl-C that lands in the interpreter's last teardown (its
+    # handlers are reset by then), killed by SIGINT, which a shell reports as 130 too
+    assert proc.returncode == 130 or (twice and proc.returncode == -signal.SIGINT), err
     assert "Traceback" not in err and "Exception ignored" not in err, err
     assert "interrupted" in err and "--resume" in err, err
     loaded = load_results(out)
