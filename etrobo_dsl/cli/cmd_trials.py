@@ -13,20 +13,27 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.trials.executor import MAX_WORKERS
+from etrobo_dsl.trials.spec import MAX_TRIALS
 
 #: the exit codes, shown by ``--help`` (``sweep`` shares them)
 EXIT_CODES_TEXT = (
     "Exit codes: 0 the trials ran (a trial that raised is recorded with its cause, left out "
     "of the rates and counted in a warning); 1 the strategy or a --set value has lint "
     "errors (no trial ran), or every trial raised (nothing was measured); 2 usage error: a "
-    "missing file, a directory, an unknown course or robot, a bad option or an unwritable --out "
-    "(no trial ran); 130 interrupted (--out keeps the finished trials: --resume)."
+    "missing file, a directory, an unknown course or robot, a bad option, an unwritable --out, "
+    "an --out another run is writing (no trial ran), or --out stopped taking records (a full "
+    "disk: the run stops, the file keeps every whole record: --resume); 130 interrupted by "
+    "Ctrl-C or SIGTERM: every worker ends at once and --out keeps the finished trials "
+    f"(--resume). Limits: -n times the settings of a sweep at most {MAX_TRIALS} trials a run, "
+    f"--workers 1 to {MAX_WORKERS}, --seed 0 or more."
 )
 
 def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr or .yaml)")
     parser.add_argument("-n", "--trials", type=int, default=30, metavar="N",
-                        help="trials per setting (default 30, as the seed measured)")
+                        help=f"trials per setting (default 30, as the seed measured); at most "
+                             f"{MAX_TRIALS} in one run, every setting together")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
     from etrobo_dsl.cli.cmd_sim import add_color, seed_value
 
@@ -37,7 +44,8 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
                              "or all (default) or none")
     parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
-    parser.add_argument("--workers", type=int, metavar="N", help="parallel trials (default: all cores)")
+    parser.add_argument("--workers", type=int, metavar="N",
+                        help=f"parallel trials, 1 to {MAX_WORKERS} (default: all cores)")
     parser.add_argument("--engine", choices=("local", "dask"), default="local",
                         help="local process pool (default) or a Dask distributed cluster")
     parser.add_argument("--scheduler", metavar="ADDR",
@@ -117,6 +125,8 @@ def load_trial_fn(spec: str | None) -> Callable[..., Any]:
 
 def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tuple[str, ...]]:
     """Checks every run does before any trial: the file, the options, ``--set``."""
+    from etrobo_dsl.trials.executor import check_scheduler_address, check_workers
+    from etrobo_dsl.trials.spec import check_trial_count
     from etrobo_dsl.trials.store import check_results_path
 
     path = Path(args.strategy)
@@ -125,8 +135,11 @@ def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tupl
                          hint="give one .etr or .yaml file (`etrobo-dsl lint DIR` checks a whole folder)")
     if not path.is_file():
         raise UsageError(f"{path}: no such strategy file")
-    if args.trials < 1:
-        raise UsageError(f"-n must be at least 1, got {args.trials}")
+    check_trial_count(args.trials)
+    if args.workers is not None:
+        check_workers(args.workers)
+    if args.scheduler:
+        check_scheduler_address(args.scheduler)
     if args.resume and not args.out:
         raise UsageError("--resume needs --out FILE (the results file to continue)")
     if args.out:
@@ -168,20 +181,23 @@ def exit_status(report: Any) -> int:
 def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
     """Run the trials with the chosen engine, progress bar and results file."""
     from etrobo_dsl.trials.executor import make_executor
+    from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.progress import progress_bar
     from etrobo_dsl.trials.runner import run_trials
 
     fn = load_trial_fn(args.trial_fn)
-    with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
-        with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
-            try:
-                report = run_trials(trials, fn=fn, executor=engine, out=args.out,
-                                    resume=args.resume, progress=progress)
-            except KeyboardInterrupt:
-                if args.out:
-                    print(f"etrobo-dsl: the finished trials are in {args.out}; "
-                          "run again with --resume to finish", file=sys.stderr)
-                raise
+    # Ctrl-C or SIGTERM: every worker ends now, the finished records stay (exit 130)
+    with stop_on_signals():
+        try:
+            with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
+                with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
+                    report = run_trials(trials, fn=fn, executor=engine, out=args.out,
+                                        resume=args.resume, progress=progress)
+        except KeyboardInterrupt:
+            if args.out:
+                print(f"etrobo-dsl: the finished trials are in {args.out}; "
+                      "run again with --resume to finish", file=sys.stderr)
+            raise
     for bad in report.bad_lines:
         print(f"etrobo-dsl: warning: {bad}", file=sys.stderr)
     errored = sum(1 for r in report.records if r.get("status") == "error")
