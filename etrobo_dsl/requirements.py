@@ -25,6 +25,7 @@ from pathlib import Path
 import yaml
 
 from etrobo_dsl.errors import UsageError
+from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.ir import Span
 
 _TOP = {"id", "text", "reason", "explanation", "groups", "specs"}
@@ -79,6 +80,8 @@ class Requirements:
 
 def is_requirements_file(path: str | Path) -> bool:
     """Whether a YAML file is a requirements file (its top-level key is `requirements:`)."""
+    if input_problem(path) is not None:
+        return False  # a FIFO would hang the read; the caller names the problem
     try:
         with open(path, encoding="utf-8", errors="replace") as fh:
             head = fh.read(65536)
@@ -91,6 +94,9 @@ def is_requirements_file(path: str | Path) -> bool:
 def load_requirements(path: str | Path) -> Requirements:
     """Read and check a requirements file; :class:`RequirementsError` on any problem."""
     name = str(path)
+    problem = input_problem(path)
+    if problem is not None:
+        raise RequirementsError(f"cannot read requirements file {name}: {problem}")
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 
 from etrobo_dsl.errors import CourseError
+from etrobo_dsl.fileio import input_problem
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,10 @@ def shipped_robots() -> list[str]:
 def load_robot(name_or_path: str) -> RobotProfile:
     """Load a shipped profile by name or a profile file by path."""
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") and path.exists():
+    if path.suffix in (".yaml", ".yml") and (path.exists() or path.is_symlink()):
+        problem = input_problem(path)
+        if problem is not None:  # a FIFO would hang the read
+            raise CourseError(f"{path}: cannot read the robot profile: {problem}")
         text = path.read_text(encoding="utf-8")
     else:
         res = resources.files("etrobo_dsl") / "data" / "robots" / f"{name_or_path}.yaml"

@@ -25,6 +25,7 @@ import time
 from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.robot import load_robot
 
 if TYPE_CHECKING:
@@ -48,11 +49,9 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
     from etrobo_dsl.lint import lint_file
 
     path = os.fspath(strategy)
-    if os.path.isdir(path):
-        raise UsageError(f"cannot read strategy {path}: it is a directory",
-                         hint="give a strategy file (.etr, .yaml or .yml)")
-    if not os.path.isfile(path):
-        raise UsageError(f"cannot read strategy {path}: no such file",
+    problem = input_problem(path)
+    if problem is not None:  # "no such file", "it is a FIFO (named pipe)...", a symlink loop
+        raise UsageError(f"cannot read strategy {path}: {problem}",
                          hint="give a strategy file (.etr, .yaml or .yml)")
     report = lint_file(path, overrides=list(overrides))
     errors = tuple(d for d in report.diagnostics if d.is_error)

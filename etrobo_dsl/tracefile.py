@@ -25,7 +25,7 @@ import numpy as np
 
 from etrobo_dsl.errors import UsageError
 # re-exported: these lived here first and callers import them from this module
-from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path  # noqa: F401
+from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path, input_problem  # noqa: F401
 
 #: the columns every trace has, in row order
 COLUMNS: tuple[str, ...] = ("t_s", "x_mm", "y_mm", "heading_deg", "light_raw", "sonar_cm",
@@ -135,7 +135,11 @@ def load_trace(path: str | Path) -> Trace:
     if p.is_dir():
         raise UsageError(f"{p}: is a directory, not a trace file",
                          hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
-    if not p.is_file():
+    problem = input_problem(p)
+    if problem not in (None, "no such file"):  # a FIFO would hang np.load
+        raise UsageError(f"{p}: cannot read the trace: {problem}",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
+    if problem is not None:
         old = p.with_name(p.name + ".npz")
         # earlier versions appended ".npz" to the name given to --trace
         hint = f"there is {str(old)!r}: pass that name" if p.suffix != ".npz" and old.is_file() \

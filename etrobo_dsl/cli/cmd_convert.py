@@ -13,7 +13,6 @@ import argparse
 import sys
 from typing import TYPE_CHECKING
 
-from etrobo_dsl.errors import UsageError
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint.suppress import Suppression
@@ -22,12 +21,14 @@ if TYPE_CHECKING:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="a strategy (.etr, .yaml or .yml)")
     parser.add_argument("--to", required=True, choices=("yaml", "etr"), help="the syntax to write")
-    parser.add_argument("-o", "--output", metavar="OUT", help="write here instead of to stdout")
+    parser.add_argument("-o", "--output", metavar="OUT",
+                        help="write here instead of to stdout ('-': stdout; never the input file)")
 
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.cli.cmd_fmt import print_findings, write_atomic
     from etrobo_dsl.diagnostics import has_errors
+    from etrobo_dsl.fileio import refuse_same_file
     from etrobo_dsl.lang import check_same_meaning, convert_source, load_file
 
     result = load_file(args.file)
@@ -40,8 +41,7 @@ def run(args: argparse.Namespace) -> int:
         text = keep_suppressions(result.source, result.syntax, text, args.to, args.file)
         check_same_meaning(result.strategy, text, args.to, args.output or f"<{args.to}>")
     if args.output:
-        if args.output == args.file:
-            raise UsageError("refusing to overwrite the input file", hint="choose another -o path")
+        refuse_same_file(args.output, args.file)  # by identity: ../d/v.etr is v.etr too
         write_atomic(args.output, text)  # an unwritable path is a usage error (exit 2)
     else:
         sys.stdout.write(text)

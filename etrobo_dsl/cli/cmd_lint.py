@@ -34,19 +34,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.errors import UsageError
+    from etrobo_dsl.fileio import check_input, input_problem
     from etrobo_dsl.lint import discover, format_diagnostics, lint_paths, load_config
     from etrobo_dsl.lint.config import pattern_is_known
     from etrobo_dsl.lint.engine import all_rules
     from etrobo_dsl.lint.util import suggest
 
     for path in args.paths:
-        if not os.path.exists(path):
+        problem = input_problem(path)
+        if problem == "no such file":
             raise UsageError(f"{path}: no such file or directory")
+        if problem is not None and problem != "it is a directory":
+            raise UsageError(f"{path}: {problem}", hint="give strategy files or directories")
     files = discover(args.paths)
     if not files:
         raise UsageError("no strategy files (.etr, .yaml, .yml) found in "
                          + ", ".join(args.paths))
-    for path in files:
+    for path in files:  # a FIFO named x.etr in a linted folder is refused, not read
+        check_input(path, hint="lint reads regular files only")
         try:
             with open(path, "rb"):
                 pass
@@ -60,8 +65,10 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"'{pat}' matches no rule code or name",
                              hint=f"did you mean '{best}'?" if best else
                              "see `etrobo-dsl rule --list`")
-    if args.requirements and not os.path.isfile(args.requirements):
-        raise UsageError(f"{args.requirements}: no such requirements file")
+    if args.requirements:
+        problem = input_problem(args.requirements, missing="no such requirements file")
+        if problem is not None:
+            raise UsageError(f"{args.requirements}: {problem}")
     config = load_config(os.path.dirname(os.path.abspath(files[0])))
     config = config.merged(select=select, ignore=ignore, requirements=args.requirements)
     reports = lint_paths(files, overrides=args.overrides, config=config)

@@ -18,12 +18,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from etrobo_dsl.fileio import refuse_same_file
     from etrobo_dsl.sim.course import load_course
     from etrobo_dsl.sim.plot import check_image_path, course_of, plot_run
     from etrobo_dsl.tracefile import load_trace
 
     out = args.output or str(Path(args.trace).with_suffix(".png"))
     check_image_path(out, args.dpi)  # before reading anything: a bad -o costs nothing
+    refuse_same_file(out, args.trace)
     trace = load_trace(args.trace)
     course = load_course(args.course) if args.course else course_of(trace)
     path = plot_run(trace, course, out, title=args.title, dpi=args.dpi)

@@ -66,6 +66,7 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
     from etrobo_dsl.simulate import simulate
 
     from etrobo_dsl.sim.plot import check_image_path
+    from etrobo_dsl.fileio import refuse_same_file
     from etrobo_dsl.tracefile import check_output_path
 
     # every output path is checked before the first run: a typo costs no simulation
@@ -78,6 +79,8 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             check_output_path(trace_i, "trace")
         if plot_i:
             check_image_path(plot_i)
+        refuse_same_file(trace_i, *paths)  # `--trace r.etr` would destroy the strategy
+        refuse_same_file(plot_i, *paths)
         for out in (trace_i, plot_i):
             if out and out in seen:  # a/x.etr and b/x.etr: the second run would overwrite the first's
                 from etrobo_dsl.errors import UsageError

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import Any
 
 from etrobo_dsl.errors import UsageError
@@ -38,9 +37,7 @@ def _load_strategy(path: str) -> Any:
     from etrobo_dsl.diagnostics import has_errors
     from etrobo_dsl.lang import load_file
 
-    if not Path(path).is_file():
-        raise UsageError(f"{path}: no such file", hint="give a .etr or .yaml strategy file")
-    result = load_file(path)
+    result = load_file(path)  # UsageError naming a missing file, a FIFO, a directory...
     diags = tuple(getattr(result, "diagnostics", ()) or ())
     if result.strategy is None or has_errors(list(diags)):
         first = next((d for d in diags if d.is_error), None)
@@ -51,13 +48,15 @@ def _load_strategy(path: str) -> Any:
 
 
 def run(args: argparse.Namespace) -> int:
-    from etrobo_dsl.fileio import check_output_path, write_text_atomic
+    from etrobo_dsl.fileio import check_output_path, input_problem, refuse_same_file, write_text_atomic
     from etrobo_dsl.traceability import RENDERERS, build_matrix
 
     if args.output:  # a typo in -o is refused before the (slower) loading
         check_output_path(args.output, "matrix")
-    if not Path(args.requirements).is_file():
-        raise UsageError(f"{args.requirements}: no such requirements file",
+        refuse_same_file(args.output, args.requirements, *args.strategies)
+    problem = input_problem(args.requirements, missing="no such requirements file")
+    if problem is not None:
+        raise UsageError(f"{args.requirements}: {problem}",
                          hint="see strategies/requirements.yaml for the format")
     requirements = _load_requirements(args.requirements)
     strategies = [_load_strategy(p) for p in args.strategies]

@@ -87,14 +87,16 @@ def load_trial_fn(spec: str | None) -> Callable[..., Any]:
 
 def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tuple[str, ...]]:
     """Checks every run does before any trial: the file, the options, ``--set``."""
+    from etrobo_dsl.fileio import input_problem
     from etrobo_dsl.trials.store import check_results_path
 
     path = Path(args.strategy)
     if path.is_dir():
         raise UsageError(f"{path}: is a directory, not a strategy file",
                          hint="give one .etr or .yaml file (`etrobo-dsl lint DIR` checks a whole folder)")
-    if not path.is_file():
-        raise UsageError(f"{path}: no such strategy file")
+    problem = input_problem(path, missing="no such strategy file")
+    if problem is not None:  # a FIFO, a device, a symlink loop: named, never read
+        raise UsageError(f"{path}: {problem}")
     if args.trials < 1:
         raise UsageError(f"-n must be at least 1, got {args.trials}")
     if args.resume and not args.out:

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from etrobo_dsl.diagnostics import Diagnostic, has_errors
 from etrobo_dsl.errors import EtroboError, StrategyError, UsageError
+from etrobo_dsl.fileio import input_problem, read_input_bytes
 from etrobo_dsl.ir import Expr, Span, Strategy
 from etrobo_dsl.lang.codes import SYNTAX_CODES, diag
 from etrobo_dsl.lang.limits import MAX_INPUT_BYTES
@@ -63,23 +64,21 @@ def syntax_of(path: str | os.PathLike[str]) -> str | None:
 def load_file(path: str | os.PathLike[str]) -> LoadResult:
     """Load a strategy file. A missing or unreadable file raises :class:`UsageError`."""
     p = Path(path)
+    problem = input_problem(p)
+    if problem is not None:  # a FIFO or device would hang or flood: refused by name
+        raise UsageError(f"{p}: {problem}", hint="give a strategy file (.etr or .yaml)")
     syntax = syntax_of(p)
     if syntax is None:
         raise UsageError(f"{p}: not a strategy file", hint="strategy files end in .etr, .yaml or .yml")
     try:
         size = p.stat().st_size
-        if size > MAX_INPUT_BYTES:  # refused before reading, so memory stays bounded
-            return _too_large(str(path), syntax, size)
-        with p.open("rb") as fh:  # capped: a device or a growing file cannot flood memory
-            data = fh.read(MAX_INPUT_BYTES + 1)
-        if len(data) > MAX_INPUT_BYTES:
-            return _too_large(str(path), syntax, None)
-    except FileNotFoundError:
-        raise UsageError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise UsageError(f"{p}: is a directory", hint="give a strategy file (.etr or .yaml)") from None
-    except OSError as exc:
-        raise UsageError(f"{p}: cannot read: {exc.strerror or exc}") from None
+    except OSError:
+        size = 0  # gone since: read_input_bytes says why
+    if size > MAX_INPUT_BYTES:  # refused before reading, so memory stays bounded
+        return _too_large(str(path), syntax, size)
+    data = read_input_bytes(p, MAX_INPUT_BYTES)  # capped: a growing file cannot flood memory
+    if len(data) > MAX_INPUT_BYTES:
+        return _too_large(str(path), syntax, None)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

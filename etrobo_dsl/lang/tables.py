@@ -19,9 +19,10 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from etrobo_dsl.fileio import cache_dir as _user_cache_dir
+from etrobo_dsl.fileio import read_cache_bytes
 
 #: bump when the cached layout or the builder's method names change
-FORMAT = 1
+FORMAT = 2
 
 #: one rule: (symbols, callback name or None (lark would build a tree), expand a single
 #: child?, children to pass: [(index, inline its children?, Nones before it)], Nones after)
@@ -59,7 +60,27 @@ class Tables:
 
 
 def grammar_hash(grammar: str) -> str:
-    return hashlib.sha256(f"{FORMAT}\n{grammar}".encode("utf-8")).hexdigest()[:16]
+    """The cache key: the grammar text (with the builder's names), :data:`FORMAT` and the
+    code that derives the tables from lark's (this module and the lexer's tables)."""
+    return hashlib.sha256(f"{FORMAT}\n{_code()}\n{grammar}".encode("utf-8")).hexdigest()[:16]
+
+
+_code_digest: str | None = None
+
+
+def _code() -> str:
+    global _code_digest
+    if _code_digest is None:
+        h = hashlib.sha256()
+        here = os.path.dirname(os.path.abspath(__file__))
+        for name in ("tables.py", "lexer.py"):
+            try:
+                with open(os.path.join(here, name), "rb") as fh:
+                    h.update(fh.read())
+            except OSError:  # no source beside the module (a frozen install)
+                h.update(name.encode())
+        _code_digest = h.hexdigest()
+    return _code_digest
 
 
 def cache_dir() -> str | None:
@@ -68,33 +89,91 @@ def cache_dir() -> str | None:
     return None if folder is None else str(folder)
 
 
+#: a cache file larger than this is not read (the tables are about 80 KB)
+MAX_CACHE_BYTES = 4 << 20
+
+
+def _path(folder: str, key: str) -> str:
+    return os.path.join(folder, f"etr-tables-{key}.json")
+
+
 def load_cached(grammar: str) -> Tables | None:
+    """The cached tables of ``grammar``, or ``None`` (then they are rebuilt) when the
+    file is absent, not a regular file, too large, or fails any check: its header (the
+    format, the key, the size and SHA-256 of the body) and then every table's shape and
+    cross-references (:func:`check_tables`). A cache is never trusted."""
     folder = cache_dir()
     if folder is None:
         return None
-    path = os.path.join(folder, f"etr-tables-{grammar_hash(grammar)}.json")
+    key = grammar_hash(grammar)
+    raw = read_cache_bytes(_path(folder, key), MAX_CACHE_BYTES)
+    if raw is None:
+        return None
+    head, _, body = raw.partition(b"\n")
     try:
-        with open(path, encoding="utf-8") as fh:
-            return Tables.from_json(json.load(fh))
-    except (OSError, ValueError, KeyError, TypeError, IndexError):
-        return None  # absent or damaged: rebuild
+        header = json.loads(head[:1024])
+        if header != {"format": FORMAT, "key": key, "size": len(body),
+                      "sha256": hashlib.sha256(body).hexdigest()}:
+            return None
+        return check_tables(Tables.from_json(json.loads(body)))
+    except (ValueError, KeyError, TypeError, IndexError, AttributeError, RecursionError):
+        return None  # damaged or foreign: rebuild
 
 
 def save_cached(grammar: str, tables: Tables) -> None:
     folder = cache_dir()
     if folder is None:
         return
-    path = os.path.join(folder, f"etr-tables-{grammar_hash(grammar)}.json")
+    key = grammar_hash(grammar)
+    body = json.dumps(tables.to_json(), separators=(",", ":")).encode("utf-8")
+    header = json.dumps({"format": FORMAT, "key": key, "size": len(body),
+                         "sha256": hashlib.sha256(body).hexdigest()}).encode("utf-8")
+    path = _path(folder, key)
     tmp = f"{path}.{os.getpid()}.tmp"
     try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            json.dump(tables.to_json(), fh, separators=(",", ":"))
+        with open(tmp, "wb") as fh:
+            fh.write(header + b"\n" + body)
         os.replace(tmp, path)
-    except OSError:
+    except OSError:  # a read-only cache folder: the tables are simply not kept
         try:
             os.unlink(tmp)
         except OSError:
             pass
+
+
+def check_tables(t: Tables) -> Tables:
+    """``t`` when its tables hang together, else :class:`ValueError`: every action names
+    a known symbol and an existing state or rule, every child index is inside its rule,
+    every keyword's terminal matches exactly that word, callbacks are plain names."""
+    def need(ok: bool, what: str) -> None:
+        if not ok:
+            raise ValueError(f"parser tables: {what}")
+
+    terminals = set(t.patterns)
+    need(all(isinstance(k, str) and (v is None or isinstance(v, str)) for k, v in t.patterns.items()),
+         "patterns")
+    origins = set()
+    for size, name, _expand1, include, append_none, origin in t.rules:
+        need(size >= 0 and append_none >= 0 and isinstance(origin, str), "rule shape")
+        need(name is None or (isinstance(name, str) and name.isidentifier() and not name.startswith("_")),
+             "callback name")
+        if include is not None:
+            need(all(len(x) == 3 and 0 <= int(x[0]) < size and isinstance(x[1], bool)
+                     and int(x[2]) >= 0 for x in include), "child index")
+        origins.add(origin)
+    symbols = terminals | origins | {"$END"}
+    for row in t.states.values():
+        for sym, (shift, arg) in row.items():
+            need(sym in symbols, f"unknown symbol {sym!r}")
+            need(arg in t.states if shift else 0 <= arg < len(t.rules), "action target")
+    need(bool(t.start_states) and all(v in t.states for v in t.start_states.values())
+         and all(v in t.states for v in t.end_states.values()), "start/end state")
+    need(all(isinstance(w, str) and t.patterns.get(term) == w for w, term in t.keywords.items()),
+         "keyword terminals")
+    need(all(isinstance(c, str) and c in terminals for names in t.punct.values() for c in names),
+         "punctuation terminals")
+    need(isinstance(t.req_id, str) and "(?P<REQ_ID>" in t.req_id, "REQ_ID pattern")
+    return t
 
 
 def build_with_lark(grammar: str, start: list[str], builder: Any) -> tuple[Tables, Any]:

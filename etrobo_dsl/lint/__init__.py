@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Mapping, Sequence
 
 from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.ir import Expr, Strategy
 from etrobo_dsl.lint.config import LintConfig, load_config
 from etrobo_dsl.lint.engine import (all_rules, config_findings, finish, get_rule, make_context,
@@ -144,6 +145,8 @@ def _is_strategy_yaml(path: str) -> bool:
     `strategy:` key: requirements, course and robot files sit next to strategies."""
     if is_requirements_file(path):
         return False
+    if input_problem(path) is not None:
+        return True  # not a regular file (a FIFO would hang the read): the linter refuses it
     try:
         with open(path, encoding="utf-8", errors="replace") as fh:
             return _STRATEGY_KEY.search(fh.read(1 << 20)) is not None

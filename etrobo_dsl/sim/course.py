@@ -13,6 +13,7 @@ from importlib import resources
 from pathlib import Path
 
 from etrobo_dsl.errors import CourseError
+from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.sim.course_io import Node, parse_yaml
 from etrobo_dsl.sim.geometry import LinePath, Pose
 
@@ -209,7 +210,10 @@ def load_course(name_or_path: "str | Path | Course") -> Course:
         if path.is_dir():
             raise CourseError(f"{path}: is a directory, not a course file",
                               hint="give a .yaml course file or a shipped course name (etrobo-dsl courses)")
-        if not path.is_file():
+        problem = input_problem(path, missing="not found")
+        if problem != "not found" and problem is not None:  # a FIFO would hang the read
+            raise CourseError(f"{path}: cannot read the course file: {problem}")
+        if problem is not None:
             raise CourseError(f"course file {str(path)!r} not found",
                               hint="give a .yaml course file or a shipped course name (etrobo-dsl courses)")
         try:

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from etrobo_dsl.errors import UsageError
-from etrobo_dsl.fileio import atomic_output, check_output_path
+from etrobo_dsl.fileio import atomic_output, check_output_path, is_stream
 from etrobo_dsl.sim.course import Course
 from etrobo_dsl.sim.draw import draw_course
 from etrobo_dsl.tracefile import Trace
@@ -26,6 +26,8 @@ def check_image_path(out: str | Path, dpi: int = 110) -> str:
     drawing when the suffix, the folder or ``dpi`` cannot work."""
     path = check_output_path(out, "plot")
     fmt = path.suffix[1:].lower()
+    if not fmt and is_stream(path):  # `-o -`, /dev/stdout, a FIFO: no suffix to go by
+        fmt = IMAGE_FORMATS[0]
     if fmt not in IMAGE_FORMATS:
         raise UsageError(f"{path}: cannot draw a {fmt or 'suffix-less'} file",
                          hint=f"end the file name in .png (or {', '.join('.' + f for f in IMAGE_FORMATS[1:])})")

@@ -3,6 +3,7 @@ old one (or absent), never half-written, and no temporary file is left beside it
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -80,7 +81,10 @@ def test_atomic_output_keeps_the_old_file_when_writing_fails(tmp_path: Path) -> 
 def test_atomic_output_replaces_in_one_step_with_a_normal_mode(tmp_path: Path) -> None:
     target = tmp_path / "run.png"
     with atomic_output(target, "plot") as tmp:
-        assert Path(tmp).parent == tmp_path and tmp.endswith(".png")
+        # on the target's file system (so the last step is a rename): anonymous
+        # (O_TMPFILE) on Linux, else a hidden name beside the target
+        assert os.stat(tmp).st_dev == tmp_path.stat().st_dev
+        assert tmp.startswith("/proc/self/fd/") or Path(tmp).parent == tmp_path
         Path(tmp).write_bytes(b"new")
     assert target.read_bytes() == b"new"
     assert target.stat().st_mode & 0o777 != 0o600  # not mkstemp's private mode

@@ -74,8 +74,10 @@ def test_many_syntax_errors_are_capped() -> None:
     assert 1 <= len(r.diagnostics) <= 20
 
 
-def test_a_device_behind_a_strategy_name_is_read_only_up_to_the_limit(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_a_device_behind_a_strategy_name_is_refused_by_name(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from etrobo_dsl.errors import UsageError
+
     link = tmp_path / "zero.etr"
     link.symlink_to("/dev/zero")
-    r = load_file(link)
-    assert [d.code for d in r.diagnostics] == ["E008"] and "over 1 MB" in r.diagnostics[0].message
+    with pytest.raises(UsageError, match="zero.etr: it is a character device, not a regular file"):
+        load_file(link)  # never read: /dev/zero would be endless, a FIFO would hang

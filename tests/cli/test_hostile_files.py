@@ -1,0 +1,239 @@
+"""Hostile files around a command: FIFOs, devices, symlink loops, outputs that are the
+input spelled differently, and files that are not what their name says.
+
+The table runs each command in this process under a watchdog: a FIFO that is opened
+for reading blocks forever, so a hang fails the row instead of the whole session.
+Placeholders: ``{NAME}`` is a file of the ``hostile`` fixture below, ``{short}`` the
+short strategy, ``{out}`` a fresh folder that must stay empty.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import signal
+from pathlib import Path
+from typing import Any, Iterator
+
+import pytest
+
+from .conftest import ROOT, SHORT, Outcome, run_cli
+
+R = "strategies/r_course.etr"
+REQS = "strategies/requirements.yaml"
+FIFO = "it is a FIFO (named pipe), not a regular file"
+LOOP = "symlink loop (too many levels of symbolic links)"
+TRIALS = ["-n", "1", "--workers", "1"]
+
+
+class Hung(BaseException):
+    """The watchdog fired: the command blocked (a BaseException: main() must not catch it)."""
+
+
+@pytest.fixture
+def watchdog() -> Iterator[None]:
+    def fire(_signum: int, _frame: Any) -> None:
+        raise Hung("the command hung")
+
+    old = signal.signal(signal.SIGALRM, fire)
+    signal.alarm(30)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+
+
+@pytest.fixture(scope="module")
+def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    root = tmp_path_factory.mktemp("hostile")
+    files: dict[str, Path] = {}
+    for name in ("fifo.etr", "fifo.yaml", "fifo.npz", "fifo_course.yaml"):
+        os.mkfifo(root / name)
+        files[name] = root / name
+    (root / "loop_a.etr").symlink_to(root / "loop_b.etr")
+    (root / "loop_b.etr").symlink_to(root / "loop_a.etr")
+    files["loop.etr"] = root / "loop_a.etr"
+    (root / "loop_a.npz").symlink_to(root / "loop_b.npz")
+    (root / "loop_b.npz").symlink_to(root / "loop_a.npz")
+    files["loop.npz"] = root / "loop_a.npz"
+    (root / "zero.etr").symlink_to("/dev/zero")
+    files["zero.etr"] = root / "zero.etr"
+    folder = root / "with_fifo"
+    folder.mkdir()
+    shutil.copy(SHORT, folder / "good.etr")
+    os.mkfifo(folder / "pipe.etr")
+    files["with_fifo"] = folder
+    yfolder = root / "with_yaml_fifo"
+    yfolder.mkdir()
+    shutil.copy(SHORT, yfolder / "good.etr")
+    os.mkfifo(yfolder / "pipe.yaml")
+    files["with_yaml_fifo"] = yfolder
+    return files
+
+
+def row(name: str, args: list[str], code: int, fragment: str) -> Any:
+    return pytest.param(args, code, fragment, id=name)
+
+
+CASES = [
+    # item 7: non-regular inputs are named, never opened for reading
+    row("lint-fifo", ["lint", "{fifo.etr}"], 2, f"fifo.etr: {FIFO}"),
+    row("lint-dir-with-fifo", ["lint", "{with_fifo}"], 2, f"pipe.etr: {FIFO}"),
+    row("lint-dir-with-yaml-fifo", ["lint", "{with_yaml_fifo}"], 2, f"pipe.yaml: {FIFO}"),
+    row("lint-dev-zero", ["lint", "/dev/zero"], 2, "/dev/zero: it is a character device"),
+    row("lint-zero-link", ["lint", "{zero.etr}"], 2, "it is a character device"),
+    row("lint-requirements-fifo", ["lint", R, "--requirements", "{fifo.yaml}"], 2, FIFO),
+    row("fmt-fifo", ["fmt", "{fifo.etr}"], 2, f"fifo.etr: {FIFO}"),
+    row("fmt-dir-with-fifo", ["fmt", "{with_fifo}"], 2, f"pipe.etr: {FIFO}"),
+    row("graph-fifo", ["graph", "{fifo.etr}"], 2, f"fifo.etr: {FIFO}"),
+    row("convert-fifo", ["convert", "{fifo.yaml}", "--to", "etr"], 2, f"fifo.yaml: {FIFO}"),
+    row("sim-fifo", ["sim", "{fifo.etr}"], 2, FIFO),
+    row("sim-dev-zero", ["sim", "/dev/zero"], 2, "it is a character device"),
+    row("sim-course-fifo", ["sim", "{short}", "--course", "{fifo_course.yaml}"], 2, FIFO),
+    row("trials-fifo", ["trials", "{fifo.etr}", *TRIALS], 2, FIFO),
+    row("plot-fifo", ["plot", "{fifo.npz}", "-o", "{out}/x.png"], 2, FIFO),
+    row("trace-requirements-fifo", ["trace", R, "-r", "{fifo.yaml}"], 2, FIFO),
+    row("trace-strategy-fifo", ["trace", "{fifo.etr}", "-r", REQS], 2, FIFO),
+    # item 14: a symlink loop is described the same way everywhere
+    row("lint-loop", ["lint", "{loop.etr}"], 2, LOOP),
+    row("fmt-loop", ["fmt", "{loop.etr}"], 2, LOOP),
+    row("graph-loop", ["graph", "{loop.etr}"], 2, LOOP),
+    row("convert-loop", ["convert", "{loop.etr}", "--to", "yaml"], 2, LOOP),
+    row("sim-loop", ["sim", "{loop.etr}"], 2, LOOP),
+    row("trials-loop", ["trials", "{loop.etr}", *TRIALS], 2, LOOP),
+    row("plot-loop", ["plot", "{loop.npz}", "-o", "{out}/x.png"], 2, LOOP),
+    row("schema-out-loop", ["schema", "-o", "{loop.etr}"], 2, LOOP),
+    # item 2: an output that is an input, however it is spelled, is refused
+    row("convert-onto-input-respelled", ["convert", R, "--to", "yaml", "-o",
+                                         "strategies/../strategies/r_course.etr"], 2,
+        "refusing to overwrite the input file"),
+    row("sim-trace-onto-strategy", ["sim", "{short}", "--trace", "{short}"], 2,
+        "refusing to overwrite the input file"),
+    row("trace-out-onto-requirements", ["trace", R, "-r", REQS, "-o", f"./{REQS}"], 2,
+        "refusing to overwrite the input file"),
+]
+
+
+def expand(args: list[str], hostile: dict[str, Path], out: Path) -> list[str]:
+    values = {**{k: str(v) for k, v in hostile.items()}, "short": str(SHORT), "out": str(out)}
+    return [re.sub(r"\{([\w./]+)\}", lambda m: values[m.group(1)], a) for a in args]
+
+
+@pytest.mark.parametrize(("args", "code", "fragment"), CASES)
+def test_hostile_file(args: list[str], code: int, fragment: str, hostile: dict[str, Path],
+                      tmp_path: Path, capsys: pytest.CaptureFixture[str], watchdog: None) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    got: Outcome = run_cli(expand(args, hostile, out), capsys)
+    assert "Traceback" not in got.text
+    assert "internal error" not in got.text, got.text
+    assert got.code == code, got.text
+    assert fragment in got.text, got.text
+    assert sorted(p.name for p in out.rglob("*")) == []
+
+
+def test_the_respelled_input_is_left_as_it_was(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "d").mkdir()
+    (tmp_path / "e").mkdir()
+    src = tmp_path / "d" / "v.etr"
+    shutil.copy(ROOT / "examples" / "01_line_trace.etr", src)
+    before = src.read_bytes()
+    got = run_cli(["convert", str(src), "--to", "yaml", "-o", str(tmp_path / "e" / ".." / "d" / "v.etr")],
+                  capsys)
+    assert got.code == 2 and "refusing to overwrite" in got.err
+    assert src.read_bytes() == before
+
+
+# -- item 2: what is at the output path survives ----------------------------------------
+
+UNFORMATTED = "strategy demo\nplan {\n  section go {   do line_trace(edge=left) until course_distance >= 1000 mm }\n}\n"
+
+
+def test_fmt_write_through_a_symlink_formats_the_target_and_keeps_the_link(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    real = tmp_path / "real.etr"
+    real.write_text(UNFORMATTED)
+    real.chmod(0o640)
+    link = tmp_path / "link.etr"
+    link.symlink_to("real.etr")
+    got = run_cli(["fmt", "--write", str(link)], capsys)
+    assert got.code == 0, got.text
+    assert link.is_symlink() and os.readlink(link) == "real.etr"
+    assert real.read_text() != UNFORMATTED and "    do line_trace" in real.read_text()
+    assert real.stat().st_mode & 0o777 == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.etr", "real.etr"]
+
+
+def test_fmt_write_on_a_hard_link_keeps_the_link(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    one = tmp_path / "one.etr"
+    one.write_text(UNFORMATTED)
+    two = tmp_path / "two.etr"
+    os.link(one, two)
+    inode = one.stat().st_ino
+    got = run_cli(["fmt", "--write", str(two)], capsys)
+    assert got.code == 0, got.text
+    assert one.stat().st_ino == two.stat().st_ino == inode and one.stat().st_nlink == 2
+    assert one.read_text() == two.read_text() != UNFORMATTED
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.etr", "two.etr"]
+
+
+def test_output_onto_a_fifo_writes_into_it_and_leaves_the_fifo(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], watchdog: None) -> None:
+    import threading
+
+    pipe = tmp_path / "pipe.json"
+    os.mkfifo(pipe)
+    got_bytes: list[bytes] = []
+    reader = threading.Thread(target=lambda: got_bytes.append(pipe.read_bytes()), daemon=True)
+    reader.start()
+    got = run_cli(["schema", "-o", str(pipe)], capsys)
+    reader.join(20)  # a daemon: if the FIFO was replaced, the blocked reader cannot hold the run
+    assert got.code == 0, got.text
+    import stat
+
+    assert stat.S_ISFIFO(os.lstat(pipe).st_mode)  # not replaced by a plain file
+    assert got_bytes and got_bytes[0].startswith(b"{") and b'"$schema"' in got_bytes[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.json"]
+
+
+def test_output_dash_is_standard_output(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    got = run_cli(["convert", R, "--to", "yaml", "-o", "-"], capsys)
+    assert got.code == 0 and got.out.startswith("#") and "strategy:" in got.out
+    assert not (ROOT / "-").exists()
+    schema = run_cli(["schema", "-o", "-"], capsys)
+    assert schema.code == 0 and '"$schema"' in schema.out
+
+
+_KILL_WHILE_WRITING = """
+import os, signal, sys
+{prepare}
+from etrobo_dsl.fileio import atomic_output
+with atomic_output(sys.argv[1], "plot") as tmp:
+    with open(tmp, "wb") as fh:
+        fh.write(b"half a picture")
+        fh.flush()
+        os.kill(os.getpid(), signal.{signal})
+"""
+
+
+@pytest.mark.parametrize(("sig", "prepare"), [
+    ("SIGKILL", ""),                   # the anonymous temporary file vanishes with the process
+    ("SIGTERM", ""),
+    ("SIGTERM", "del os.O_TMPFILE"),   # a named temporary file: removed before the process ends
+    ("SIGHUP", "del os.O_TMPFILE"),
+])
+def test_a_write_killed_midway_leaves_no_temporary_file(tmp_path: Path, sig: str, prepare: str) -> None:
+    import subprocess
+    import sys
+
+    target = tmp_path / "run.png"
+    target.write_bytes(b"the old picture")
+    code = _KILL_WHILE_WRITING.format(prepare=prepare, signal=sig)
+    proc = subprocess.run([sys.executable, "-c", code, str(target)], cwd=ROOT, timeout=60,
+                          capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "Traceback" not in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.png"]
+    assert target.read_bytes() == b"the old picture"
