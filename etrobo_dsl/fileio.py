@@ -117,8 +117,16 @@ def read_input_bytes(path: str | os.PathLike[str], limit: int) -> bytes:
         kind = _kind(os.fstat(fd).st_mode)
         if kind is not None:
             raise UsageError(f"{p}: {input_problem(p) or 'it is ' + kind}")
-        try:
-            return fh.read(limit + 1)
+        chunks: list[bytes] = []
+        total = 0
+        try:  # in chunks: read(limit + 1) would allocate the whole limit up front
+            while total <= limit:
+                chunk = fh.read(min(1 << 20, limit + 1 - total))
+                if not chunk:
+                    break
+                chunks.append(chunk)
+                total += len(chunk)
+            return b"".join(chunks)
         except OSError as exc:
             raise UsageError(f"{p}: cannot read: {exc.strerror or exc}") from None
 

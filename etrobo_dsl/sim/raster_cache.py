@@ -13,13 +13,17 @@ geometry (mat, line, marks, grey markers), the pixel size, the blur kernel, the
 renderer's :data:`RENDERER_VERSION`, the source text of the drawing code and numpy's
 version — so a changed course or renderer never reads an old image. Files are written
 to a temporary name and renamed into place (trial workers may race to write the same
-one), read with ``allow_pickle=False``, and anything unreadable or of the wrong shape
-is ignored and drawn again.
+one). Nothing read back is trusted (:func:`load`): the file's size, its members, each
+image's shape and type (from its header, before decompressing, so a member claiming
+10^12 elements or a zip bomb costs nothing) and the SHA-256 of the pixels recorded
+beside them are checked; anything else is drawn again and rewritten.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
+import json
 import os
 import threading
 import zipfile
@@ -30,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from etrobo_dsl.fileio import cache_dir as _user_cache_dir
+from etrobo_dsl.fileio import read_cache_bytes
 
 #: bump when the drawing changes in a way the hashed source text would not show
 RENDERER_VERSION = 1
@@ -41,7 +46,7 @@ _code_digest: str | None = None
 
 def cache_dir() -> Path | None:
     """``$XDG_CACHE_HOME/etrobo-dsl/rasters`` (created), or ``None``: caching off or
-    the folder cannot be written."""
+    the folder cannot be read (a read-only one is read; saving into it fails quietly)."""
     return _user_cache_dir("rasters")
 
 
@@ -67,22 +72,67 @@ def key(parts: Any) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]
 
 
+#: the members of a cache file: the two images and what the file says about itself
+_MEMBERS = ("blurred.npy", "check.json", "img.npy")
+#: room for an ``.npy`` header (numpy pads it to 64 or 128 bytes; 4 KB is generous)
+_HEADER = 4096
+#: a cache file larger than this is not read (a course image packs to about 40 KB)
+MAX_FILE_BYTES = 64 << 20
+
+
+def _check(name: str, shape: tuple[int, ...], z: zipfile.ZipFile) -> bytes:
+    """The self-description a cache file carries: its key, the renderer, the shape, and
+    each image member's size and CRC-32 (which zipfile checks against the pixels as it
+    decompresses them), so pixels that are not the ones saved here are refused."""
+    members = {i.filename: [i.file_size, i.CRC] for i in z.infolist() if i.filename.endswith(".npy")}
+    return json.dumps({"renderer": RENDERER_VERSION, "key": name, "shape": list(shape),
+                       "members": members}, sort_keys=True).encode("utf-8")
+
+
+def _member(z: zipfile.ZipFile, member: str, shape: tuple[int, ...]) -> np.ndarray:
+    """One ``uint8`` image member, read only when its header says ``shape``; never more
+    bytes are decompressed than that shape holds (a zip bomb stops there), and all of
+    them are, so zipfile checks their CRC-32."""
+    size = int(np.prod(shape, dtype=np.int64))
+    info = z.getinfo(member)
+    if not size <= info.file_size <= size + _HEADER:  # the archive's claim, before reading
+        raise ValueError(f"{member}: {info.file_size} bytes, expected about {size}")
+    with z.open(info) as fh:
+        version = np.lib.format.read_magic(fh)
+        read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) else \
+            np.lib.format.read_array_header_2_0
+        got_shape, fortran, dtype = read_header(fh)
+        if tuple(got_shape) != shape or dtype != np.uint8 or fortran:
+            raise ValueError(f"{member}: {got_shape} {dtype}, expected {shape} uint8")
+        data = fh.read(size)
+        if len(data) != size or fh.read(1):  # exactly the pixels; EOF checks the CRC
+            raise ValueError(f"{member}: not {size} bytes of pixels")
+    return np.frombuffer(data, dtype=np.uint8).reshape(shape)  # read-only: callers copy to paint
+
+
 def load(name: str, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray] | None:
-    """The cached (unblurred, blurred) images under key ``name``, or ``None`` when
-    there is none, it cannot be read, or it is not two ``uint8`` images of ``shape``."""
+    """The cached (unblurred, blurred) images under key ``name``, or ``None`` (then they
+    are drawn again) when there is none or it fails any check: a regular file of at most
+    :data:`MAX_FILE_BYTES`, exactly the expected members, each ``uint8`` of ``shape``
+    (read from its header before any pixel is decompressed, and never more bytes than
+    that shape holds), and a record naming this key, renderer and shape with the CRC-32
+    of the very pixels read. A cache is never trusted."""
     folder = cache_dir()
     if folder is None:
         return None
-    path = folder / f"{name}.npz"
+    raw = read_cache_bytes(folder / f"{name}.npz", MAX_FILE_BYTES)
+    if raw is None:
+        return None  # absent, not a regular file, unreadable or too large
     try:
-        with np.load(path, allow_pickle=False) as z:
-            img, blurred = z["img"], z["blurred"]
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error):
-        return None  # absent or damaged: draw it again
-    for a in (img, blurred):
-        if a.dtype != np.uint8 or a.shape != shape:
-            return None
-    return img, blurred
+        with zipfile.ZipFile(io.BytesIO(raw)) as z:
+            if sorted(z.namelist()) != list(_MEMBERS) or z.getinfo("check.json").file_size > _HEADER:
+                return None
+            if z.read("check.json") != _check(name, shape, z):
+                return None  # another key, renderer or shape, or not these pixels
+            return _member(z, "img.npy", shape), _member(z, "blurred.npy", shape)
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error,
+            NotImplementedError, RuntimeError):
+        return None  # damaged or foreign: draw it again
 
 
 def save(name: str, img: np.ndarray, blurred: np.ndarray) -> bool:
@@ -96,9 +146,12 @@ def save(name: str, img: np.ndarray, blurred: np.ndarray) -> bool:
     try:
         with open(tmp, "wb") as fh:
             # compressed: a course image is ~10 MB raw but ~40 KB packed (mostly white)
-            np.savez_compressed(fh, img=img, blurred=blurred)
+            np.savez_compressed(fh, img=np.ascontiguousarray(img, np.uint8),
+                                blurred=np.ascontiguousarray(blurred, np.uint8))
+        with zipfile.ZipFile(tmp, "a") as z:  # the pixels' CRCs are known once written
+            z.writestr("check.json", _check(name, img.shape, z))
         os.replace(tmp, path)
-    except OSError:
+    except OSError:  # a read-only cache folder: the image is simply not kept
         try:
             tmp.unlink()
         except OSError:

@@ -195,3 +195,93 @@ def test_writers_racing_for_one_file_leave_a_good_one(cache: Path) -> None:
     assert loaded is not None
     assert np.array_equal(loaded[0], img) and np.array_equal(loaded[1], blurred)
     assert [p.suffix for p in cache.iterdir()] == [".npz"]
+
+
+# -- hostile cache files: nothing read back is trusted ------------------------------
+
+
+def _npy_header(shape: tuple[int, ...]) -> bytes:
+    import io
+
+    buf = io.BytesIO()
+    np.lib.format.write_array_header_1_0(buf, {"descr": "|u1", "fortran_order": False, "shape": shape})
+    return buf.getvalue()
+
+
+def _hostile(path: Path, kind: str, img: np.ndarray, blurred: np.ndarray) -> None:
+    import zipfile
+
+    if kind == "all-black":  # the right shape and type, wrong pixels: no record of them
+        np.savez_compressed(path, img=np.zeros_like(img), blurred=np.zeros_like(blurred))
+        return
+    if kind == "all-black-with-record":  # the good file's own record over black pixels
+        with zipfile.ZipFile(path) as z:
+            record = z.read("check.json")
+        np.savez_compressed(path, img=np.zeros_like(img), blurred=np.zeros_like(blurred))
+        with zipfile.ZipFile(path, "a") as z:
+            z.writestr("check.json", record)
+        return
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as z:
+        if kind == "claims-1e12":  # a header claiming 10^12 pixels, over a few bytes
+            z.writestr("img.npy", _npy_header((1_000_000, 1_000_000)) + b"\0" * 64)
+            z.writestr("blurred.npy", _npy_header((1_000_000, 1_000_000)) + b"\0" * 64)
+        elif kind == "zip-bomb":  # 300 MB of zeros packed into a few hundred KB
+            with z.open("img.npy", "w", force_zip64=True) as fh:
+                fh.write(_npy_header((1, 300 << 20)))
+                chunk = b"\0" * (1 << 20)
+                for _ in range(300):
+                    fh.write(chunk)
+            z.writestr("blurred.npy", _npy_header(blurred.shape) + blurred.tobytes())
+    with zipfile.ZipFile(path, "a") as z:
+        if kind in ("claims-1e12", "zip-bomb"):
+            z.writestr("check.json", b"{}")
+
+
+@pytest.mark.parametrize("kind", ["all-black", "all-black-with-record", "claims-1e12", "zip-bomb"])
+def test_a_hostile_cache_file_is_drawn_again_within_bounded_memory(cache: Path, kind: str) -> None:
+    import tracemalloc
+
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    (path,) = _files(cache)
+    img, blurred = R._base(course, 8.0)
+    _hostile(path, kind, img, blurred)
+    _new_process()
+    tracemalloc.start()
+    try:
+        assert raster_cache.load(R.disk_key(course, 8.0), img.shape) is None
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 4 * img.nbytes + (8 << 20), peak  # never the claimed size
+    again = R.raster_for(course, 8.0)
+    assert again.origin == "drawn, cached" and again.data == good
+    _new_process()
+    assert R.raster_for(course, 8.0).origin == "disk cache"  # the rewritten file is good
+
+
+def test_a_fifo_in_the_cache_is_not_read(cache: Path) -> None:
+    import os
+
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    shape = R._base(course, 8.0)[0].shape
+    (path,) = _files(cache)
+    path.unlink()
+    os.mkfifo(path)  # opening it for reading would block forever
+    _new_process()
+    assert raster_cache.load(R.disk_key(course, 8.0), shape) is None
+    _new_process()
+    assert R.raster_for(course, 8.0).data == good
+
+
+def test_a_read_only_cache_is_used(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    course = load_course("oval")
+    R.raster_for(course, 8.0)
+    _new_process()
+    real_access = os.access
+    # root writes anywhere: the folder is made "read-only" the way the code asks
+    monkeypatch.setattr(os, "access", lambda p, mode: False if mode & os.W_OK else real_access(p, mode))
+    assert R.raster_for(course, 8.0).origin == "disk cache"
