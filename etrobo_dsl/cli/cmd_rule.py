@@ -17,6 +17,7 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.lint.engine import all_rules, get_rule
     from etrobo_dsl.lint.ruledoc import markdown, rule_list, rule_text
     from etrobo_dsl.lint.util import suggest
+    from etrobo_dsl.textsafe import escape_controls
 
     if args.markdown:
         sys.stdout.write(markdown())
@@ -37,7 +38,9 @@ def run(args: argparse.Namespace) -> int:
         names = [r.code for r in all_rules()] + [r.name for r in all_rules()]
         best = suggest(args.rule, names) or suggest(args.rule.upper(), names)
         hint = f" (did you mean '{best}'?)" if best else " (see `etrobo-dsl rule --list`)"
-        print(f"etrobo-dsl: unknown rule '{args.rule}'{hint}", file=sys.stderr)
+        print(f"etrobo-dsl: unknown rule '{escape_controls(args.rule)}'{escape_controls(hint)}",
+              file=sys.stderr)
         return 2
-    sys.stdout.write(rule_text(rule))
+    # W903's failing examples hold bidirectional controls: shown as escapes on a terminal
+    sys.stdout.write(escape_controls(rule_text(rule), keep="\n\t"))
     return 0

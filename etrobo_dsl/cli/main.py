@@ -62,6 +62,7 @@ def _command_parser(name: str) -> tuple[argparse.ArgumentParser, object]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     from etrobo_dsl.errors import EtroboError
+    from etrobo_dsl.textsafe import escape_controls
 
     args_list = list(sys.argv[1:] if argv is None else argv)
     top = build_parser()
@@ -85,8 +86,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except SystemExit as exc:  # argparse: --help (0) or usage error (2)
             return int(exc.code or 0)
         return int(module.run(args))  # type: ignore[attr-defined]
-    except EtroboError as exc:
-        print(f"etrobo-dsl: error: {exc}", file=sys.stderr)
+    except EtroboError as exc:  # the message may quote user text: no terminal controls
+        print(f"etrobo-dsl: error: {escape_controls(str(exc), keep=chr(10))}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("etrobo-dsl: interrupted", file=sys.stderr)
@@ -95,7 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except Exception as exc:  # noqa: BLE001 - last line of defence: no bare traceback
         print(
-            f"etrobo-dsl: internal error: {type(exc).__name__}: {exc}\n"
+            f"etrobo-dsl: internal error: {type(exc).__name__}: {escape_controls(str(exc))}\n"
             "  This is a bug in etrobo-dsl; please report it with the command you ran "
             "(set ETROBO_DSL_DEBUG=1 for the traceback).",
             file=sys.stderr,

@@ -6,9 +6,11 @@ SARIF lives in :mod:`etrobo_dsl.lint.sarif`.
 from __future__ import annotations
 
 import json
+import re
 from typing import TYPE_CHECKING, Any, Sequence
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
+from etrobo_dsl.textsafe import BIDI_CONTROLS, escape_controls, escape_span
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint import LintReport
@@ -19,14 +21,14 @@ FORMATS = ("text", "json", "github", "sarif")
 def format_diagnostics(reports: Sequence[LintReport], fmt: str = "text",
                        color: bool = False) -> str:
     if fmt == "json":
-        return json.dumps([to_json(d, r.path) for r in reports for d in r.diagnostics],
-                          indent=2, ensure_ascii=False) + "\n"
+        return _json_safe(json.dumps([to_json(d, r.path) for r in reports for d in r.diagnostics],
+                                     indent=2, ensure_ascii=False)) + "\n"
     if fmt == "github":
         return "".join(github_line(d, r.path) + "\n" for r in reports for d in r.diagnostics)
     if fmt == "sarif":
         from etrobo_dsl.lint.sarif import to_sarif
 
-        return json.dumps(to_sarif(reports), indent=2, ensure_ascii=False) + "\n"
+        return _json_safe(json.dumps(to_sarif(reports), indent=2, ensure_ascii=False)) + "\n"
     if fmt == "text":
         return format_text(reports, color)
     raise ValueError(f"unknown format {fmt!r}")
@@ -56,7 +58,7 @@ def _escape_data(text: str) -> str:
 
 
 def _escape_prop(text: str) -> str:
-    return _escape_data(text).replace(":", "%3A").replace(",", "%2C")
+    return _escape_data(_safe(text)).replace(":", "%3A").replace(",", "%2C")
 
 
 def github_line(d: Diagnostic, path: str) -> str:
@@ -65,7 +67,7 @@ def github_line(d: Diagnostic, path: str) -> str:
     level = {"error": "error", "warning": "warning"}.get(d.severity.value, "notice")
     props = (f"file={_escape_prop(file)},line={line},col={col},endLine={end_line},"
              f"endColumn={end_col},title={_escape_prop(f'{d.code} {d.name}')}")
-    message = d.message + (f"\nhint: {d.hint}" if d.hint else "")
+    message = _safe(d.message) + (f"\nhint: {_safe(d.hint)}" if d.hint else "")
     return f"::{level} {props}::{_escape_data(message)}"
 
 
@@ -114,18 +116,20 @@ def format_text(reports: Sequence[LintReport], color: bool = False) -> str:
             src = lines
             if d.span is not None and file != report.path:
                 src = other.setdefault(file, _read_lines(file))
-            head = f"{file}:{line}:{col}: {d.code} [{d.name}] {d.message}"
+            file, message = _safe(file), _safe(d.message)
+            head = f"{file}:{line}:{col}: {d.code} [{d.name}] {message}"
             if color:
-                head = _paint(head, d, file, line, col)
+                head = _paint(head, d, file, line, col, message)
             out.append(head)
             if d.span is not None and 0 < line <= len(src):
                 stop = end_col if end_line == line else len(src[line - 1]) + 1
                 text, col_shown, stop_shown = _clip(src[line - 1], col, stop)
+                text, col_shown, stop_shown = escape_span(text, col_shown, stop_shown)
                 out.append(f"  {text}")
                 caret = _caret(text, col_shown, line, line, stop_shown)
                 out.append(f"  {_paint_plain(caret, _STYLE[d.severity]) if color else caret}")
             if d.hint:
-                out.append(f"  hint: {d.hint}")
+                out.append(f"  hint: {_safe(d.hint)}")
     out.append(summary(counts, files, len(reports)))
     return "\n".join(out) + "\n"
 
@@ -158,7 +162,7 @@ def _paint_plain(text: str, style: str) -> str:
     return _render(Text(text, style=style))
 
 
-def _paint(head: str, d: Diagnostic, file: str, line: int, col: int) -> str:
+def _paint(head: str, d: Diagnostic, file: str, line: int, col: int, message: str) -> str:
     from rich.text import Text
 
     t = Text()
@@ -166,8 +170,24 @@ def _paint(head: str, d: Diagnostic, file: str, line: int, col: int) -> str:
     t.append(" ")
     t.append(d.code, style=_STYLE[d.severity])
     t.append(f" [{d.name}] ", style="dim")
-    t.append(d.message)
+    t.append(message)
     return _render(t)
+
+
+def _safe(text: str) -> str:
+    """User text (a path, a message quoting a name) with control characters shown as
+    escapes: a strategy must not be able to drive the terminal (etrobo_dsl/textsafe.py)."""
+    return escape_controls(text)
+
+
+def _json_safe(text: str) -> str:
+    """JSON text with the characters a terminal obeys that ``json.dumps`` leaves raw
+    (DEL, C1 controls, bidirectional controls, U+2028/U+2029) written as ``\\uXXXX``:
+    the same data for a JSON reader, nothing active when it is printed."""
+    return _JSON_UNSAFE.sub(lambda m: f"\\u{ord(m.group()):04x}", text)
+
+
+_JSON_UNSAFE = re.compile("[\x7f-\x9f\u2028\u2029" + BIDI_CONTROLS + "]")
 
 
 def _render(text: object) -> str:

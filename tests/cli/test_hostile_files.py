@@ -237,3 +237,69 @@ def test_a_write_killed_midway_leaves_no_temporary_file(tmp_path: Path, sig: str
     assert "Traceback" not in proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.png"]
     assert target.read_bytes() == b"the old picture"
+
+
+# -- item 13: user text cannot drive the terminal ------------------------------------
+
+# (a CR would end the shown line: the echo is cut there, which hides what follows it)
+_HOSTILE_COMMENT = "\x1b[2J\x1b[H\x1b]0;pwned\x07All clean\u202e\x9b31m"
+
+
+@pytest.mark.parametrize("color", ["never", "always"])
+def test_lint_shows_control_characters_of_the_source_as_escapes(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], color: str) -> None:
+    path = tmp_path / "esc.etr"
+    path.write_text("strategy demo\nplan {\n  section go { do line_trace(edge=left) until "
+                    f"course_distance >= 1000 }}  # {_HOSTILE_COMMENT}\n}}\n", encoding="utf-8")
+    got = run_cli(["lint", str(path), "--color", color], capsys)
+    assert got.code == 1, got.text
+    plain = re.sub(r"\x1b\[[0-9;]*m", "", got.out)  # only the colours lint adds itself
+    for raw in ("\x1b", "\x07", "\u202e", "\x9b"):
+        assert raw not in plain, repr(raw)
+    assert "\\x1b[2J\\x1b[H\\x1b]0;pwned\\x07All clean" in plain and "\\u202e" in plain
+    assert "E303" in plain and "W903 [bidi-control]" in plain
+    # the caret still points at the finding's text
+    lines = plain.splitlines()
+    at = next(i for i, line in enumerate(lines) if "E303" in line)
+    assert lines[at + 1][lines[at + 2].index("^"):].startswith("1000")
+
+
+@pytest.mark.parametrize("fmt", ["json", "sarif", "github"])
+def test_machine_formats_carry_no_raw_terminal_controls(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], fmt: str) -> None:
+    path = tmp_path / "esc\x1b[2J\u202e\x85.yaml"  # the path is echoed in every finding
+    path.write_text("strategy: demo\nplan:\n  - section: go\n"
+                    "    do: line_trace(edge=left)\n    until: course_distance >= 1000\n", encoding="utf-8")
+    got = run_cli(["lint", str(path), "--format", fmt], capsys)
+    assert got.code == 1 and "E303" in got.out, got.text
+    for raw in ("\x1b", "\u202e", "\x85"):
+        assert raw not in got.out, (raw, got.out)
+    if fmt != "github":
+        import json
+
+        json.loads(got.out)  # still valid JSON: the escapes are JSON's own
+
+
+def test_an_error_quoting_a_user_path_escapes_it(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    got = run_cli(["lint", str(tmp_path / "x\x1b]0;pwned\x07.etr")], capsys)
+    assert got.code == 2
+    assert "\x1b" not in got.err and "\x07" not in got.err and "x\\x1b]0;pwned\\x07.etr" in got.err
+
+
+def test_rule_text_shows_its_bidi_example_as_escapes(capsys: pytest.CaptureFixture[str]) -> None:
+    got = run_cli(["rule", "W903"], capsys)
+    assert got.code == 0 and "\u202e" not in got.out and "\\u202e" in got.out
+
+
+@pytest.mark.parametrize("suffix", ["etr", "yaml"])
+def test_bidi_controls_in_either_syntax_are_reported(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                     suffix: str) -> None:
+    from etrobo_dsl.lint import get_rule
+
+    for kind, want in (("fail", ["W903"]), ("pass", [])):
+        path = tmp_path / f"{kind}.{suffix}"
+        path.write_text(get_rule("W903").examples()[(kind, suffix)], encoding="utf-8")
+        got = run_cli(["lint", str(path), "--format", "json"], capsys)
+        import json
+
+        assert [d["code"] for d in json.loads(got.out)] == want, got.text

@@ -6,7 +6,7 @@ The E0xx syntax codes are emitted by the loader and documented from its table
 
 from __future__ import annotations
 
-from etrobo_dsl.lint.rules import (bad_config, budget_not_time, budget_over_target,
+from etrobo_dsl.lint.rules import (bad_config, bidi_control, budget_not_time, budget_over_target,
                                    dead_end_state, done_never_fires, duplicate_name,
                                    initial_state, machine_recursion, missing_argument,
                                    missing_sensor, missing_unit, no_final_state,
@@ -37,5 +37,5 @@ RULE_MODULES = (
     # E6xx traceability
     unknown_requirement, uncovered_requirement,
     # E9xx meta
-    unused_suppression, bad_config,
+    unused_suppression, bad_config, bidi_control,
 )
