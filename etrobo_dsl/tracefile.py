@@ -159,9 +159,32 @@ def load_trace(path: str | Path) -> Trace:
     missing = [c for c in COLUMNS if c not in cols]
     if missing:
         raise UsageError(f"{p}: trace lacks columns {', '.join(missing)}")
+    _check_columns(p, cols)
     try:
         events = [Event(float(e[0]), str(e[1]), str(e[2]), str(e[3])) for e in meta.get("events", [])]
         return Trace(cols, events, list(meta.get("labels", [""])), dict(meta.get("meta", {})))
     except (TypeError, ValueError, IndexError):
         raise UsageError(f"{p}: damaged trace file (its events or labels cannot be read)",
                          hint="write it again with 'etrobo-dsl sim --trace FILE'") from None
+
+
+def _check_columns(p: Path, cols: dict[str, np.ndarray]) -> None:
+    """Every column one-dimensional, numeric and as long as ``t_s``; labels finite
+    whole numbers. A hand-made or damaged trace is refused here with the column's name,
+    not deep inside the plotting code (a ragged column, a 2-D one, one of strings)."""
+    rows = None
+    for name in COLUMNS:
+        a = cols[name]
+        why = None
+        if a.ndim != 1:
+            why = f"is {a.ndim}-dimensional {a.shape}, not one value per row"
+        elif a.dtype.kind not in "biuf":
+            why = f"holds {a.dtype} values, not numbers"
+        elif rows is not None and len(a) != rows:
+            why = f"has {len(a)} rows, but t_s has {rows}"
+        elif name == "label" and len(a) and not (np.isfinite(a).all() and (a == np.round(a)).all()):
+            why = "holds values that are not whole numbers (label indexes)"
+        if why is not None:
+            raise UsageError(f"{p}: damaged trace file: column {name} {why}",
+                             hint="write it again with 'etrobo-dsl sim --trace FILE'")
+        rows = len(a) if rows is None else rows

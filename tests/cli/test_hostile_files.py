@@ -303,3 +303,47 @@ def test_bidi_controls_in_either_syntax_are_reported(tmp_path: Path, capsys: pyt
         import json
 
         assert [d["code"] for d in json.loads(got.out)] == want, got.text
+
+
+# -- items 8 and 14: hand-made or damaged traces given to plot -------------------------
+
+
+def _write_trace(good: Path, out: Path, **columns: Any) -> Path:
+    import json
+
+    import numpy as np
+
+    with np.load(good, allow_pickle=False) as z:
+        cols = {k: z[k] for k in z.files}
+    meta = json.loads(str(cols.pop("meta_json")))
+    n = len(cols["t_s"])
+    for name, make in columns.items():
+        cols[name] = make(cols[name], n)
+    np.savez(out, meta_json=np.array(json.dumps(meta)), **cols)
+    return out
+
+
+@pytest.mark.parametrize(("name", "change", "fragment"), [
+    ("ragged", {"light_raw": lambda a, n: a[:-5]}, "column light_raw has"),
+    ("ragged-time", {"t_s": lambda a, n: a[:-5]}, "but t_s has"),
+    ("two-d", {"t_s": lambda a, n: __import__("numpy").stack([a, a], axis=1)}, "column t_s is 2-dimensional"),
+    ("strings", {"label": lambda a, n: __import__("numpy").array(["a"] * n)}, "column label holds <U1 values"),
+    ("nan-label", {"label": lambda a, n: a * float("nan")}, "column label holds values that are not whole"),
+])
+def test_plot_refuses_a_damaged_trace_by_column(name: str, change: dict[str, Any], fragment: str,
+                                                good_trace: Path, tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    trace = _write_trace(good_trace, tmp_path / f"{name}.npz", **change)
+    got = run_cli(["plot", str(trace), "-o", str(tmp_path / "x.png")], capsys)
+    assert "internal error" not in got.text and "Traceback" not in got.text, got.text
+    assert got.code == 2 and "damaged trace file" in got.err and fragment in got.err, got.text
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_plot_of_nan_columns_prints_no_numpy_warning(good_trace: Path, tmp_path: Path) -> None:
+    from .conftest import run_process
+
+    nan = {c: (lambda a, n: a * float("nan")) for c in ("x_mm", "y_mm", "light_raw", "speed_mm_s", "t_s")}
+    trace = _write_trace(good_trace, tmp_path / "nan.npz", **nan)
+    got = run_process(["plot", str(trace), "-o", str(tmp_path / "x.png")])  # PYTHONWARNINGS=default
+    assert got.code == 0 and "Warning" not in got.err, got.text
