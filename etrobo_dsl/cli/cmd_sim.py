@@ -195,12 +195,19 @@ def _console() -> Console:
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
     """The human summary of one run: score, plan items against budgets, difficult
     sections cleared or not and why, the failure."""
+    from rich.markup import escape
+
+    from etrobo_dsl.textsafe import escape_controls
+
+    def user(text: Any) -> str:  # a path or --set text: no markup, no terminal controls
+        return escape(escape_controls(str(text)))
+
     con = _console()
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
-    con.print(f"[bold]{r['strategy']}[/] ({r['path']}) on course [bold]{r['course']}[/], "
+    con.print(f"[bold]{user(r['strategy'])}[/] ({user(r['path'])}) on course [bold]{user(r['course'])}[/], "
               f"seed {r['seed']}: {done}")
     if r.get("overrides"):
-        con.print("  overrides: " + ", ".join(r["overrides"]))
+        con.print("  overrides: " + ", ".join(user(o) for o in r["overrides"]))
     con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
               f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
     plan = [s for s in r["sections"] if s.get("kind") == "plan"]

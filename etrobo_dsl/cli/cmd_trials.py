@@ -177,12 +177,15 @@ def run(args: argparse.Namespace) -> int:
     check_course(path, lint, args.course)
     trials = make_trials(path, args.trials, base_seed=args.seed, course=args.course,
                          overrides=sets, randomize=randomize)
-    report = execute_all(args, trials, f"trials {path.name}")
+    from etrobo_dsl.textsafe import escape_controls
+
+    report = execute_all(args, trials, f"trials {escape_controls(path.name)}")
     summary = summarize(report.records)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         setting = " ".join(f"{k}={v}" for k, v in sets)
-        print(format_summary(summary, title=f"{path} (seed {args.seed}, randomize "
-                             f"{','.join(randomize) or 'none'}{', ' + setting if setting else ''})"))
+        title = f"{path} (seed {args.seed}, randomize {','.join(randomize) or 'none'}" \
+                f"{', ' + setting if setting else ''})"
+        print(format_summary(summary, title=escape_controls(title)))  # the path is user text
     return exit_status(report)

@@ -347,3 +347,14 @@ def test_plot_of_nan_columns_prints_no_numpy_warning(good_trace: Path, tmp_path:
     trace = _write_trace(good_trace, tmp_path / "nan.npz", **nan)
     got = run_process(["plot", str(trace), "-o", str(tmp_path / "x.png")])  # PYTHONWARNINGS=default
     assert got.code == 0 and "Warning" not in got.err, got.text
+
+
+@pytest.mark.parametrize("command", [["sim"], ["trials", *TRIALS]])
+def test_run_reports_escape_a_hostile_strategy_path(command: list[str], tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "e\x1b]0;pwned\x07[red].etr"
+    shutil.copy(SHORT, path)
+    got = run_cli([command[0], str(path), *command[1:]], capsys)
+    assert "internal error" not in got.text, got.text
+    assert "\x1b" not in got.text and "\x07" not in got.text, got.text
+    assert "e\\x1b]0;pwned\\x07[red].etr" in got.out, got.text
