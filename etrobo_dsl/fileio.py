@@ -152,9 +152,15 @@ def refuse_same_file(output: str | os.PathLike[str] | None, *inputs: str | os.Pa
 
 # -- outputs ----------------------------------------------------------------------
 
+#: names of this process's own open files (``/dev/stdout`` even when redirected to a file)
+_OWN_FDS = ("/dev/stdout", "/dev/stderr", "/dev/fd/", "/proc/self/fd/")
+
+
 def is_stream(path: str | os.PathLike[str]) -> bool:
-    """``-`` or an existing target that is not a regular file (device, FIFO)."""
-    if os.fspath(path) == "-":
+    """``-``, ``/dev/stdout`` and its kin, or an existing target that is not a regular
+    file (a device, a FIFO): written in place, never replaced."""
+    name = os.fspath(path)
+    if name == "-" or name.startswith(_OWN_FDS) and os.path.exists(name):
         return True
     try:
         return not stat.S_ISREG(os.stat(path).st_mode) and not os.path.isdir(path)
@@ -343,7 +349,7 @@ def atomic_output(path: str | Path, what: str) -> Iterator[str]:
                 tmp.copy_into(os.fspath(p) if in_place else os.fspath(real))
             else:
                 tmp.rename_onto(real)
-    except OutputError:
+    except (OutputError, BrokenPipeError):  # a closed pipe (`| head`) ends quietly, as for print
         raise
     except OSError as exc:
         raise _fail(p, what, exc) from None

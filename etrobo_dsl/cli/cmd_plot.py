@@ -29,5 +29,6 @@ def run(args: argparse.Namespace) -> int:
     trace = load_trace(args.trace)
     course = load_course(args.course) if args.course else course_of(trace)
     path = plot_run(trace, course, out, title=args.title, dpi=args.dpi)
-    print(f"wrote {path}")
+    if out != "-":  # with `-o -` standard output is the picture itself
+        print(f"wrote {path}")
     return 0

@@ -358,3 +358,28 @@ def test_run_reports_escape_a_hostile_strategy_path(command: list[str], tmp_path
     assert "internal error" not in got.text, got.text
     assert "\x1b" not in got.text and "\x07" not in got.text, got.text
     assert "e\\x1b]0;pwned\\x07[red].etr" in got.out, got.text
+
+
+def test_dev_stdout_redirected_to_a_file_is_written_in_place(tmp_path: Path) -> None:
+    import stat
+    import subprocess
+    import sys
+
+    target = tmp_path / "out.json"
+    with open(target, "wb") as fh:
+        inode = os.fstat(fh.fileno()).st_ino
+        subprocess.run([sys.executable, "-m", "etrobo_dsl", "schema", "-o", "/dev/stdout"], cwd=ROOT,
+                       stdout=fh, timeout=60, check=True)
+    assert target.stat().st_ino == inode and b'"$schema"' in target.read_bytes()
+    assert stat.S_ISLNK(os.lstat("/dev/stdout").st_mode) or stat.S_ISCHR(os.stat("/dev/stdout").st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.json"]
+
+
+def test_plot_to_standard_output_is_the_picture_alone(good_trace: Path) -> None:
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "etrobo_dsl", "plot", str(good_trace), "-o", "-"], cwd=ROOT,
+                          capture_output=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith(b"\x89PNG\r\n\x1a\n") and proc.stdout.endswith(b"IEND\xaeB`\x82")
