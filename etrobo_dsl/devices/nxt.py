@@ -4,11 +4,11 @@ The host sends direct commands each control period: motor powers out
 (SETOUTPUTSTATE), encoders in (GETOUTPUTSTATE), the light and touch sensors in
 (GETINPUTVALUES), the ultrasonic sensor over I2C (LSWRITE/LSGETSTATUS/LSREAD) no
 faster than the profile's sonar period, the battery level once a second. Each direct
-command is a round trip (about 30 ms over Bluetooth, FACTS.md), so the loop period is
+command is a round trip (about 30 ms over Bluetooth, docs/facts.md), so the loop period is
 much longer than nxtOSEK's on-brick 4 ms: set ``devices.nxt.period_ms`` in the
 profile (or ``run --period``) for your link.
 
-Light: the NXT light sensor's raw 10-bit value, *darker = larger* (FACTS: black 591,
+Light: the NXT light sensor's raw 10-bit value, *darker = larger* (docs/facts.md: black 591,
 white 542); calibration normalises it. There is no gyro on the NXTrike: the gyro reads
 0 and is not among the device's sensors, so a strategy that needs it is refused.
 
@@ -102,6 +102,10 @@ class NXTDevice(PacedAdapter):
         connect_timeout_s: float = CONNECT_TIMEOUT_S,
     ) -> None:
         self.lib = _import_nxt()
+        if profile.differential:
+            raise DeviceError(f"nxt: robot profile {profile.name!r} is a differential drive; the nxt "
+                              "backend drives a steered trike (three motors)",
+                              hint="run a two-wheel robot with the ev3dev backend")
         self._init_pacing(profile, DEFAULT_PORTS, clock=clock, sleep=sleep, prompt=prompt, period_s=period_s)
         self.address = address or "any address (USB, then Bluetooth)"
         self._connect = connect or (None if brick is not None else self._locate(address))
