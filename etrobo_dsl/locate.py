@@ -16,6 +16,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from etrobo_dsl.fileio import input_problem
+
 __all__ = ["course_file_problem", "course_file_time_limit", "is_path", "resolve",
            "strategy_course", "strategy_robot"]
 
@@ -55,10 +57,11 @@ def strategy_robot(strategy: object, strategy_path: str | os.PathLike[str] | Non
 def _read_course_yaml(path: str) -> tuple[Any, str | None]:
     """The YAML of a course file and ``None``, or ``None`` and what is wrong with it."""
     p = Path(path)
-    if not p.exists():
+    problem = input_problem(p, missing="not found")
+    if problem == "not found":
         return None, f"course file {path!r} not found"
-    if not p.is_file():
-        return None, f"course file {path!r} is not a file"
+    if problem is not None:  # a FIFO would hang the read: named, never opened
+        return None, f"course file {path!r} is not a file: {problem}"
     import yaml
 
     try:
