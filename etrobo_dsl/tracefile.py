@@ -26,7 +26,7 @@ import numpy as np
 
 from etrobo_dsl.errors import UsageError
 # re-exported: these lived here first and callers import them from this module
-from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path  # noqa: F401
+from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path, input_problem  # noqa: F401
 
 #: the columns every trace has, in row order
 COLUMNS: tuple[str, ...] = ("t_s", "x_mm", "y_mm", "heading_deg", "light_raw", "sonar_cm",
@@ -150,7 +150,11 @@ def load_trace(path: str | Path) -> Trace:
     if p.is_dir():
         raise UsageError(f"{p}: is a directory, not a trace file",
                          hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
-    if not p.is_file():
+    problem = input_problem(p)
+    if problem not in (None, "no such file"):  # a FIFO would hang np.load
+        raise UsageError(f"{p}: cannot read the trace: {problem}",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
+    if problem is not None:
         old = p.with_name(p.name + ".npz")
         # earlier versions appended ".npz" to the name given to --trace
         hint = f"there is {str(old)!r}: pass that name" if p.suffix != ".npz" and old.is_file() \
@@ -170,9 +174,32 @@ def load_trace(path: str | Path) -> Trace:
     missing = [c for c in COLUMNS if c not in cols]
     if missing:
         raise UsageError(f"{p}: trace lacks columns {', '.join(missing)}")
+    _check_columns(p, cols)
     try:
         events = [Event(float(e[0]), str(e[1]), str(e[2]), str(e[3])) for e in meta.get("events", [])]
         return Trace(cols, events, list(meta.get("labels", [""])), dict(meta.get("meta", {})))
     except (TypeError, ValueError, IndexError):
         raise UsageError(f"{p}: damaged trace file (its events or labels cannot be read)",
                          hint="write it again with 'etrobo-dsl sim --trace FILE'") from None
+
+
+def _check_columns(p: Path, cols: dict[str, np.ndarray]) -> None:
+    """Every column one-dimensional, numeric and as long as ``t_s``; labels finite
+    whole numbers. A hand-made or damaged trace is refused here with the column's name,
+    not deep inside the plotting code (a ragged column, a 2-D one, one of strings)."""
+    rows = None
+    for name in COLUMNS:
+        a = cols[name]
+        why = None
+        if a.ndim != 1:
+            why = f"is {a.ndim}-dimensional {a.shape}, not one value per row"
+        elif a.dtype.kind not in "biuf":
+            why = f"holds {a.dtype} values, not numbers"
+        elif rows is not None and len(a) != rows:
+            why = f"has {len(a)} rows, but t_s has {rows}"
+        elif name == "label" and len(a) and not (np.isfinite(a).all() and (a == np.round(a)).all()):
+            why = "holds values that are not whole numbers (label indexes)"
+        if why is not None:
+            raise UsageError(f"{p}: damaged trace file: column {name} {why}",
+                             hint="write it again with 'etrobo-dsl sim --trace FILE'")
+        rows = len(a) if rows is None else rows

@@ -84,6 +84,7 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
     from etrobo_dsl.simulate import simulate
 
     from etrobo_dsl.sim.plot import check_image_path
+    from etrobo_dsl.fileio import refuse_same_file
     from etrobo_dsl.tracefile import check_output_path
 
     # every output path is checked before the first run: a typo costs no simulation
@@ -96,6 +97,8 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             check_output_path(trace_i, "trace")
         if plot_i:
             check_image_path(plot_i)
+        refuse_same_file(trace_i, *paths)  # `--trace r.etr` would destroy the strategy
+        refuse_same_file(plot_i, *paths)
         for out in (trace_i, plot_i):
             if out and out in seen:  # a/x.etr and b/x.etr: the second run would overwrite the first's
                 from etrobo_dsl.errors import UsageError
@@ -265,12 +268,17 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
     from rich.markup import escape
     from rich.table import Table
 
+    from etrobo_dsl.textsafe import escape_controls
+
+    def user(text: Any) -> str:  # a path or --set text: no markup, no terminal controls
+        return escape(escape_controls(str(text)))
+
     con = _console()
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
-    con.print(f"[bold]{r['strategy']}[/] ({r['path']}) on course [bold]{r['course']}[/], "
+    con.print(f"[bold]{user(r['strategy'])}[/] ({user(r['path'])}) on course [bold]{user(r['course'])}[/], "
               f"seed {r['seed']}: {done}")
     if r.get("overrides"):
-        con.print("  overrides: " + ", ".join(r["overrides"]))
+        con.print("  overrides: " + ", ".join(user(o) for o in r["overrides"]))
     con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
               f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
     if r.get("reason"):

@@ -125,6 +125,7 @@ def load_trial_fn(spec: str | None) -> Callable[..., Any]:
 
 def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tuple[str, ...]]:
     """Checks every run does before any trial: the file, the options, ``--set``."""
+    from etrobo_dsl.fileio import input_problem
     from etrobo_dsl.trials.executor import check_scheduler_address, check_workers
     from etrobo_dsl.trials.spec import check_trial_count
     from etrobo_dsl.trials.store import check_results_path
@@ -133,8 +134,9 @@ def prepare(args: argparse.Namespace) -> tuple[Path, list[tuple[str, str]], tupl
     if path.is_dir():
         raise UsageError(f"{path}: is a directory, not a strategy file",
                          hint="give one .etr or .yaml file (`etrobo-dsl lint DIR` checks a whole folder)")
-    if not path.is_file():
-        raise UsageError(f"{path}: no such strategy file")
+    problem = input_problem(path, missing="no such strategy file")
+    if problem is not None:  # a FIFO, a device, a symlink loop: named, never read
+        raise UsageError(f"{path}: {problem}")
     check_trial_count(args.trials)
     if args.workers is not None:
         check_workers(args.workers)
@@ -225,14 +227,17 @@ def run(args: argparse.Namespace) -> int:
                                       overrides=sets, randomize=randomize), start_options(args))
     if args.traces:
         trials = with_traces(trials, args.traces)
-    report = execute_all(args, trials, f"trials {path.name}")
+    from etrobo_dsl.textsafe import escape_controls
+
+    report = execute_all(args, trials, f"trials {escape_controls(path.name)}")
     summary = summarize(report.records)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         setting = " ".join(f"{k}={v}" for k, v in sets)
-        print(format_summary(summary, title=f"{path} (seed {args.seed}, randomize "
-                             f"{','.join(randomize) or 'none'}{', ' + setting if setting else ''})"))
+        title = f"{path} (seed {args.seed}, randomize {','.join(randomize) or 'none'}" \
+                f"{', ' + setting if setting else ''})"
+        print(format_summary(summary, title=escape_controls(title)))  # the path is user text
     return exit_status(report)
 
 
