@@ -28,7 +28,7 @@ from etrobo_dsl.errors import DeviceError, StrategyError, UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
 
 #: the profile a backend uses when neither --robot nor the strategy names one
-DEFAULT_ROBOT = {"ev3dev": "ev3", "nxt": "nxtrike"}
+DEFAULT_ROBOT = {"ev3dev": "ev3", "nxt": "nxtrike", "etrobo-python": "hackev"}
 
 
 def positive_float(unit: str) -> Any:
@@ -49,7 +49,22 @@ def positive_float(unit: str) -> Any:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("strategy", help="strategy file (.etr or .yaml)")
-    parser.add_argument("--device", required=True, choices=("ev3dev", "nxt"), help="device backend")
+    parser.add_argument("--device", required=True, choices=("ev3dev", "nxt", "etrobo-python"),
+                        help="device backend")
+    parser.add_argument("--backend", choices=("simulator", "raspike_art", "raspike"), default="simulator",
+                        help="etrobo-python: the official simulator (or etrobo-dsl sim-server), "
+                             "RasPike-ART or RasPike (default simulator)")
+    parser.add_argument("--side", choices=("left", "right"), default="left",
+                        help="etrobo-python simulator: the course side (left: UDP 54001/54002, "
+                             "right: 54003/54004; default left)")
+    parser.add_argument("--host", metavar="HOST",
+                        help="etrobo-python simulator: the simulator's address (default: the "
+                             "library's, 127.0.0.1)")
+    parser.add_argument("--peer-timeout", type=positive_float("s"), default=5.0, metavar="S",
+                        help="etrobo-python: end the run when the peer is silent for S seconds "
+                             "(the library's timeout; default 5)")
+    parser.add_argument("--etrobo-log", metavar="FILE",
+                        help="etrobo-python: write the library's binary run log to FILE")
     parser.add_argument("--address", metavar="ADDR",
                         help="nxt: usb, a Bluetooth address 00:16:53:..., HOST:PORT of nxt-server, or the "
                              "brick's name; ev3dev: the device tree (default /sys/class)")
@@ -76,11 +91,12 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(args.trace, "trace")  # the trace is written to exactly this name
     strategy, parsed = _checked(path, args.overrides)
     profile = load_robot(args.robot or strategy.robot or DEFAULT_ROBOT[args.device])
-    if args.device not in profile.section("devices"):
-        raise DeviceError(f"robot profile {profile.name!r} has no devices.{args.device} section "
+    section = args.backend if args.device == "etrobo-python" else args.device
+    if section not in profile.section("devices"):
+        raise DeviceError(f"robot profile {profile.name!r} has no devices.{section} section "
                           f"(which ports the motors and sensors are on)",
                           hint=f"use --robot {DEFAULT_ROBOT[args.device]}, or add the section to the profile")
-    _check_device_sensors(path, strategy, profile, args.device)
+    _check_device_sensors(path, strategy, profile, section)
     from etrobo_dsl.devices.calibrate import StreamPrompt
 
     prompt = StreamPrompt()
@@ -94,8 +110,17 @@ def run(args: argparse.Namespace) -> int:
         device: Any = rehearsal.device()
         prompt_used = None
     else:
-        device = open_device(args.device, profile, args.address, args.period, prompt)
-        prompt_used = prompt
+        if args.device == "etrobo-python":
+            from etrobo_dsl.devices.etrobo import EtroboPythonDevice
+
+            period_s = args.period / 1000.0 if args.period else None
+            device = EtroboPythonDevice(profile, backend=args.backend, course=args.side, host=args.host,
+                                        period_s=period_s, prompt=prompt, logfile=args.etrobo_log,
+                                        timeout_s=args.peer_timeout)
+            prompt_used = None if args.backend == "simulator" else prompt
+        else:
+            device = open_device(args.device, profile, args.address, args.period, prompt)
+            prompt_used = prompt
     meta = {"strategy": strategy.name, "path": path, "device": args.device, "robot": profile.name,
             "address": args.address or "", "overrides": list(args.overrides)}
     origin = (0.0, 0.0, 0.0)
@@ -280,8 +305,10 @@ def _check_device_sensors(path: str, strategy: Any, profile: RobotProfile, backe
 
     if backend == "ev3dev":
         from etrobo_dsl.devices.ev3dev import DEFAULT_PORTS
-    else:
+    elif backend == "nxt":
         from etrobo_dsl.devices.nxt import DEFAULT_PORTS
+    else:  # an etrobo-python backend
+        from etrobo_dsl.devices.etrobo import DEFAULT_PORTS
     have = set(device_config(profile, backend, DEFAULT_PORTS).sensors) & set(profile.sensors)
     data = {**profile.data, "name": f"{profile.name} on {backend}", "sensors": sorted(have)}
     with tempfile.TemporaryDirectory() as tmp:

@@ -31,6 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "sweep": ("cmd_sweep", "run trials over a parameter grid"),
     "trace": ("cmd_trace", "print the requirements traceability matrix"),
     "run": ("cmd_run", "run a strategy on a robot through a device backend"),
+    "sim-server": ("cmd_sim_server", "stand in for the official simulator (UDP) on loopback"),
     "courses": ("cmd_courses", "list the shipped courses and robot profiles"),
 }
 
