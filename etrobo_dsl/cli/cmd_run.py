@@ -67,7 +67,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="etrobo-python: write the library's binary run log to FILE")
     parser.add_argument("--address", metavar="ADDR",
                         help="nxt: usb, a Bluetooth address 00:16:53:..., HOST:PORT of nxt-server, or the "
-                             "brick's name; ev3dev: the device tree (default /sys/class)")
+                             "brick's name; ev3dev: the device tree (default /sys/class); "
+                             "etrobo-python raspike_art/raspike: the hub's serial port "
+                             "(default the library's, /dev/USB_SPIKE)")
     parser.add_argument("--robot", metavar="PROFILE", help="robot profile (default: the strategy's, "
                         "else ev3 for ev3dev and nxtrike for nxt)")
     parser.add_argument("--trace", metavar="FILE", help="write the run's trace (.npz) for 'etrobo-dsl plot'")
@@ -116,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
             period_s = args.period / 1000.0 if args.period else None
             device = EtroboPythonDevice(profile, backend=args.backend, course=args.side, host=args.host,
                                         period_s=period_s, prompt=prompt, logfile=args.etrobo_log,
-                                        timeout_s=args.peer_timeout)
+                                        timeout_s=args.peer_timeout, serial=args.address)
             prompt_used = None if args.backend == "simulator" else prompt
         else:
             device = open_device(args.device, profile, args.address, args.period, prompt)

@@ -41,6 +41,8 @@ BACKENDS = ("simulator", "raspike_art", "raspike")
 #: the conventional wiring of the official simulator's robot, overridden by the profile
 DEFAULT_PORTS = {"right_motor": "B", "left_motor": "C", "arm_motor": "A", "touch": "1",
                  "light": "2", "sonar": "3", "gyro": "4"}
+#: on a SPIKE hub (RasPike-ART, RasPike) the profile names every port; the gyro is the hub's IMU
+HUB_PORTS = {"gyro": "hub"}
 #: at most this many periods of the last WINDOW may be skipped by the peer
 MAX_SKIPPED, WINDOW = 5, 100
 _DEVICE_TYPES = {"left_motor": "Motor", "right_motor": "Motor", "light": "ColorSensor",
@@ -61,7 +63,8 @@ class EtroboPythonDevice:
 
     def __init__(self, profile: RobotProfile, *, backend: str = "simulator", course: str = "left",
                  host: str | None = None, period_s: float | None = None,
-                 timeout_s: float = 5.0, prompt: Any = None, logfile: str | None = None) -> None:
+                 timeout_s: float = 5.0, prompt: Any = None, logfile: str | None = None,
+                 serial: str | None = None) -> None:
         if backend not in BACKENDS:
             raise DeviceError(f"unknown etrobo-python backend {backend!r}",
                               hint=f"use one of {', '.join(BACKENDS)}")
@@ -71,10 +74,17 @@ class EtroboPythonDevice:
         self.lib = lib
         self.profile = profile
         self.backend = backend
-        self.config = device_config(profile, backend, DEFAULT_PORTS)
+        self.config = device_config(profile, backend,
+                                    DEFAULT_PORTS if backend == "simulator" else HUB_PORTS)
+        section = profile.section("devices").get(backend, {}) or {}
+        #: motors mounted the other way round (a mirrored left motor): etrobo-python's ReversedMotor
+        self.reversed = set(section.get("reversed", []) or [])
+        sonar = profile.section("sonar")
+        self.sonar_mm = sonar.get("unit") == "mm"
+        self.nothing_mm = float(sonar.get("nothing_mm", 2000))
         self.period_s = period_s or self.config.period_s
         self.course, self.host, self.timeout_s = course, host, timeout_s
-        self.prompt, self.logfile = prompt, logfile
+        self.prompt, self.logfile, self.serial = prompt, logfile, serial
         self._readings: queue.Queue[Reading | BaseException] = queue.Queue(maxsize=1)
         self._commands: queue.Queue[tuple[float, float]] = queue.Queue(maxsize=1)
         self._command = (0.0, 0.0)
@@ -89,8 +99,8 @@ class EtroboPythonDevice:
         ports = self.config.ports
         self.roles = [r for r in _DEVICE_TYPES if ports.get(r)]
         for role in self.roles:
-            self.robot.add_device(role, device_type=getattr(lib, _DEVICE_TYPES[role]),
-                                  port=str(ports[role]))
+            kind = "ReversedMotor" if role in self.reversed else _DEVICE_TYPES[role]
+            self.robot.add_device(role, device_type=getattr(lib, kind), port=str(ports[role]))
         self.robot.add_handler(self._handler)
         self._thread = threading.Thread(target=self._dispatch, name="etrobo-python", daemon=True)
         self._thread.start()
@@ -103,8 +113,9 @@ class EtroboPythonDevice:
                 from etrobo_python.backends.simulator import dispatcher
 
                 dispatcher._get_remote_address = lambda: self.host  # the library's own address hook
+            extra = {"port": self.serial} if self.serial else {}
             self.robot.dispatch(interval=self.period_s, course=self.course,
-                                timeout=self.timeout_s, logfile=self.logfile)
+                                timeout=self.timeout_s, logfile=self.logfile, **extra)
         except BaseException as exc:  # noqa: BLE001 - handed to the runtime's thread
             self._hand(exc)
         finally:
@@ -173,7 +184,9 @@ class EtroboPythonDevice:
         light = d["light"].get_brightness() if "light" in d else 0.0
         left = d["left_motor"].get_count() if "left_motor" in d else 0.0
         right = d["right_motor"].get_count() if "right_motor" in d else 0.0
-        sonar = d["sonar"].get_distance() if "sonar" in d else 255.0
+        sonar = float(d["sonar"].get_distance()) if "sonar" in d else 255.0
+        if self.sonar_mm:  # SPIKE: mm, a fixed maximum for nothing; the port speaks cm, 255 = nothing
+            sonar = 255.0 if sonar >= self.nothing_mm or sonar < 0 else sonar / 10.0
         gyro = d["gyro"].get_angular_velocity() if "gyro" in d else 0.0
         touch = bool(d["touch"].is_pressed()) if "touch" in d else False
         if self.backend == "simulator":

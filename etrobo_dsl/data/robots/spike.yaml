@@ -67,6 +67,8 @@ sim:                         # simulator model (etrobo_dsl/sim/differential.py);
 devices:
   raspike_art:
     period_ms: 10
+    # etrobo-python turns the motor on hub port B the other way round itself (its 2025
+    # build instructions); list roles under `reversed:` to make others ReversedMotor
     ports:                   # assumption: a common HackSPi wiring (hub ports A-F); match yours
       left_motor: E
       right_motor: B
