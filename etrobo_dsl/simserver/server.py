@@ -51,7 +51,7 @@ class Stats:
     bad_packets: int = 0
     late: int = 0
     ticks: int = 0
-    wall_s: float = 0.0
+    wall_s: float = 0.0  # from the controller's first datagram to its last
     connected: bool = False
     errors: list[str] = field(default_factory=list)
 
@@ -153,7 +153,7 @@ class SimServer:
     def serve(self) -> Stats:
         """Answer the controller until ``stop()``, or until it has been silent for
         ``idle_exit_s`` after it connected."""
-        wall0 = time.perf_counter()
+        wall0 = None
         clock_us = 0
         last_in = time.monotonic()
         next_due = None
@@ -174,6 +174,9 @@ class SimServer:
                         data = None
                 if data is not None:
                     last_in = now
+                    if wall0 is None:
+                        wall0 = time.perf_counter()
+                    self.stats.wall_s = time.perf_counter() - wall0
                     self.stats.packets_in += 1
                     self.peer = (addr[0], p.PORTS[self.side][1])
                     if not self.stats.connected:  # the handshake: the world at 0, twice
@@ -209,7 +212,6 @@ class SimServer:
                 if self.idle_exit_s is not None and now - last_in > self.idle_exit_s:
                     break
         finally:
-            self.stats.wall_s = time.perf_counter() - wall0
             self.sock.close()
         return self.stats
 

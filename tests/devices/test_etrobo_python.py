@@ -146,3 +146,31 @@ def test_a_misbehaving_peer_stops_the_motors(fault: str, misbehave, message: str
     assert len(left) > 10 and any(left[1:]), fault  # it was driving
     if listens:  # the peer still listened: the last command it got is a stop
         assert left[-1] == 0 and right[-1] == 0, (fault, left[-5:], right[-5:])
+
+
+def test_the_http_control_endpoint() -> None:
+    """GET / in the official shape; ?MEASUREMENT= moves the measurement state."""
+    import json
+    import urllib.request
+
+    server = start_cli("sim-server", "--course", "oval", "--http-port", "54019")
+    try:
+        wait_listening()
+
+        def get(query: str = "") -> dict:  # type: ignore[type-arg]
+            with urllib.request.urlopen(f"http://127.0.0.1:54019/{query}", timeout=10) as r:
+                return json.loads(r.read())
+
+        state = get()
+        assert state["MEASUREMENT"] == "READY" and state["LEFT"]["RUN_TIME"] == 0.0
+        assert get("?MEASUREMENT=GO")["MEASUREMENT"] == "GO"
+        assert get("?MEASUREMENT=END")["MEASUREMENT"] == "END"
+        import urllib.error
+
+        with pytest.raises(urllib.error.HTTPError) as bad:
+            get("?MEASUREMENT=FLY")
+        assert bad.value.code == 400
+    finally:
+        server.terminate()
+        server.communicate(timeout=20)
+    assert server.returncode == 0
