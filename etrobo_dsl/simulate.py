@@ -25,7 +25,10 @@ import time
 from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.locate import strategy_course, strategy_robot
+from etrobo_dsl.reasons import End, SimEvent, Timeline, run_reason, section_reasons
 from etrobo_dsl.robot import load_robot
+from etrobo_dsl.startpoint import parse_start, plan_from
 
 if TYPE_CHECKING:
     from etrobo_dsl.lint import LintReport
@@ -42,9 +45,11 @@ def _randomize(randomize: Sequence[str] | str) -> tuple[str, ...]:
     return tuple(out)
 
 
-def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()) -> LintReport:
-    """Lint ``strategy`` with ``overrides``; the lint report, or :class:`StrategyError`
-    carrying every error-level finding (``sim`` prints them as ``lint`` does)."""
+def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = (), *,
+                 robot: str | None = None, course: str | None = None) -> LintReport:
+    """Lint ``strategy`` with ``overrides`` (and the ``robot``/``course`` a command line
+    gave); the lint report, or :class:`StrategyError` carrying every error-level finding
+    (``sim`` prints them as ``lint`` does)."""
     from etrobo_dsl.lint import lint_file
 
     path = os.fspath(strategy)
@@ -54,7 +59,7 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
     if not os.path.isfile(path):
         raise UsageError(f"cannot read strategy {path}: no such file",
                          hint="give a strategy file (.etr, .yaml or .yml)")
-    report = lint_file(path, overrides=list(overrides))
+    report = lint_file(path, overrides=list(overrides), robot=robot, course=course)
     errors = tuple(d for d in report.diagnostics if d.is_error)
     if errors or report.strategy is None:
         raise StrategyError(f"{path}: {len(errors)} lint error(s); not simulated",
@@ -65,36 +70,54 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
 def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, seed: int = 0,
              overrides: Sequence[str] = (), randomize: Sequence[str] | str = (),
              trace_path: str | None = None, robot: str | None = None,
-             events: bool = False) -> dict[str, Any]:
+             events: bool = False, start: str | None = None,
+             from_item: str | None = None) -> dict[str, Any]:
     """Simulate one run of ``strategy``; the ``sim --json`` object.
 
     ``course`` defaults to the strategy's ``course``; ``robot`` to its ``robot``.
     ``events=True`` puts the event log itself (not its length) in the object.
+    ``start`` (``"s=14250mm"`` or ``"1200mm,800mm,90deg"``) starts the robot there
+    instead of at the course's start; ``from_item`` starts the plan at that item
+    (:mod:`etrobo_dsl.startpoint`).
     Raises :class:`StrategyError` for lint errors, :class:`UsageError`/``CourseError``
     for an unknown course or robot.
     """
     wall0 = time.perf_counter()
     path = os.fspath(strategy)
+    start_at = parse_start(start) if start else None  # a bad --start costs no lint or course
     if int(seed) < 0:  # numpy's generator refuses it deep inside the simulator otherwise
         raise UsageError(f"seed must be 0 or more, got {seed}")
     if trace_path:  # a trace that cannot be written is refused before the run, not after it
         from etrobo_dsl.fileio import check_output_path
 
         check_output_path(trace_path, "trace")
-    report = load_checked(path, overrides)
+    # a course or robot the command line names is checked first: its error is a usage
+    # error (exit 2), not a finding in a strategy that does not name it
+    if robot:
+        load_robot(robot)
+    if course:
+        from etrobo_dsl.sim import load_course
+
+        load_course(course)
+    report = load_checked(path, overrides, robot=robot, course=course)
     from etrobo_dsl.runtime import EventLog, bind
     from etrobo_dsl.sim import Simulator
 
     ir_strategy = report.strategy
     assert ir_strategy is not None  # load_checked refuses a report without a strategy
-    course_name = course or ir_strategy.course
+    course_name = strategy_course(ir_strategy, path, course)
     if not course_name:
         raise UsageError(f"{path}: no course to run on",
                          hint="give --course R|L, or `course R` in the strategy")
-    profile = load_robot(robot or ir_strategy.robot or "nxtrike")
+    profile = load_robot(strategy_robot(ir_strategy, path, robot))
+    if from_item:
+        ir_strategy = plan_from(ir_strategy, from_item)
     rand = _randomize(randomize)
     course0 = time.perf_counter()
-    sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand)
+    from etrobo_dsl.sim.geometry import Pose
+
+    sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand,
+                    start=Pose(*start_at) if isinstance(start_at, tuple) else start_at)
     course_s = time.perf_counter() - course0
     log = EventLog()
     recorder = sim.record() if trace_path else None
@@ -106,7 +129,8 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     program = bind(ir_strategy, overrides=parsed, robot=profile, check=False, log=log)
     run0 = time.perf_counter()
     try:
-        result = program.run(sim, time_limit_s=float(sim.course.time_limit_s))
+        result = program.run(sim, time_limit_s=float(sim.course.time_limit_s),
+                             start_distance_mm=sim.start_s_mm)
     finally:
         sim.close()
     score = sim.score()
@@ -117,7 +141,12 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
                               "overrides": list(overrides)})
         saved = str(recorder.save(trace_path))
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
-                   overrides=overrides, randomize=rand, events=events)
+                   overrides=overrides, randomize=rand, events=events,
+                   sim_events=sim.events, end=_end_of(sim, program))
+    if start:
+        out["start"] = start
+    if from_item:
+        out["from_item"] = from_item
     out["wall_time_s"] = time.perf_counter() - wall0
     out["setup_s"] = run0 - wall0
     out["course_s"] = course_s
@@ -144,10 +173,19 @@ def _trace_listener(recorder: TraceRecorder) -> Callable[[Event], None]:
     return listen
 
 
+def _end_of(sim: Any, program: Any) -> End:
+    """Where the simulated run ended, for the reasons (etrobo_dsl.reasons)."""
+    goal = next(((g.name, float(g.s_mm)) for g in sim.course.gates if g.goal), None)
+    return End(sim.t, sim.x, sim.y, sim.course_distance_mm(), float(program.ctx.tick.odo.distance_mm),
+               goal, float(sim.course.time_limit_s), sim.start_s_mm)
+
+
 def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str, course: str, seed: int,
-             overrides: Sequence[str], randomize: Sequence[str], events: bool) -> dict[str, Any]:
+             overrides: Sequence[str], randomize: Sequence[str], events: bool,
+             sim_events: Sequence[SimEvent] = (), end: End | None = None) -> dict[str, Any]:
     """Merge the runtime's view (plan items, events, stuck state) with the simulator's
-    score (run time, bonus, difficult sections, fall/course-out)."""
+    score (run time, bonus, difficult sections, fall/course-out) and its events; with
+    ``end``, say why the run and each uncleared section ended as they did."""
     plan = [{**item.to_json(), "kind": "plan", "cleared": item.end_s is not None, "bonus_s": 0.0}
             for item in result.items]
     difficult = []
@@ -162,7 +200,9 @@ def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str,
     failure = _failure(result, score)
     run_time = float(score.get("run_time_s", 120.0))
     bonus = float(score.get("bonus_s", sum(d["bonus_s"] for d in difficult)))
-    return {
+    timeline = Timeline((e.to_json() for e in result.events), sim_events)
+    log = timeline.events()
+    out = {
         "strategy": result.strategy,
         "path": strategy_path,
         "course": course,
@@ -180,8 +220,13 @@ def assemble(result: RunResult, score: Mapping[str, Any], *, strategy_path: str,
         "end_reason": result.end_reason,
         "sim_time_s": result.t_end_s,
         "ticks": result.ticks,
-        "events": [e.to_json() for e in result.events] if events else len(result.events),
+        "events": log if events else len(log),
     }
+    if end is not None:
+        for name, why in section_reasons(difficult, timeline, end).items():
+            next(d for d in difficult if d["name"] == name)["reason"] = why
+        out["reason"], out["reason_key"] = run_reason(out, timeline, end)
+    return out
 
 
 def _failure(result: RunResult, score: Mapping[str, Any]) -> dict[str, Any] | None:
@@ -208,7 +253,7 @@ def _active(result: RunResult) -> str:
 
 def combine(runs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The team result of several runs (the L and R courses): sums of run time, bonus
-    and result time (FACTS.md: the team result is L + R)."""
+    and result time (docs/facts.md: the team result is L + R)."""
     return {
         "courses": [r.get("course") for r in runs],
         "strategies": [r.get("strategy") for r in runs],

@@ -34,7 +34,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--idle", type=float, default=2.0, metavar="S",
                         help="with --once: seconds of silence that end the server (default 2)")
     parser.add_argument("--trace", metavar="FILE", help="write the world's trace (.npz) at exit")
-    parser.epilog = ("Exit codes: 0 after a run or Ctrl-C, 2 bad options or a port in use.")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -18,7 +18,7 @@ import math
 from typing import Any
 
 from etrobo_dsl import ir
-from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.diagnostics import Diagnostic, Fix
 from etrobo_dsl.lang import fastnew
 from etrobo_dsl.lang.codes import diag, did_you_mean
 from etrobo_dsl.lang.items import ExprTooDeep, Item, unescape
@@ -198,15 +198,26 @@ class IRBuilder:
         method.__name__ = kind
         return method
 
+    def _ref_item(kind: str) -> Any:  # type: ignore[misc]
+        """``robot``/``course``: a name or a quoted path, as the text it stands for."""
+        def method(self: "IRBuilder", c: list[Any]) -> Item:
+            self.statements += 1
+            tok = c[1]
+            if tok.type == "STRING":
+                tok = Tok(tok.type, unescape(tok.value), tok.line, tok.column, tok.end_column)
+            return Item(kind, tok, self._span(c))
+        method.__name__ = kind
+        return method
+
     strategy_decl = _keyword_item("strategy")
-    robot_decl = _keyword_item("robot")
-    course_decl = _keyword_item("course")
+    robot_decl = _ref_item("robot")
+    course_decl = _ref_item("course")
     target_decl = _keyword_item("target")
     initial = _keyword_item("initial")
     section_do = state_do = _keyword_item("do")
     section_until = _keyword_item("until")
     section_budget = run_budget = _keyword_item("budget")
-    del _keyword_item
+    del _keyword_item, _ref_item
 
     def section_goal(self, c: list[Any]) -> Item:
         self.statements += 1
@@ -263,6 +274,7 @@ class IRBuilder:
         span = self._span(c)
         entries: dict[str, ir.Expr] = {}
         first_line: dict[str, int] = {}
+        guessed: set[str] = set()  # settings read from a misspelling of them (E005)
         for item in c:
             if not (isinstance(item, Item) and item.kind == "entry"):
                 continue
@@ -270,13 +282,19 @@ class IRBuilder:
             if key not in CALIBRATION_KEYS:
                 close = did_you_mean(key, CALIBRATION_KEYS)
                 hint = f"did you mean '{close}'?" if close else "calibration sets black, white and threshold"
-                self.diagnostics.append(diag("E005", f"calibration has no setting '{key}'", key_span, hint))
-            elif key in entries:
+                fixes = (Fix(key_span, close),) if close and key_span is not None else ()
+                self.diagnostics.append(diag("E005", f"calibration has no setting '{key}'",
+                                             key_span, hint, fixes))
+                if close and close not in entries:  # surely meant: not reported missing too
+                    entries[close], first_line[close] = value, item.span.line
+                    guessed.add(close)
+            elif key in entries and key not in guessed:
                 self.diagnostics.append(diag(
                     "E011", f"calibration sets '{key}' twice (first on line {first_line[key]})",
                     item.span, f"keep one '{key} = ...'"))
             else:
                 entries[key], first_line[key] = value, item.span.line
+                guessed.discard(key)
         missing = [k for k in CALIBRATION_KEYS if k not in entries]
         if missing:
             self.diagnostics.append(diag(

@@ -46,6 +46,8 @@ from etrobo_dsl.sim.truth import Truth
 from etrobo_dsl.tracefile import TraceRecorder
 
 WHEELS = ("front", "rear-left", "rear-right")
+#: a blocked episode this long is a ``stall`` event
+STALL_S = 1.0
 DEG = math.pi / 180.0
 _cos, _sin, _floor = math.cos, math.sin, math.floor
 
@@ -55,7 +57,8 @@ class Simulator:
 
     def __init__(self, course: "str | Path | Course" = "R", robot: "str | RobotProfile" = "nxtrike",
                  seed: int = 0, randomize: "str | Iterable[str] | None" = (),
-                 battery_v: float | None = None, layout: "Iterable[int] | None" = None) -> None:
+                 battery_v: float | None = None, layout: "Iterable[int] | None" = None,
+                 start: "float | Pose | None" = None) -> None:
         from etrobo_dsl.sim.world import TrainState, World  # pymunk stays inside sim/
 
         self.robot = robot if isinstance(robot, RobotProfile) else load_robot(robot)
@@ -98,7 +101,7 @@ class Simulator:
         self.steer_rate = float(st.get("max_rate_deg_s", 240))
         self.black = float(lt.get("black_raw", 591))
         self.white = float(lt.get("white_raw", 542))
-        self.sonar_period = max(0.015, float(so.get("period_ms", 40)) / 1000.0)  # FACTS: >= 15 ms
+        self.sonar_period = max(0.015, float(so.get("period_ms", 40)) / 1000.0)  # docs/facts.md: >= 15 ms
         self.sonar_cone = float(so.get("cone_deg", 15))
         self.sonar_max = float(so.get("max_cm", 255))
         self.climb = {k: float(sim.get(k, d)) for k, d in (
@@ -129,8 +132,14 @@ class Simulator:
         self._noise = np.random.default_rng(self.seed * 7919 + 1).standard_normal(NOISE_N).tolist()
         self._ni = 0
         # state
-        start = self.course.start.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
-        self.x, self.y, self.th = start.x_mm, start.y_mm, start.heading_deg * DEG
+        #: course distance of the start (``start``: a course distance, rear axle on the
+        #: line there, or a pose); gates and sections behind it are not scored
+        self.start_s_mm = 0.0
+        origin = self.course.start
+        if start is not None:
+            origin = start if isinstance(start, Pose) else self.course.line.pose_at(float(start))
+        pose = origin.local(c.start_ahead_mm, c.start_left_mm, c.start_heading_deg)
+        self.x, self.y, self.th = pose.x_mm, pose.y_mm, pose.heading_deg * DEG
         self.v = 0.0
         self.om = 0.0  # yaw rate, rad/s counter-clockwise
         self.delta = 0.0
@@ -147,6 +156,12 @@ class Simulator:
         self.failure: dict[str, Any] | None = None
         self.ended = False
         self.contacts: list[str] = []
+        #: what happened on the course, as it happened: (t, kind, text, x, y) of the rear
+        #: axle; gate crossings, contacts, wheels onto boards, the end, stalls (rare: no
+        #: per-tick cost)
+        self.events: list[tuple[float, str, str, float, float]] = []
+        self.stall_since = self.stall_last = -1.0  # the current blocked episode (physics)
+        self.stall_what = ""
         self.recorder: TraceRecorder | None = None
         self._samples: Any = None
         self._touch_until = -1.0
@@ -155,6 +170,9 @@ class Simulator:
         self._k = constants(self)
         self._k2 = constants2(self)
         self._kr = self._read_constants()
+        if start is not None:
+            self.start_s_mm = float(start) if not isinstance(start, Pose) else self.course_distance_mm()
+            self.scorer.start_at(self.start_s_mm)
         self._check_start()
 
     # -- the device port ---------------------------------------------------------
@@ -249,7 +267,44 @@ class Simulator:
 
     def score(self) -> dict[str, Any]:
         self._parking_check(final=True)
+        self.stall_begin(math.inf, 0)  # the last stall, if it lasted, up to the end
         return self.scorer.result(self.t, self.failure)
+
+    def stall_begin(self, t: float, blocked: int) -> None:
+        """A new blocked episode starts at ``t`` (physics calls this only while the robot
+        is blocked): the previous one becomes a ``stall`` event if it lasted
+        ``STALL_S``; ``blocked`` is the mask of the wheels against an edge."""
+        t0, t1 = self.stall_since, self.stall_last
+        if t0 >= 0.0 and t1 - t0 >= STALL_S:
+            to = f"{t1:.1f} s"
+            if t == math.inf and self.t - t1 < 0.05:  # still blocked when the run ended
+                limit = self.failure is not None and self.failure["kind"] == "time_limit"
+                to = "the time limit" if limit else "the end of the run"
+            text = f"against {self.stall_what} from {t0:.1f} s to {to}"
+            self.events.append((t0, "stall", text, self.x, self.y))
+            if self.recorder is not None:
+                self.recorder.mark(t0, "stall", text, "sim")
+        self.stall_since = self.stall_last = t
+        if t != math.inf:
+            self.stall_what = self._stall_what(blocked)
+
+    def _stall_what(self, blocked: int) -> str:
+        """What the blocked wheels stand against: a board's edge, or an obstacle."""
+        half = 0.5 * self.tread
+        ter = self.terrain
+        found = []
+        for i, (ahead, left) in enumerate(((self.wheelbase, 0.0), (0.0, half), (0.0, -half))):
+            if not blocked >> i & 1:
+                continue
+            for nudge in (10.0, -10.0):
+                p = Pose(self.x, self.y, self.th / DEG).point(ahead + nudge, left)
+                b = ter.board_at(*p)
+                if b >= 0 and b != self.levels[i]:
+                    found.append(f"the edge of {ter.names[b]} ({WHEELS[i]} wheel)")
+                    break
+        if found:
+            return ", ".join(found)
+        return f"obstacle {self.contacts[-1]}" if self.contacts else "an obstacle"
 
     def record(self, every: int = 1, recorder: TraceRecorder | None = None) -> TraceRecorder:
         """Record every ``every``-th tick into ``recorder`` (a new one by default)."""
@@ -267,6 +322,8 @@ class Simulator:
         return self.recorder
 
     def mark(self, t_s: float, kind: str, text: str, source: str = "") -> None:
+        """Something happened on the course (called when it happens, never per tick)."""
+        self.events.append((t_s, kind, text, self.x, self.y))
         if self.recorder is not None:
             self.recorder.mark(t_s, kind, text, source)
 
