@@ -137,3 +137,14 @@ def test_06_spike_laps_the_oval_and_climbs_the_step(capsys: pytest.CaptureFixtur
     assert main(["lint", str(bad)]) == 1
     out = capsys.readouterr().out
     assert "E109" in out and "steer=" in out and "spike turns by wheel speeds" in out
+
+
+def test_07_official_simulator_robot_laps_the_oval(capsys: pytest.CaptureFixture[str]) -> None:
+    """Tutorial 7 (hackev) in our simulator; tests/devices/test_etrobo_python.py runs the
+    same file through etrobo-python against sim-server."""
+    etr = EXAMPLES / "07_official_simulator.etr"
+    _lint(capsys, etr)
+    assert load_file(etr).strategy.robot == "hackev"
+    r = simulate(etr, events=True)
+    assert r["failure"] is None and r["end_reason"] == "plan_complete"
+    assert r["sim_time_s"] > 13.0  # a whole lap of the 6 m oval at half power
