@@ -43,6 +43,7 @@ EXAMPLES: dict[str, str] = {
     "courses": "etrobo-dsl courses",
     "help": "etrobo-dsl help language",
     "lsp": "etrobo-dsl lsp --stdio",
+    "sim-server": "etrobo-dsl sim-server --course oval --robot hackev --once",
 }
 
 from etrobo_dsl.cli.exitcodes import EXIT_CODES  # noqa: E402 - the one table, shared with --help

@@ -42,6 +42,8 @@ EXIT_CODES: dict[str, dict[int, str]] = {
             2: "the device is absent or failed, unknown robot profile, bad option"},
     "courses": {0: "listed"},
     "help": {0: "printed", 2: "unknown topic"},
+    "sim-server": {0: "the controller's run ended (--once) or Ctrl-C / SIGTERM",
+                   2: "a port in use, an unknown course or robot, a profile without devices.simulator ports"},
     "lsp": {0: "the editor ended the session", 2: "the [lsp] extra (pygls, lsprotocol) is not installed"},
 }
 
