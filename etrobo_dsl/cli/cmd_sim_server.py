@@ -33,6 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="exit when the controller has been silent for --idle seconds")
     parser.add_argument("--idle", type=float, default=2.0, metavar="S",
                         help="with --once: seconds of silence that end the server (default 2)")
+    parser.add_argument("--start", metavar="WHERE",
+                        help="start pose: s=14250mm (on the line at that course distance) or "
+                             "X,Y,HEADING (as sim --start); also settable over HTTP before a run")
     parser.add_argument("--trace", metavar="FILE", help="write the world's trace (.npz) at exit")
 
 
@@ -48,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(args.trace, "trace")
     server = SimServer(args.course, load_robot(args.robot), side=args.side, host=args.host,
                        seed=args.seed, realtime=args.realtime,
-                       idle_exit_s=args.idle if args.once else None, trace=bool(args.trace))
+                       idle_exit_s=args.idle if args.once else None, trace=bool(args.trace),
+                       start=args.start)
     httpd = None
     if args.http_port:
         try:

@@ -104,7 +104,8 @@ class EtroboPythonDevice:
         self.robot.add_handler(self._handler)
         self._thread = threading.Thread(target=self._dispatch, name="etrobo-python", daemon=True)
         self._thread.start()
-        self._first = self._take(f"the {backend} backend did not start its first period")
+        self._first: Reading | None = self._take(f"the {backend} backend did not start its first period")
+        self._current: Reading = self._first
 
     # ------------------------------------------------------------------ the library's side
     def _dispatch(self) -> None:
@@ -159,13 +160,17 @@ class EtroboPythonDevice:
             devices["right_motor"].set_power(motor_power(right))
 
     def _check_peer(self, hub: Any) -> str | None:
-        if self.backend == "simulator":
-            from etrobo_python.backends.simulator import connector
+        """The simulator's datagram, read through the library: its magic and version, and a
+        clock that moves on by whole periods. (On a hub the library paces the handler by
+        the wall clock, and there is no peer's clock to check.)"""
+        if self.backend != "simulator":
+            return None
+        from etrobo_python.backends.simulator import connector
 
-            magic, version = connector._get_connector().read_values("<4sI", 0)
-            if magic != b"ETRX" or version != 1:
-                return (f"the simulator's datagram is not the protocol (magic {magic!r}, "
-                        f"version {version})")
+        magic, version = connector._get_connector().read_values("<4sI", 0)
+        if magic != b"ETRX" or version != 1:
+            return (f"the simulator's datagram is not the protocol (magic {magic!r}, "
+                    f"version {version})")
         t = float(hub.get_time())
         if self._last_t is not None:
             steps = round((t - self._last_t) / self.period_s)
@@ -211,9 +216,6 @@ class EtroboPythonDevice:
         return item
 
     def read(self) -> Reading:
-        if self._first is not None:
-            first, self._first = self._first, None
-            self._current = first
         return self._current
 
     def write(self, left_pct: float, right_pct: float, steer_deg: float) -> None:

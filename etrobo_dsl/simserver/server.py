@@ -62,9 +62,7 @@ class SimServer:
     def __init__(self, course: str, robot: RobotProfile, *, side: str = "left",
                  host: str = "127.0.0.1", seed: int = 0, realtime: bool = False,
                  answer_timeout_s: float = 1.0, idle_exit_s: float | None = None,
-                 trace: bool = False) -> None:
-        from etrobo_dsl.sim import Simulator
-
+                 trace: bool = False, start: str | None = None) -> None:
         if side not in p.PORTS:
             raise UsageError(f"course side must be left or right, not {side!r}")
         ports = robot.section("devices").get("simulator", {}).get("ports", {})
@@ -79,10 +77,10 @@ class SimServer:
             if port not in slots:
                 raise UsageError(f"devices.simulator.{role} is {port!r}, not a motor port A-D")
             self.wheels.append(slots[port])
-        self.sim = Simulator(course=course, robot=robot, seed=seed)
-        if trace:
-            self.sim.record()
+        self.course_name, self.seed, self.trace = course, seed, trace
         self.robot = robot
+        self.start = start
+        self.sim = self._new_world(start)
         self.side = side
         self.host = host
         self.realtime = realtime
@@ -108,6 +106,29 @@ class SimServer:
         self.peer = (host, p.PORTS[side][1])
 
     # ------------------------------------------------------------------ the world
+    def _new_world(self, start: str | None) -> Any:
+        """A simulator at the course's start, or at ``start`` (``s=14250mm`` or
+        ``X,Y,HEADING``, as ``etrobo-dsl sim --start``)."""
+        from etrobo_dsl.sim import Simulator
+        from etrobo_dsl.sim.geometry import Pose
+        from etrobo_dsl.startpoint import parse_start
+
+        at = parse_start(start, "start") if start else None
+        sim = Simulator(course=self.course_name, robot=self.robot, seed=self.seed,
+                        start=Pose(*at) if isinstance(at, tuple) else at)
+        if self.trace:
+            sim.record()
+        return sim
+
+    def set_start(self, start: str) -> None:
+        """The start pose preference: only before a controller has connected."""
+        with self.lock:
+            if self.stats.connected:
+                raise UsageError("the run has begun: the start pose can be set only before "
+                                 "the controller connects")
+            self.sim = self._new_world(start)
+            self.start = start
+
     def _state(self, clock_us: int, controller_us: int) -> bytearray:
         r = self.sim.read()
         buf = p.new_packet(p.MAGIC_RX, controller_us, clock_us)
@@ -231,6 +252,7 @@ class SimServer:
             side = {"RUN_TIME": round(self.sim.t, 3), **gates,
                     "GOAL": bool(score.get("completed")),
                     "RESULT": score.get("result_time_s")}
+            side["START"] = self.start or "course start"
             return {"MEASUREMENT": self.measurement, self.side.upper(): side,
                     "ticks": self.stats.ticks, "late": self.stats.late}
 
@@ -261,6 +283,25 @@ def http_server(servers: list[SimServer], host: str, port: int) -> ThreadingHTTP
                     body.update(s.status())
                 self._reply(200, body)
             except UsageError as exc:
+                self._reply(400, {"error": str(exc)})
+
+        def do_POST(self) -> None:  # noqa: N802 - http.server's name
+            """Preferences: ``{"start": "s=14250mm"}`` or ``{"start": "1200mm,800mm,90deg"}``."""
+            try:
+                size = int(self.headers.get("Content-Length") or 0)
+                if size > 4096:
+                    raise UsageError("preferences larger than 4 KB")
+                prefs = json.loads(self.rfile.read(size) or b"{}")
+                if not isinstance(prefs, dict) or set(prefs) - {"start"}:
+                    raise UsageError('preferences must be a JSON object with "start"')
+                if "start" in prefs:
+                    for s in servers:
+                        s.set_start(str(prefs["start"]))
+                body: dict[str, Any] = {}
+                for s in servers:
+                    body.update(s.status())
+                self._reply(200, body)
+            except (UsageError, ValueError) as exc:
                 self._reply(400, {"error": str(exc)})
 
         def _reply(self, code: int, body: dict[str, Any]) -> None:

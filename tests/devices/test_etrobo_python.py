@@ -170,6 +170,18 @@ def test_the_http_control_endpoint() -> None:
         with pytest.raises(urllib.error.HTTPError) as bad:
             get("?MEASUREMENT=FLY")
         assert bad.value.code == 400
+
+        def post(body: bytes) -> dict:  # type: ignore[type-arg]
+            req = urllib.request.Request("http://127.0.0.1:54019/preferences", data=body,
+                                         method="POST", headers={"Content-Type": "application/json"})
+            with urllib.request.urlopen(req, timeout=10) as r:
+                return json.loads(r.read())
+
+        assert post(b'{"start": "s=3000mm"}')["LEFT"]["START"] == "s=3000mm"
+        for bad_body in (b'{"start": "s=-5mm"}', b"[1]", b'{"robot": "x"}', b"not json"):
+            with pytest.raises(urllib.error.HTTPError) as bad:
+                post(bad_body)
+            assert bad.value.code == 400
     finally:
         server.terminate()
         server.communicate(timeout=20)
