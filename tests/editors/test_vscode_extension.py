@@ -50,7 +50,10 @@ def ext(tmp_path_factory: pytest.TempPathFactory) -> Path:
         pytest.skip("node and npm are not installed (apt-get install nodejs npm)")
     if major < 20:
         pytest.skip(f"node {major} is too old for the extension's tools (needs node >= 20)")
-    work = tmp_path_factory.mktemp("vscode") / "vscode"
+    # the same layout as the repository: the schema tests read ../../strategies
+    root = tmp_path_factory.mktemp("repo")
+    (root / "strategies").symlink_to(EXT.parents[1] / "strategies", target_is_directory=True)
+    work = root / "editors" / "vscode"
     shutil.copytree(EXT, work, ignore=shutil.ignore_patterns("node_modules", "out", "*.vsix"))
     _ok(_run(["npm", "ci", "--no-audit", "--no-fund", "--prefer-offline"], work, INSTALL_S))
     return work
