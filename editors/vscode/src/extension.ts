@@ -3,17 +3,30 @@
  * etrobo-dsl package) for .etr files and YAML strategies. Everything the editor shows
  * (findings, hover, completion, definitions, rename, fixes, formatting) comes from it.
  */
+import { spawn } from "child_process";
 import * as vscode from "vscode";
 import {
+  CloseAction,
+  ErrorAction,
   LanguageClient,
   LanguageClientOptions,
   ServerOptions,
-  TransportKind,
 } from "vscode-languageclient/node";
-import { documentSelector, notFoundMessage, resolveCommand } from "./server";
+import { documentSelector, notFoundMessage, resolveCommand, stoppedMessage } from "./server";
+
+/** restarts allowed within RESTART_WINDOW_MS before the server is left stopped */
+const MAX_RESTARTS = 3;
+const RESTART_WINDOW_MS = 180_000;
 
 let client: LanguageClient | undefined;
 let output: vscode.OutputChannel | undefined;
+
+async function reportStopped(stderrTail: string): Promise<void> {
+  const show = "Show Output";
+  if ((await vscode.window.showErrorMessage(stoppedMessage(stderrTail), show)) === show) {
+    output?.show(true);
+  }
+}
 
 async function start(): Promise<void> {
   const config = vscode.workspace.getConfiguration("etroboDsl");
@@ -30,17 +43,51 @@ async function start(): Promise<void> {
   }
   output ??= vscode.window.createOutputChannel("etrobo-dsl");
   output.appendLine(`starting ${command} lsp`);
-  const run = { command, args: ["lsp"], transport: TransportKind.stdio, options: { cwd: base } };
-  const serverOptions: ServerOptions = { run, debug: run };
+  const channel = output;
+  let stderrTail = "";
+  let reported = false;
+  const restarts: number[] = [];
+  // spawned here so that what the server writes to stderr (its logging, or why it
+  // cannot run) reaches the output channel and the message below
+  const serverOptions: ServerOptions = async () => {
+    const child = spawn(command, ["lsp"], { cwd: base, env: process.env });
+    child.stderr.on("data", (chunk: Buffer) => {
+      const text = chunk.toString();
+      channel.append(text);
+      stderrTail = (stderrTail + text).slice(-2000);
+    });
+    return child;
+  };
+  const stopped = (): void => {
+    if (!reported) {
+      reported = true;
+      void reportStopped(stderrTail);
+    }
+  };
   const clientOptions: LanguageClientOptions = {
     documentSelector: documentSelector(config.get<string[]>("yaml.files")) as LanguageClientOptions["documentSelector"],
     outputChannel: output,
+    errorHandler: {
+      error: () => ({ action: ErrorAction.Continue }),
+      closed: () => {
+        const now = Date.now();
+        restarts.push(now);
+        while (restarts.length && now - restarts[0] > RESTART_WINDOW_MS) {
+          restarts.shift();
+        }
+        if (restarts.length <= MAX_RESTARTS) {
+          return { action: CloseAction.Restart, handled: true };
+        }
+        stopped();
+        return { action: CloseAction.DoNotRestart, handled: true };
+      },
+    },
   };
   client = new LanguageClient("etroboDsl", "etrobo-dsl", serverOptions, clientOptions);
   try {
     await client.start();
-  } catch (err) {
-    void vscode.window.showErrorMessage(`etrobo-dsl: the language server did not start (${String(err)}); see the etrobo-dsl output.`);
+  } catch {
+    stopped();
   }
 }
 

@@ -78,3 +78,14 @@ export function documentSelector(yamlPatterns: readonly string[] | undefined): o
   }
   return selector;
 }
+
+/** The message shown when the server stops for good, from the end of what it wrote
+ * to stderr (for example that the `[lsp]` extra is missing, with its hint). */
+export function stoppedMessage(stderrTail: string): string {
+  let lines = stderrTail.split(/\r?\n/).map((l) => l.trim()).filter(Boolean);
+  const own = lines.map((l) => l.startsWith("etrobo-dsl:")).lastIndexOf(true);
+  lines = (own >= 0 ? lines.slice(own) : lines).slice(-3);
+  const said = lines.length ? `: ${lines.join(" ").replace(/^etrobo-dsl: /, "")}` : "";
+  return `etrobo-dsl: the language server stopped${said}. See Output › etrobo-dsl; ` +
+    "the command etrobo-dsl: Restart the language server starts it again.";
+}

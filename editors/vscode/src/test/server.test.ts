@@ -3,7 +3,7 @@ import * as fs from "fs";
 import * as os from "os";
 import * as path from "path";
 import { test } from "node:test";
-import { documentSelector, notFoundMessage, resolveCommand } from "../server";
+import { documentSelector, notFoundMessage, resolveCommand, stoppedMessage } from "../server";
 
 function fakeCommand(dir: string, name: string, mode = 0o755): string {
   const file = path.join(dir, name);
@@ -66,4 +66,13 @@ test("package.json: the defaults the code and the README rely on", () => {
   const schema = manifest.contributes.yamlValidation[0];
   assert.deepEqual(schema.fileMatch, ["*.strategy.yaml", "*.strategy.yml"]);
   assert.ok(fs.existsSync(path.join(__dirname, "..", "..", schema.url)), schema.url);
+});
+
+test("the stopped message carries what the server said, e.g. the missing [lsp] extra", () => {
+  const said = "etrobo-dsl: error: the language server needs pygls and lsprotocol (lsprotocol is missing)\n" +
+    "  hint: pip install 'etrobo-dsl[lsp]'\n";
+  const message = stoppedMessage("noise\n".repeat(5) + said);
+  assert.match(message, /stopped: error: the language server needs pygls and lsprotocol \(lsprotocol is missing\) hint: pip install 'etrobo-dsl\[lsp\]'\./);
+  assert.doesNotMatch(message, /noise/);
+  assert.match(stoppedMessage(""), /^etrobo-dsl: the language server stopped\. See Output/);
 });
