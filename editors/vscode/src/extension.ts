@@ -12,7 +12,7 @@ import {
   LanguageClientOptions,
   ServerOptions,
 } from "vscode-languageclient/node";
-import { documentSelector, notFoundMessage, resolveCommand, stoppedMessage } from "./server";
+import { checkServer, documentSelector, notFoundMessage, resolveCommand, stoppedMessage } from "./server";
 
 /** restarts allowed within RESTART_WINDOW_MS before the server is left stopped */
 const MAX_RESTARTS = 3;
@@ -44,6 +44,12 @@ async function start(): Promise<void> {
   output ??= vscode.window.createOutputChannel("etrobo-dsl");
   output.appendLine(`starting ${command} lsp`);
   const channel = output;
+  const check = await checkServer(command, base);
+  if (check.code !== 0) {  // cannot run at all: one clear message, no restart loop
+    channel.append(check.stderr);
+    await reportStopped(check.stderr);
+    return;
+  }
   let stderrTail = "";
   let reported = false;
   const restarts: number[] = [];

@@ -2,6 +2,7 @@
  * Where the `etrobo-dsl` command is: pure functions, no `vscode` import, so that the
  * unit tests run under plain node.
  */
+import { spawn } from "child_process";
 import * as fs from "fs";
 import * as path from "path";
 
@@ -88,4 +89,32 @@ export function stoppedMessage(stderrTail: string): string {
   const said = lines.length ? `: ${lines.join(" ").replace(/^etrobo-dsl: /, "")}` : "";
   return `etrobo-dsl: the language server stopped${said}. See Output › etrobo-dsl; ` +
     "the command etrobo-dsl: Restart the language server starts it again.";
+}
+
+/**
+ * Start `COMMAND lsp` once with its stdin closed: a working server sees the end of its
+ * input and exits 0 at once; one that cannot run (the `[lsp]` extra is missing) exits
+ * 2 and says why on stderr. A server still running after `timeoutMs` counts as working.
+ */
+export function checkServer(command: string, cwd: string | undefined, timeoutMs = 15_000):
+    Promise<{ code: number | null; stderr: string }> {
+  return new Promise((resolve) => {
+    let stderr = "";
+    const child = spawn(command, ["lsp"], { cwd, stdio: ["ignore", "ignore", "pipe"] });
+    const timer = setTimeout(() => {
+      child.kill();
+      resolve({ code: 0, stderr });
+    }, timeoutMs);
+    child.stderr.on("data", (chunk: Buffer) => {
+      stderr = (stderr + chunk.toString()).slice(-2000);
+    });
+    child.on("error", (err) => {
+      clearTimeout(timer);
+      resolve({ code: null, stderr: String(err) });
+    });
+    child.on("close", (code) => {
+      clearTimeout(timer);
+      resolve({ code, stderr });
+    });
+  });
 }

@@ -3,7 +3,7 @@ import * as fs from "fs";
 import * as os from "os";
 import * as path from "path";
 import { test } from "node:test";
-import { documentSelector, notFoundMessage, resolveCommand, stoppedMessage } from "../server";
+import { checkServer, documentSelector, notFoundMessage, resolveCommand, stoppedMessage } from "../server";
 
 function fakeCommand(dir: string, name: string, mode = 0o755): string {
   const file = path.join(dir, name);
@@ -75,4 +75,23 @@ test("the stopped message carries what the server said, e.g. the missing [lsp] e
   assert.match(message, /stopped: error: the language server needs pygls and lsprotocol \(lsprotocol is missing\) hint: pip install 'etrobo-dsl\[lsp\]'\./);
   assert.doesNotMatch(message, /noise/);
   assert.match(stoppedMessage(""), /^etrobo-dsl: the language server stopped\. See Output/);
+});
+
+test("checkServer: a server that cannot run says why; a working one exits at the end of its input", { skip: !posix }, async () => {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "etr-chk-"));
+  const broken = path.join(dir, "broken");
+  fs.writeFileSync(broken, "#!/bin/sh\necho \"etrobo-dsl: error: the language server needs pygls and lsprotocol\" >&2\n" +
+    "echo \"  hint: pip install 'etrobo-dsl[lsp]'\" >&2\nexit 2\n");
+  fs.chmodSync(broken, 0o755);
+  const bad = await checkServer(broken, dir);
+  assert.equal(bad.code, 2);
+  assert.match(stoppedMessage(bad.stderr), /needs pygls and lsprotocol hint: pip install 'etrobo-dsl\[lsp\]'/);
+  const working = path.join(dir, "working");
+  fs.writeFileSync(working, "#!/bin/sh\ncat > /dev/null\nexit 0\n");
+  fs.chmodSync(working, 0o755);
+  assert.deepEqual(await checkServer(working, dir), { code: 0, stderr: "" });
+  const hanging = path.join(dir, "hanging");
+  fs.writeFileSync(hanging, "#!/bin/sh\nexec sleep 30\n");
+  fs.chmodSync(hanging, 0o755);
+  assert.equal((await checkServer(hanging, dir, 300)).code, 0);
 });
