@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import asyncio
 import functools
+import gc
 import logging
 import re
+import time
 from pathlib import Path
 from typing import Any, Callable, TypeVar
 
@@ -72,7 +74,13 @@ class StrategyServer(LanguageServer):
     def refresh(self, uri: str) -> an.Analysis:
         doc = self.workspace.get_text_document(uri)
         path = to_fs_path(uri) or uri
-        result = an.analyse(path, doc.source, self.analyses.get(uri))
+        t0 = time.perf_counter()
+        gc.disable()  # a lint builds many short-lived objects: no collections in between
+        try:
+            result = an.analyse(path, doc.source, self.analyses.get(uri))
+        finally:
+            gc.enable()
+        log.debug("linted %s in %.0f ms", uri.rsplit("/", 1)[-1], (time.perf_counter() - t0) * 1000)
         self.analyses[uri] = result
         self.text_document_publish_diagnostics(t.PublishDiagnosticsParams(
             uri=uri, version=doc.version, diagnostics=[to_lsp(d) for d in result.diagnostics]))
