@@ -13,7 +13,7 @@ from importlib import resources
 from pathlib import Path
 
 from etrobo_dsl.errors import CourseError
-from etrobo_dsl.sim.course_io import Node, parse_yaml
+from etrobo_dsl.sim.course_io import MAX_COURSE_BYTES, Node, parse_yaml
 from etrobo_dsl.sim.geometry import LinePath, Pose
 
 Poly = tuple[tuple[float, float], ...]
@@ -213,6 +213,10 @@ def load_course(name_or_path: "str | Path | Course") -> Course:
             raise CourseError(f"course file {str(path)!r} not found",
                               hint="give a .yaml course file or a shipped course name (etrobo-dsl courses)")
         try:
+            size = path.stat().st_size
+            if size > MAX_COURSE_BYTES:
+                raise CourseError(f"{path}: the course file is {size:,} bytes; the limit is {MAX_COURSE_BYTES:,}",
+                                  hint="a course file is a few KB (docs/courses.md, Limits)")
             text = path.read_text(encoding="utf-8")
         except UnicodeDecodeError:
             raise CourseError(f"{path}: the course file is not UTF-8 text",

@@ -6,7 +6,9 @@ import math
 
 from etrobo_dsl.sim.course import (RECT_EDGES, Barcode, Board, Course, Gate, Grid, Obstacle,
                                    Poly, Section, Train, rect_polygon)
-from etrobo_dsl.sim.course_io import Node
+from etrobo_dsl.sim.course_io import (MAX_DRAWN_MM, MAX_GRID_SIZE, MAX_LINE_WIDTH_MM, MAX_MAT_AREA_MM2,
+                                      MAX_MAT_SIDE_MM, Node)
+from etrobo_dsl.sim.course_shapes import check_boards, check_unique
 from etrobo_dsl.sim.geometry import LinePath, Piece, Pose
 
 TOP_KEYS = ("name", "doc", "mat", "time_limit_s", "line", "start", "marks", "markers", "gates",
@@ -52,10 +54,23 @@ class _Builder:
         root.check_keys(TOP_KEYS)
         ln = root.child("line")
         ln.check_keys(("start", "path", "width_mm"))
-        self.width = ln.num("width_mm", 20.0, positive=True)
+        self.width = ln.num("width_mm", 20.0, positive=True, maximum=MAX_LINE_WIDTH_MM)
         self.line = LinePath("main", _pose(ln.child("start")), _path(ln), self.width)
         if self.line.length_mm <= 0:
             ln.fail("the path must not be empty", "path")
+        self.drawn = 0.0
+        self.draw(ln, "path", self.line.length_mm)
+
+    def draw(self, node: Node, key: str, length_mm: float) -> None:
+        """Count a drawn length against :data:`MAX_DRAWN_MM` (lines are sampled every mm)."""
+        self.drawn += length_mm
+        if self.drawn > MAX_DRAWN_MM:
+            node.fail(f"the lines drawn so far are {self.drawn:,.0f} mm long; the limit is "
+                      f"{MAX_DRAWN_MM:,.0f} mm", key, hint="the official line is about 17 m long")
+
+    def at_s(self, node: Node, key: str) -> float:
+        """A course distance on the main line: 0 up to the line's length."""
+        return node.num(key, minimum=0.0, maximum=self.line.length_mm)
 
     def frame(self, node: Node, key: str = "frame") -> Pose:
         """A local frame: world pose, or ``at_s_mm`` on the main line plus offsets."""
@@ -79,14 +94,17 @@ class _Builder:
         return tuple(fr.point(a, b) for a, b in node.points("polygon"))
 
     def gate(self, node: Node, name: str, goal: bool = False) -> Gate:
-        s = node.num("at_s_mm")
+        s = self.at_s(node, "at_s_mm")
         half = node.num("width_mm", 600.0, positive=True) / 2
         p = self.line.pose_at(s)
         return Gate(name, s, p.point(0, half), p.point(0, -half), goal)
 
     def edges(self, node: Node, key: str, count: int) -> frozenset[int]:
         out = set()
-        for v in node.raw(key, []) or []:
+        value = node.raw(key, [])
+        if not isinstance(value, list):
+            node.fail(f"expected a list of edges, found {value!r}", key)
+        for v in value:
             if isinstance(v, str) and v in RECT_EDGES:
                 out.add(RECT_EDGES[v])
             elif isinstance(v, int) and not isinstance(v, bool) and 0 <= v < count:
@@ -99,20 +117,28 @@ class _Builder:
         r = self.root
         mat = r.child("mat")
         mat.check_keys(("width_mm", "height_mm"))
+        mat_mm = (mat.num("width_mm", positive=True, maximum=MAX_MAT_SIDE_MM),
+                  mat.num("height_mm", positive=True, maximum=MAX_MAT_SIDE_MM))
+        if mat_mm[0] * mat_mm[1] > MAX_MAT_AREA_MM2:
+            r.fail(f"{mat_mm[0]:g} x {mat_mm[1]:g} mm is {mat_mm[0] * mat_mm[1] / 1e6:g} m²; the limit is "
+                   f"{MAX_MAT_AREA_MM2 / 1e6:g} m²", "mat", hint="the official mat is 5460 x 3640 mm")
         start = self.frame(r, "start") if r.has("start") else self.line.start
         marks = []
         for m in r.items("marks"):
             m.check_keys(("name", "frame", "path", "width_mm"))
             marks.append(LinePath(m.text("name", "mark"), self.frame(m), _path(m),
-                                  m.num("width_mm", self.width, positive=True)))
+                                  m.num("width_mm", self.width, positive=True, maximum=MAX_LINE_WIDTH_MM)))
+            self.draw(m, "path", marks[-1].length_mm)
         markers = []
         for m in r.items("markers"):
             m.check_keys(("at_s_mm", "length_mm"))
-            markers.append((m.num("at_s_mm"), m.num("length_mm", 40.0, positive=True)))
+            markers.append((self.at_s(m, "at_s_mm"), m.num("length_mm", 40.0, positive=True)))
+            self.draw(m, "length_mm", markers[-1][1])
         gates = []
         for g in r.items("gates"):
             g.check_keys(("name", "at_s_mm", "width_mm", "goal"))
             gates.append(self.gate(g, g.text("name"), g.flag("goal")))
+        check_unique(r, "gates", [g.name for g in gates])
         if sum(g.goal for g in gates) > 1:
             r.fail("only one gate may be the goal", "gates")
         boards = []
@@ -123,14 +149,16 @@ class _Builder:
             boards.append(Board(b.text("name"), b.num("height_mm", 10.0, positive=True), poly,
                                 self.edges(b, "climb", len(poly)), self.edges(b, "descent", len(poly)),
                                 names))
+        check_boards(r, boards)
         obstacles = []
         for o in r.items("obstacles"):
             o.check_keys(("name", "frame", "polygon", "rect"))
             obstacles.append(Obstacle(o.text("name"), self.polygon(o)))
+        check_unique(r, "obstacles", [o.name for o in obstacles])
         grids = []
         for g in r.items("grids"):
             g.check_keys(("name", "frame", "cell_mm", "size", "obstacle_mm", "layout"))
-            size = int(g.num("size", 4, positive=True))
+            size = g.whole("size", 4, 1, MAX_GRID_SIZE)
             grids.append(Grid(g.text("name"), self.frame(g), g.num("cell_mm", 260.0, positive=True), size,
                               g.num("obstacle_mm", 80.0, positive=True),
                               tuple(g.int_list("layout", 0, size - 1, size))))
@@ -143,14 +171,19 @@ class _Builder:
             barcodes.append(Barcode(b.text("name"), self.frame(b), b.num("bit_mm", 30.0, positive=True),
                                     b.num("width_mm", 100.0, positive=True), enc,
                                     tuple(b.int_list("layout", 0, 3, 4)) if b.has("layout") else (0, 0, 0, 0)))
+        check_unique(r, "grids", [g.name for g in grids])
+        check_unique(r, "barcodes", [b.name for b in barcodes])
         parking = {}
         for p in r.items("parking"):
             p.check_keys(("name", "frame", "polygon", "rect"))
-            parking[p.text("name")] = self.polygon(p)
+            name = p.text("name")
+            if name in parking:
+                p.fail(f"a second parking space named {name!r}", "name", hint="give each one its own name")
+            parking[name] = self.polygon(p)
         train = self.train(r.child("train")) if r.has("train") else None
         sections = [self.section(s, boards, parking, train) for s in r.items("sections")]
-        return Course(r.text("name"), r.text("doc", ""), r.source,
-                      (mat.num("width_mm", positive=True), mat.num("height_mm", positive=True)),
+        check_unique(r, "sections", [s.name for s in sections])
+        return Course(r.text("name"), r.text("doc", ""), r.source, mat_mm,
                       r.num("time_limit_s", 120.0, positive=True), self.line, start, tuple(marks),
                       tuple(markers), tuple(gates), tuple(boards), tuple(obstacles), tuple(grids),
                       tuple(barcodes), parking, train, tuple(sections))
@@ -168,12 +201,12 @@ class _Builder:
                          Piece("arc", math.pi * radius, 1.0 / radius),
                          Piece("straight", straight) if straight else Piece("straight", 1e-6),
                          Piece("arc", math.pi * radius, 1.0 / radius)), 10.0)
+        self.draw(t, "track", loop.length_mm)
         pts, _ = loop.samples(5.0)
         track = tuple((float(x), float(y)) for x, y in pts[:-1])
         rng = t.raw("speed_range_mm_s", [250, 400])
         if (not isinstance(rng, list) or len(rng) != 2
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in rng)
-                or not 0 < rng[0] <= rng[1]):
+                or not 0 < t.number(rng[0], "speed_range_mm_s") <= t.number(rng[1], "speed_range_mm_s")):
             t.fail("expected [low, high] with 0 < low <= high", "speed_range_mm_s")
         return Train(track, t.num("length_mm", 400.0, positive=True), t.num("width_mm", 80.0, positive=True),
                      t.num("speed_mm_s", 320.0, positive=True), (float(rng[0]), float(rng[1])),
@@ -187,21 +220,20 @@ class _Builder:
         if kind not in SECTION_KINDS:
             s.fail(f"unknown kind {kind!r}", "kind", hint=f"one of {', '.join(SECTION_KINDS)}")
         width = s.num("gate_width_mm", 800.0, positive=True)
-        entry = self.gate(Node({"at_s_mm": s.num("at_s_mm"), "width_mm": width}, s.source, s.where),
+        entry = self.gate(Node({"at_s_mm": self.at_s(s, "at_s_mm"), "width_mm": width}, s.source, s.where),
                           f"{name}.entry")
         exit_gate = None
         if s.has("exit_s_mm"):
-            exit_gate = self.gate(Node({"at_s_mm": s.num("exit_s_mm"), "width_mm": width}, s.source,
+            exit_gate = self.gate(Node({"at_s_mm": self.at_s(s, "exit_s_mm"), "width_mm": width}, s.source,
                                        s.where), f"{name}.exit")
         c = s.child("clear") if s.has("clear") else Node({}, s.source, s.where + ".clear")
         c.check_keys(("on_boards", "no_contact", "parked_in", "stop_s"))
-        on_boards = tuple(c.raw("on_boards", []) or [])
+        on_boards = tuple(c.names("on_boards"))
         names = {b.name for b in boards}
         for b in on_boards:
             if b not in names:
                 c.fail(f"no board named {b!r}", "on_boards", hint=f"boards: {', '.join(sorted(names))}")
-        nc = c.raw("no_contact", [])
-        no_contact = tuple([nc] if isinstance(nc, str) else (nc or []))
+        no_contact = tuple(c.names("no_contact"))
         for v in no_contact:
             if v not in ("train", "obstacles"):
                 c.fail(f"{v!r} is not 'train' or 'obstacles'", "no_contact")

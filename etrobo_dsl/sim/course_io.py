@@ -1,17 +1,50 @@
-"""Reading course files: checked access to YAML values with the file and key in every error."""
+"""Reading course files: checked access to YAML values with the file and key in every error.
+
+A course file is a few KB; the limits below refuse a hostile or broken one before it
+costs memory or time (docs/courses.md, "Limits"). The raster the light sensor reads is
+sized by the mat, the line is sampled every millimetre, so the mat area and the drawn
+length bound what a course costs.
+"""
 
 from __future__ import annotations
 
 import difflib
+import math
+import re
 from typing import Any, NoReturn
 
 import yaml
 
 from etrobo_dsl.errors import CourseError
 
+#: bytes of a course file (the shipped R course is 5 KB)
+MAX_COURSE_BYTES = 1_000_000
+#: nesting of YAML mappings and lists (a course needs 5)
+MAX_COURSE_DEPTH = 32
+#: every number in a course file: |value| at most this (mm, degrees, seconds)
+MAX_COURSE_NUMBER = 1e9
+#: each side of the mat, and its area (the official mat is 5460 x 3640 mm, 19.9 m²)
+MAX_MAT_SIDE_MM = 20_000.0
+MAX_MAT_AREA_MM2 = 40e6
+#: drawn length of the main line, the marks, the grey markers and the train track
+#: together (the official line is about 17 m)
+MAX_DRAWN_MM = 100_000.0
+#: width of a drawn line (the official line is 20 mm)
+MAX_LINE_WIDTH_MM = 100.0
+#: entries of any one list (pieces, gates, boards, polygon points ...)
+MAX_ENTRIES = 1000
+#: cells on a side of an obstacle grid
+MAX_GRID_SIZE = 16
+
+_INT_DIGITS = 30  # an integer longer than this cannot be a course value
+
 
 class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe loader that rejects duplicate keys and non-string keys (``on:`` → True)."""
+    """Safe loader that rejects duplicate keys and non-string keys (``on:`` → True).
+
+    It also reads ``1e9`` as a number: YAML 1.1 wants a dot in a float (``1.0e9``),
+    YAML 1.2 and every course author do not.
+    """
 
 
 def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False
@@ -29,11 +62,46 @@ def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: b
     return mapping
 
 
+def _construct_int(loader: _UniqueKeyLoader, node: yaml.ScalarNode) -> int:
+    if len(node.value) > _INT_DIGITS:
+        raise CourseError(f"line {node.start_mark.line + 1}: the number {node.value[:20]}... has "
+                          f"{len(node.value)} characters; course values are at most "
+                          f"{MAX_COURSE_NUMBER:g}")
+    return int(loader.construct_yaml_int(node))
+
+
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_UniqueKeyLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+_UniqueKeyLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"))
+
+
+def _check_depth(text: str, source: str) -> None:
+    """Refuse nesting deeper than :data:`MAX_COURSE_DEPTH` before anything is built
+    (PyYAML composes recursively: a 5,000-deep list would overflow the stack)."""
+    depth = 0
+    try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                depth += 1
+                if depth > MAX_COURSE_DEPTH:
+                    mark = event.start_mark
+                    raise CourseError(f"{source}:{mark.line + 1}:{mark.column + 1}: nested more than "
+                                      f"{MAX_COURSE_DEPTH} lists or mappings deep",
+                                      hint="a course file needs only a few levels")
+            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                depth -= 1
+    except yaml.YAMLError:
+        return  # reported with its position by the load that follows
 
 
 def parse_yaml(text: str, source: str) -> dict[str, Any]:
     """Parse a course file's text into a mapping, with ``source`` in every error."""
+    if len(text) > MAX_COURSE_BYTES:
+        raise CourseError(f"{source}: the course file has {len(text):,} characters; the limit is "
+                          f"{MAX_COURSE_BYTES:,}", hint="a course file is a few KB (docs/courses.md, Limits)")
+    _check_depth(text, source)
     try:
         data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
     except CourseError as exc:
@@ -79,20 +147,49 @@ class Node:
                 hint = f"did you mean '{close[0]}'?" if close else f"known keys: {', '.join(allowed)}"
                 self.fail("unknown key", key, hint)
 
+    def number(self, value: Any, key: str, what: str = "") -> float:
+        """``value`` as a finite float within :data:`MAX_COURSE_NUMBER`, or fail."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.fail(f"expected a number{what}, found {_show(value)}", key)
+        if isinstance(value, float) and not math.isfinite(value):
+            self.fail(f"expected a finite number{what}, found {value}", key)
+        if abs(value) > MAX_COURSE_NUMBER:
+            self.fail(f"{_show(value)} is out of range{what} (at most {MAX_COURSE_NUMBER:g} in size)", key)
+        return float(value)
+
     def num(self, key: str, default: float | None = None, *, positive: bool = False,
-            minimum: float | None = None) -> float:
+            minimum: float | None = None, maximum: float | None = None) -> float:
         if key not in self.data:
             if default is None:
                 self.fail("missing (a number is required)", key)
             return float(default)
-        value = self.data[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(f"expected a number, found {value!r}", key)
+        value = self.number(self.data[key], key)
         if positive and value <= 0:
-            self.fail(f"must be > 0, found {value}", key)
+            self.fail(f"must be > 0, found {value:g}", key)
         if minimum is not None and value < minimum:
-            self.fail(f"must be >= {minimum}, found {value}", key)
-        return float(value)
+            self.fail(f"must be >= {minimum:g}, found {value:g}", key)
+        if maximum is not None and value > maximum:
+            self.fail(f"must be <= {maximum:g}, found {value:g}", key)
+        return value
+
+    def whole(self, key: str, default: int, lo: int, hi: int) -> int:
+        """A whole number in ``lo..hi`` (``size: 0.5`` is refused, not read as 0)."""
+        value = self.data.get(key, default)
+        if isinstance(value, float) and value.is_integer() and abs(value) <= MAX_COURSE_NUMBER:
+            value = int(value)
+        if isinstance(value, bool) or not isinstance(value, int):
+            self.fail(f"expected a whole number, found {_show(value)}", key)
+        if not lo <= value <= hi:
+            self.fail(f"must be {lo}..{hi}, found {value}", key)
+        return value
+
+    def names(self, key: str) -> list[str]:
+        """A string or a list of strings (absent: empty)."""
+        value = self.data.get(key) or []
+        items = [value] if isinstance(value, str) else value
+        if not isinstance(items, list) or not all(isinstance(v, str) for v in items):
+            self.fail(f"expected a name or a list of names, found {_show(value)}", key)
+        return list(items)
 
     def text(self, key: str, default: str | None = None) -> str:
         if key not in self.data:
@@ -121,7 +218,12 @@ class Node:
         base = f"{self.where}.{key}" if self.where else key
         if not isinstance(value, list):
             self.fail("expected a list", key)
+        self.bounded(value, key)
         return [Node(v, self.source, f"{base}[{i}]") for i, v in enumerate(value)]
+
+    def bounded(self, value: list[Any], key: str) -> None:
+        if len(value) > MAX_ENTRIES:
+            self.fail(f"{len(value):,} entries; the limit is {MAX_ENTRIES:,}", key)
 
     def raw(self, key: str, default: Any = None) -> Any:
         return self.data.get(key, default)
@@ -130,12 +232,12 @@ class Node:
         value = self.data.get(key)
         if not isinstance(value, list) or len(value) < 3:
             self.fail("expected a list of at least 3 [x, y] points", key)
+        self.bounded(value, key)
         out = []
         for i, p in enumerate(value):
-            if (not isinstance(p, list) or len(p) != 2
-                    or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in p)):
-                self.fail(f"point {i} must be [number, number], found {p!r}", key)
-            out.append((float(p[0]), float(p[1])))
+            if not isinstance(p, list) or len(p) != 2:
+                self.fail(f"point {i} must be [number, number], found {_show(p)}", key)
+            out.append((self.number(p[0], key, f" in point {i}"), self.number(p[1], key, f" in point {i}")))
         return out
 
     def int_list(self, key: str, lo: int, hi: int, length: int | None = None) -> list[int]:
@@ -143,9 +245,16 @@ class Node:
         if not isinstance(value, list) or not all(isinstance(v, int) and not isinstance(v, bool)
                                                   for v in value):
             self.fail("expected a list of whole numbers", key)
+        self.bounded(value, key)
         if length is not None and len(value) != length:
             self.fail(f"expected {length} entries, found {len(value)}", key)
         for v in value:
             if not lo <= v <= hi:
                 self.fail(f"entries must be {lo}..{hi}, found {v}", key)
         return list(value)
+
+
+def _show(value: Any) -> str:
+    """A value for a message, cut short (a hostile file may hold megabytes in one value)."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."

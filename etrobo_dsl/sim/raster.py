@@ -20,6 +20,9 @@ from etrobo_dsl.sim.geometry import LinePath
 
 PIXEL_MM = 2.0
 WHITE, GREY, BLACK = 255, 128, 0  # assumption: grey markers reflect half way
+#: elements per batch of the drawing and blurring temporaries (memory stays near the
+#: raster's own size: docs/courses.md, "Limits")
+_BATCH = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -75,16 +78,22 @@ def _disc(radius_px: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _stamp(img: np.ndarray, pts: np.ndarray, radius_mm: float, value: int) -> None:
-    """Paint a disc of ``radius_mm`` at every point (points 1 mm apart → a solid stroke)."""
+    """Paint a disc of ``radius_mm`` at every point (points 1 mm apart → a solid stroke).
+
+    The points go in batches, so the index arrays stay small whatever the line's length
+    and width (every batch paints the same value: the order does not matter).
+    """
     if len(pts) == 0:
         return
     dx, dy = _disc(radius_mm / PIXEL_MM)
     cx = np.rint(pts[:, 0] / PIXEL_MM - 0.5).astype(np.int64)
     cy = np.rint(pts[:, 1] / PIXEL_MM - 0.5).astype(np.int64)
-    ix = (cx[:, None] + dx[None, :]).ravel()
-    iy = (cy[:, None] + dy[None, :]).ravel()
-    ok = (ix >= 0) & (ix < img.shape[1]) & (iy >= 0) & (iy < img.shape[0])
-    img[iy[ok], ix[ok]] = value
+    step = max(1, _BATCH // len(dx))
+    for i in range(0, len(cx), step):
+        ix = (cx[i:i + step, None] + dx[None, :]).ravel()
+        iy = (cy[i:i + step, None] + dy[None, :]).ravel()
+        ok = (ix >= 0) & (ix < img.shape[1]) & (iy >= 0) & (iy < img.shape[0])
+        img[iy[ok], ix[ok]] = value
 
 
 def _fill_rect(img: np.ndarray, corners: tuple[tuple[float, float], ...], value: int) -> None:
@@ -112,21 +121,38 @@ def _fill_rect(img: np.ndarray, corners: tuple[tuple[float, float], ...], value:
 
 
 def _box_blur(img: np.ndarray, k: int) -> np.ndarray:
-    """Two passes of a k-pixel box filter along each axis (close to a Gaussian)."""
+    """Two passes of a k-pixel box filter along each axis (close to a Gaussian).
+
+    Each pass runs over strips of columns (rows), in place: every column's sums are
+    independent of its neighbours', so the result is the same as one pass over the
+    whole image, and the temporaries stay the size of a strip, not of the mat.
+    """
     if k <= 1:
         return img
     out = img.astype(np.float32)
     for axis in (0, 1):
+        across = out.shape[1 - axis]
+        step = max(1, _BATCH // max(1, out.shape[axis] + k))
         for _ in range(2):
             pad = [(0, 0), (0, 0)]
             pad[axis] = (k // 2 + 1, k - k // 2 - 1)
-            padded = np.pad(out, pad, mode="edge")
-            c = np.cumsum(padded, axis=axis, dtype=np.float64)
-            if axis == 0:
-                out = ((c[k:, :] - c[:-k, :]) / k).astype(np.float32)
-            else:
-                out = ((c[:, k:] - c[:, :-k]) / k).astype(np.float32)
+            for j in range(0, across, step):
+                part = out[:, j:j + step] if axis == 0 else out[j:j + step, :]
+                c = np.cumsum(np.pad(part, pad, mode="edge"), axis=axis, dtype=np.float64)
+                if axis == 0:
+                    part[...] = (c[k:, :] - c[:-k, :]) / k
+                else:
+                    part[...] = (c[:, k:] - c[:, :-k]) / k
     return out
+
+
+def _to_u8(blurred: np.ndarray) -> np.ndarray:
+    """Round and clip a blurred image to bytes, in place (no full-size temporaries)."""
+    if blurred.dtype == np.uint8:
+        return blurred.copy()
+    np.rint(blurred, out=blurred)
+    np.clip(blurred, 0, 255, out=blurred)
+    return blurred.astype(np.uint8)
 
 
 def _path_key(path: LinePath) -> tuple[object, ...]:
@@ -154,7 +180,7 @@ def draw_base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
     for s0, length in course.markers:
         sel = pts[(ss >= s0) & (ss <= s0 + length)]
         _stamp(img, sel, course.line.width_mm, GREY)  # assumption: marker twice the line width
-    blurred = np.clip(np.rint(_box_blur(img, _kernel(spot_mm))), 0, 255).astype(np.uint8)
+    blurred = _to_u8(_box_blur(img, _kernel(spot_mm)))
     return img, blurred
 
 
@@ -216,7 +242,7 @@ def render(course: Course, spot_mm: float) -> Raster:
         m = 3 * k
         x0, x1 = max(0, int(min(xs)) - 2 * m), min(img.shape[1], int(max(xs)) + 2 * m + 1)
         y0, y1 = max(0, int(min(ys)) - 2 * m), min(img.shape[0], int(max(ys)) + 2 * m + 1)
-        win = np.clip(np.rint(_box_blur(img[y0:y1, x0:x1], k)), 0, 255).astype(np.uint8)
+        win = _to_u8(_box_blur(img[y0:y1, x0:x1], k))
         cx0, cy0 = (m if x0 > 0 else 0), (m if y0 > 0 else 0)
         cx1 = win.shape[1] - (m if x1 < img.shape[1] else 0)
         cy1 = win.shape[0] - (m if y1 < img.shape[0] else 0)

@@ -1,0 +1,133 @@
+"""Hostile inputs (issue 18): course files that would cost unbounded memory or time,
+numbers that overflow, odd line endings, division by zero at run time.
+
+Same contract as ``test_bad_input.py``: the exit code, a fragment of the message and
+never a traceback or an internal error (exit 3). ``{NAME}`` is a file written by the
+``hostile`` fixture below, ``{short}`` the short strategy, ``{out}`` an empty folder.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from .conftest import SHORT, Outcome, run_cli
+
+R = "strategies/r_course.etr"
+
+#: the straight test course; the hostile courses below are small edits of it
+BASE = """\
+name: hostile
+mat: {width_mm: 5000, height_mm: 1000}
+line:
+  start: {x_mm: 300, y_mm: 500, heading_deg: 0}
+  path:
+    - straight: 4400
+gates:
+  - {name: goal, at_s_mm: 3000, goal: true}
+"""
+BOARD = "  - {{name: {name}, frame: {{at_s_mm: {at}}}, rect: {{length_mm: 300, width_mm: 300}}}}\n"
+SECTION = ("sections:\n  - {name: s, at_s_mm: 100, exit_s_mm: 900, clear: {on_boards: [[b]]}}\n"
+           "boards:\n" + BOARD.format(name="b", at=200))
+
+
+def _course(*edits: tuple[str, str]) -> str:
+    text = BASE
+    for old, new in edits:
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+COURSES = {
+    "mat20m.yaml": _course(("5000, height_mm: 1000", "20000, height_mm: 20000")),
+    "mat50m.yaml": _course(("width_mm: 5000", "width_mm: 50000")),
+    "line10km.yaml": _course(("straight: 4400", "straight: 10000000")),
+    "line100km.yaml": _course(("straight: 4400", "straight: 100000000")),
+    "arcs.yaml": _course(("straight: 4400", "arc: {radius_mm: 400, left_deg: 3600000}")),
+    "wide.yaml": _course(("path:", "width_mm: 5000\n  path:")),
+    "pieces.yaml": _course(("- straight: 4400", "\n".join(["    - straight: 1"] * 1500)[4:])),
+    "nan.yaml": _course(("straight: 4400", "straight: .nan")),
+    "inf.yaml": _course(("at_s_mm: 3000", "at_s_mm: .inf")),
+    "bigint.yaml": _course(("straight: 4400", "straight: " + "9" * 400)),
+    "hexint.yaml": _course(("straight: 4400", "straight: 0x" + "F" * 300)),
+    "exp.yaml": _course(("straight: 4400", "straight: 4.4e3"), ("at_s_mm: 3000", "at_s_mm: 3e3")),
+    "deep.yaml": BASE + "doc: " + "[" * 5000 + "]" * 5000 + "\n",
+    "onboards.yaml": BASE + SECTION,
+    "overlap.yaml": BASE + "boards:\n" + BOARD.format(name="a", at=200) + BOARD.format(name="b", at=300),
+    "samename.yaml": BASE + "boards:\n" + BOARD.format(name="a", at=200) + BOARD.format(name="a", at=900),
+    "flat.yaml": BASE + "boards:\n  - {name: f, polygon: [[0, 0], [100, 0], [200, 0]]}\n",
+    "twisted.yaml": BASE + "boards:\n  - {name: t, polygon: [[0, 0], [300, 0], [0, 100], [100, 200]]}\n",
+    "gatepast.yaml": _course(("at_s_mm: 3000", "at_s_mm: 9000")),
+    "gateneg.yaml": _course(("at_s_mm: 3000", "at_s_mm: -5")),
+    "halfgrid.yaml": BASE + "grids:\n  - {name: g, frame: {at_s_mm: 1000}, size: 0.5, layout: []}\n",
+    "big.yaml": BASE + "doc: |\n" + ("  " + "x" * 78 + "\n") * 13_000,
+}
+
+
+@pytest.fixture(scope="module")
+def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    root = tmp_path_factory.mktemp("hostile")
+    files = {}
+    for name, text in COURSES.items():
+        files[name] = root / name
+        files[name].write_text(text, encoding="utf-8")
+    return files
+
+
+def row(name: str, args: list[str], code: int, fragment: str, *marks: Any) -> Any:
+    return pytest.param(args, code, fragment, id=name, marks=marks)
+
+
+def on(course: str) -> list[str]:
+    return ["sim", "{short}", "--course", "{" + course + "}"]
+
+
+CASES = [
+    # ------------------------------------------------- course files: cost (item 3)
+    row("course-mat-20m", on("mat20m.yaml"), 2, "mat20m.yaml: mat: 20000 x 20000 mm is 400 m²; the limit is 40 m²"),
+    row("course-mat-50m", on("mat50m.yaml"), 2, "mat50m.yaml: mat.width_mm: must be <= 20000"),
+    row("course-line-10km", on("line10km.yaml"), 2, "line.path: the lines drawn so far are 10,000,000 mm"),
+    row("course-line-100km", on("line100km.yaml"), 2, "the limit is 100,000 mm"),
+    row("course-arc-turns", on("arcs.yaml"), 2, "line.path: the lines drawn so far are"),
+    row("course-line-wide", on("wide.yaml"), 2, "line.width_mm: must be <= 100"),
+    row("course-many-pieces", on("pieces.yaml"), 2, "line.path: 1,500 entries; the limit is 1,000"),
+    row("course-50mb", on("big.yaml"), 2, "big.yaml: the course file is 1,0"),
+    # ------------------------------------------------ course files: values (item 12)
+    row("course-nan", on("nan.yaml"), 2, "line.path[0].straight: expected a finite number, found nan"),
+    row("course-inf", on("inf.yaml"), 2, "gates[0].at_s_mm: expected a finite number, found inf"),
+    row("course-huge-int", on("bigint.yaml"), 2, "bigint.yaml: line 6: the number 9999"),
+    row("course-hex-int", on("hexint.yaml"), 2, "hexint.yaml: line 6: the number 0xFFFF"),
+    row("course-deep-list", on("deep.yaml"), 2, "deep.yaml:9:37: nested more than 32 lists or mappings deep"),
+    row("course-on-boards-nested", on("onboards.yaml"), 2,
+        "sections[0].clear.on_boards: expected a name or a list of names"),
+    row("course-boards-overlap", on("overlap.yaml"), 2, "boards[0] ('a') and boards[1] ('b') overlap"),
+    row("course-boards-same-name", on("samename.yaml"), 2, "boards[1] has the name 'a' of boards[0]"),
+    row("course-board-flat", on("flat.yaml"), 2, "boards[0] ('f') has no area"),
+    row("course-board-twisted", on("twisted.yaml"), 2, "boards[0] ('t'): edges 1 and 3 cross each other"),
+    row("course-gate-past-end", on("gatepast.yaml"), 2, "gates[0].at_s_mm: must be <= 4400, found 9000"),
+    row("course-gate-negative", on("gateneg.yaml"), 2, "gates[0].at_s_mm: must be >= 0, found -5"),
+    row("course-grid-half", on("halfgrid.yaml"), 2, "grids[0].size: expected a whole number, found 0.5"),
+    row("course-exponent-numbers", on("exp.yaml"), 0, "exp.yaml, seed 0"),
+]
+
+
+def expand(args: list[str], files: dict[str, Path], out: Path) -> list[str]:
+    values = {**{k: str(v) for k, v in files.items()}, "short": str(SHORT), "out": str(out)}
+    return [re.sub(r"\{([\w./]+)\}", lambda m: values[m.group(1)], a) for a in args]
+
+
+@pytest.mark.parametrize(("args", "code", "fragment"), CASES)
+def test_hostile_input(args: list[str], code: int, fragment: str, hostile: dict[str, Path],
+                       tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    got: Outcome = run_cli(expand(args, hostile, out), capsys)
+    assert "Traceback" not in got.text
+    assert "etrobo-dsl: internal error" not in got.text, got.text
+    assert got.code == code, got.text
+    assert fragment in got.text, got.text
+    assert sorted(p.name for p in out.rglob("*")) == []
