@@ -20,8 +20,10 @@ MAX_YAML_DEPTH = 64
 #: them exponentially often)
 MAX_YAML_NODES = 1_000_000
 
-#: nesting of one expression (parentheses, operators, calls): the IR is walked
-#: recursively by later layers, so it must stay far below Python's recursion limit
+#: levels of one expression: every binary operator is one (``a + b + c`` is
+#: ``(a + b) + c``, two levels), as are parentheses, calls, ``not`` and ``-``. The IR
+#: is walked recursively by later layers, so it must stay far below Python's
+#: recursion limit. Parsing stays linear in the length of a flat chain.
 MAX_EXPR_DEPTH = 100
 
 #: syntax errors reported per file before giving up

@@ -194,8 +194,9 @@ def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,
         try:
             node = _drive(t, text, start, errors, context)
         except ExprTooDeep as err:
-            errors.append(diag("E008", f"{context}expression nested more than {MAX_EXPR_DEPTH} levels deep",
-                               err.span, "split it into named params or simpler conditions"))
+            errors.append(diag("E008", f"{context}expression more than {MAX_EXPR_DEPTH} levels deep: each "
+                               "operator adds a level (a + b + c has two), as do parentheses, calls, "
+                               "'not' and '-'", err.span, "split it into named params or simpler conditions"))
             node = None
         return (None if errors else node), errors + builder.diagnostics
 

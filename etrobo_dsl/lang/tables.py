@@ -169,17 +169,35 @@ def callback(spec: RuleSpec, builder: Any) -> Callable[[list[Any]], Any] | None:
 
 
 def _filter(node: Callable[[list[Any]], Any], include: list[tuple[int, bool, int]],
-            append_none: int) -> Callable[[list[Any]], Any]:
+             append_none: int) -> Callable[[list[Any]], Any]:
+    first_i, first_inline, first_nones = include[0] if include else (0, False, 1)
+    rest = include[1:]
+    if first_inline and not first_nones:
+        # a repetition (``sum: term (ADD_OP term)*``) reduces a helper rule once per item,
+        # each time with the helper's list so far as its first child: extend that list
+        # in place (it belongs to no one else: each value is reduced once), so a chain
+        # of n items costs n steps, not n² copies
+        def grow(children: list[Any]) -> Any:
+            out: list[Any] = children[first_i].children
+            _append(out, children, rest, append_none)
+            return node(out)
+        return grow
+
     def call(children: list[Any]) -> Any:
         out: list[Any] = []
-        for i, inline, nones in include:
-            if nones:
-                out += [None] * nones
-            if inline:
-                out += children[i].children
-            else:
-                out.append(children[i])
-        if append_none:
-            out += [None] * append_none
+        _append(out, children, include, append_none)
         return node(out)
     return call
+
+
+def _append(out: list[Any], children: list[Any], include: list[tuple[int, bool, int]],
+            append_none: int) -> None:
+    for i, inline, nones in include:
+        if nones:
+            out += [None] * nones
+        if inline:
+            out += children[i].children
+        else:
+            out.append(children[i])
+    if append_none:
+        out += [None] * append_none

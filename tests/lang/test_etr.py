@@ -133,9 +133,9 @@ FINDINGS = [
      "second 'budget'"),
     ("E011", "calibration { black = 1 white = 2 threshold = 50 % black = 3 }",
      "calibration { black = 1 white = 2 threshold = 50 % }", "twice"),
-    ("E008", "target " + "(" * 150 + "1" + ")" * 150, "target " + "(" * 20 + "1" + ")" * 20, "nested"),
-    ("E008", "target " + "not " * 300 + "x", "target not not x", "nested"),
-    ("E008", "target " + " + ".join(["1"] * 300), "target 1 + 2 + 3", "nested"),
+    ("E008", "target " + "(" * 150 + "1" + ")" * 150, "target " + "(" * 20 + "1" + ")" * 20, "levels deep"),
+    ("E008", "target " + "not " * 300 + "x", "target not not x", "levels deep"),
+    ("E008", "target " + " + ".join(["1"] * 300), "target 1 + 2 + 3", "levels deep"),
 ]
 
 

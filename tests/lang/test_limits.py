@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+import time
+
 import pytest
 
 from etrobo_dsl.lang import load_file, load_text
@@ -79,3 +82,30 @@ def test_a_device_behind_a_strategy_name_is_read_only_up_to_the_limit(tmp_path) 
     link.symlink_to("/dev/zero")
     r = load_file(link)
     assert [d.code for d in r.diagnostics] == ["E008"] and "over 1 MB" in r.diagnostics[0].message
+
+
+def test_a_long_flat_chain_says_what_the_limit_is() -> None:
+    r = load_text("strategy t\ntarget " + " + ".join(["1 s"] * 101), "flat.etr")
+    assert [d.code for d in r.diagnostics] == ["E008"]
+    message = r.diagnostics[0].message
+    assert "nested" not in message  # a flat sum is not nested
+    assert "more than 100 levels deep: each operator adds a level (a + b + c has two)" in message
+
+
+def _parse_seconds(terms: int) -> float:
+    from etrobo_dsl.lang.parser import parse_full
+
+    text = " or ".join(["x > 1"] * terms)
+    best = math.inf
+    for _ in range(3):  # the best of three: the machine is shared
+        t0 = time.process_time()
+        parse_full(text, "expr_start", "chain.etr")
+        best = min(best, time.process_time() - t0)
+    return best
+
+
+def test_parse_time_is_linear_in_a_flat_chain() -> None:
+    # the repetition used to copy the growing child list at every item: 4x the terms
+    # took 16-22x the time; linear is 4x (allow for noise, not for the square)
+    ratio = _parse_seconds(16_000) / _parse_seconds(4_000)
+    assert ratio < 8, ratio
