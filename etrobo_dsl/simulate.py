@@ -193,6 +193,10 @@ def _failure(result: RunResult, score: Mapping[str, Any]) -> dict[str, Any] | No
         failure.setdefault("section", result.stuck["section"] if result.stuck else _active(result))
         failure.setdefault("source", str(result.events.where) if result.events.where else "")
         return failure
+    if result.error is not None:
+        e = result.error
+        return {"kind": "run_error", "t_s": e["t_s"], "state": e["state"], "section": e["section"],
+                "where": e["where"], "source": e["where"], "detail": e["message"]}
     if result.stuck is not None:
         return {"kind": "stuck", **result.stuck, "source": result.stuck["where"]}
     return None

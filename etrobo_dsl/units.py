@@ -69,6 +69,28 @@ def to_canonical(value: float, unit: str | None) -> float:
     return float(value) * UNITS[unit][1]
 
 
+def number_problem(text: str, value: float, unit: str | None) -> str | None:
+    """Why the number written ``text`` (read as ``value``) with ``unit`` is no value, or
+    ``None``: "too large" when it, or its value in the canonical unit, is infinite
+    (``1e400 mm``, ``1e308 m``); "too small" when it has a non-zero digit but rounds to
+    0 (``1e-400 mm``). Every reader of numbers (the .etr parser, YAML, ``--grid``) asks
+    this, so overflow and underflow are refused alike everywhere."""
+    canonical = value * UNITS[unit][1] if unit in UNITS else value
+    if not (math.isfinite(value) and math.isfinite(canonical)):
+        return "too large"
+    mantissa = text.lower().split("e")[0] if not text.lower().lstrip("+-").startswith("0x") else text
+    if canonical == 0 and any(c in "123456789" for c in mantissa):
+        return "too small"
+    return None
+
+
+def number_message(text: str, unit: str | None, problem: str) -> str:
+    shown = text if len(text) <= 30 else f"{text[:12]}...{text[-8:]} ({len(text)} characters)"
+    written = f"{shown} {unit}" if unit else shown
+    why = "it overflows to infinity" if problem == "too large" else "it rounds to 0"
+    return f"the number {written} is {problem} ({why})"
+
+
 def from_canonical(value: float, unit: str | None) -> float:
     if unit is None:
         return float(value)

@@ -39,7 +39,7 @@ def parse_overrides(items: "list[str] | tuple[str, ...]") -> tuple[dict[str, Exp
             continue
         node, found = parse(text, "expr_start", _PATH, number, m.start(2) + 1,
                             context=f"--set {item!r}: ")
-        if node is None:
+        if node is None or found:  # a value with a finding (a number too large) is not used
             for d in found:
                 diags.append(diag("E010", d.message, d.span, d.hint))
             continue

@@ -29,7 +29,7 @@ from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH, MAX_SYNTAX_ERRORS
 from etrobo_dsl.lang.syntax_errors import Problem, to_diagnostic
 from etrobo_dsl.lang.items import ExprTooDeep
 from etrobo_dsl.lang.transformer import IRBuilder
-from etrobo_dsl.units import UNITS
+from etrobo_dsl.units import UNITS, number_problem
 
 START_SYMBOLS = ("start", "expr_start", "action_start")
 
@@ -114,6 +114,8 @@ def _simple(text: str, start: str, path: str, line: int, column: int) -> Any:
         if m is None:
             return None
         value = float(m.group(2))
+        if number_problem(m.group(2), value, m.group(3)) is not None:
+            return None  # the parser reports it
         return fastnew.number(-value if m.group(1) else value, m.group(3), end)
     m = _SIMPLE_NAME.match(text) or _SIMPLE_CALL.match(text)
     if m is None:

@@ -14,7 +14,6 @@ enclosing statement sorts its items by kind. Problems a grammar cannot express
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from etrobo_dsl import ir
@@ -24,6 +23,7 @@ from etrobo_dsl.lang.codes import diag, did_you_mean
 from etrobo_dsl.lang.items import ExprTooDeep, Item, unescape
 from etrobo_dsl.lang.lexer import Tok
 from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH
+from etrobo_dsl.units import number_message, number_problem
 
 CALIBRATION_KEYS = ("black", "white", "threshold")
 
@@ -110,11 +110,12 @@ class IRBuilder:
         tok = c[0]
         value = float(tok.value)
         span = self._span(c)
-        if not math.isfinite(value):
-            self.diagnostics.append(diag("E001", f"the number {tok.value} is too large", span,
-                                         "write it with a larger unit or a smaller value"))
-            value = 0.0
         unit = c[1].value if c[1] is not None else None
+        problem = number_problem(tok.value, value, unit)
+        if problem is not None:
+            self.diagnostics.append(diag("E001", number_message(tok.value, unit, problem), span,
+                                         "write it with another unit or a value nearer 1"))
+            value = 0.0
         return fastnew.number(value, unit, span)
 
     def unit(self, c: list[Any]) -> Tok:

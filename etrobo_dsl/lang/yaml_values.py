@@ -9,7 +9,6 @@ positioned at the scalar in the YAML file, so a finding inside
 
 from __future__ import annotations
 
-import math
 import re
 from typing import Any, Iterator
 
@@ -20,6 +19,7 @@ from etrobo_dsl.diagnostics import Diagnostic, Fix
 from etrobo_dsl.lang.codes import diag, did_you_mean
 from etrobo_dsl.lang.parser import parse
 from etrobo_dsl.lang.yaml_reader import BOOL, FLOAT, INT, NULL, STR, YNode
+from etrobo_dsl.units import number_message, number_problem
 
 NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 REQ_RE = re.compile(r"[A-Za-z0-9_]+(?:[-.][A-Za-z0-9_]+)*\Z")
@@ -57,6 +57,22 @@ _SHAPE_HINTS = (
     ("", "scalar", "write it as text on the same line, e.g. 'goto: escape' or 'after: 8 s'"),
 )
 _Entries = dict[str, tuple[YNode, YNode]]
+
+
+#: characters of a YAML integer read as a number: longer ones cannot be a value
+#: (Python refuses to convert more than 4,300 digits; floats end near 1.8e308)
+_MAX_INT_CHARS = 400
+
+
+def _yaml_number(node: YNode) -> float | None:
+    """An INT or FLOAT scalar's value as a float; ``None`` when it is too large."""
+    if node.tag == INT and len(node.value) > _MAX_INT_CHARS:
+        return None
+    method = "construct_yaml_int" if node.tag == INT else "construct_yaml_float"
+    try:
+        return float(getattr(yaml.constructor.SafeConstructor(), method)(yaml.ScalarNode(node.tag, node.value)))
+    except (OverflowError, ValueError):
+        return None
 
 
 class YamlBuilder:
@@ -180,14 +196,16 @@ class YamlBuilder:
         if not self._shape(node, "scalar", what):
             return None
         if node.tag in (INT, FLOAT):
-            span = node.span(self.path)
-            method = "construct_yaml_int" if node.tag == INT else "construct_yaml_float"
-            number = float(getattr(yaml.constructor.SafeConstructor(), method)(
-                yaml.ScalarNode(node.tag, node.value)))
-            if not math.isfinite(number):
+            number = _yaml_number(node)
+            problem = "too large" if number is None else number_problem(node.value, number, None)
+            if problem == "too large" and node.tag == FLOAT and "n" in node.value.lower():
                 self._err("E006", f"{what} must be a finite number, found {node.value}", node)
                 return None
-            return ir.Number(number, None, span)
+            if problem is not None or number is None:
+                self._err("E006", f"{what}: {number_message(node.value, None, problem or 'too large')}",
+                          node, "write it with another unit or a value nearer 1")
+                return None
+            return ir.Number(number, None, node.span(self.path))
         if node.tag == BOOL:
             span = node.span(self.path)
             return ir.Name("true" if node.value.lower() in ("true", "yes", "on", "y") else "false", span)

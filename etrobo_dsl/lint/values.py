@@ -131,7 +131,24 @@ class Analysis(Typer):
                             f"'{name}'", getattr(expr, "span", None),
                             hint or "the strategy declares no params")
                 continue
+            if self._override_refers_ahead(name, expr):
+                continue
             self.check_value(expr, param_spec_of(self.ctx, p, None), None, f"--set {name}")
+
+    def _override_refers_ahead(self, name: str, expr: Expr) -> bool:
+        """An override may use the params declared before its own (the run binds them
+        in file order), not its own param or a later one."""
+        from etrobo_dsl.lint.util import names_in
+
+        order = [p.name for p in self.ctx.strategy.params]
+        for used in names_in(expr):
+            if used.id in order and order.index(used.id) >= order.index(name):
+                what = "the param it replaces" if used.id == name else f"a param declared after '{name}'"
+                self.report("unknown-override", f"--set {name}: the value uses '{used.id}', {what}",
+                            used.span, "give a value such as 20 mm; a --set value may use only the "
+                            "params declared before its own")
+                return True
+        return False
 
     def _check_calibration(self) -> None:
         cal = self.ctx.strategy.calibration

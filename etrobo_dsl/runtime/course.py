@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any, Callable, TypedDict
 from etrobo_dsl.ir import Span
 from etrobo_dsl.mechanisms.base import Tick
 from etrobo_dsl.runtime.engine import ActionSpec, RunContext, Running, store_result
-from etrobo_dsl.runtime.evaluate import Slot
+from etrobo_dsl.runtime.evaluate import RunFailure, Slot
 from etrobo_dsl.runtime.events import EventLog
 
 if TYPE_CHECKING:
@@ -98,7 +98,7 @@ class RunResult:
     """The outcome of one run, as the runtime saw it (scoring is the simulator's)."""
 
     strategy: str
-    end_reason: str  # "plan_complete" | "watchdog" | "device_end"
+    end_reason: str  # "plan_complete" | "watchdog" | "device_end" | "run_error"
     t_end_s: float
     ticks: int
     items: list[ItemResult]
@@ -106,6 +106,8 @@ class RunResult:
     stuck: Stuck | None = None  # the watchdog's report
     values: dict[str, Any] = field(default_factory=dict)
     calibration: dict[str, float] = field(default_factory=dict)
+    #: an expression that could not be evaluated (t_s, state, where, section, message)
+    error: dict[str, Any] | None = None
 
     @property
     def goal_s(self) -> float | None:
@@ -262,29 +264,36 @@ class Program:
         update, output, step = fe.update, fe.output, plan.step
         reason, ticks = "plan_complete", 0
         stuck: Stuck | None = None
+        error: dict[str, Any] | None = None
         try:
             update(read(), tick)
             log.add(tick.t_s, "calibration", "light",
                     f"black={black:g} white={white:g} threshold={self.calibration.threshold:g}",
                     self.calibration.span)
             log.add(tick.t_s, "run_start", self.name)
-            if plan.start(tick):
-                while True:
-                    if not step(tick):
-                        break
-                    left, right, steer = output(tick)
-                    write(left, right, steer)
-                    ticks += 1
-                    if not sync():
-                        # a device that stops at the time limit itself (the simulator
-                        # does) is the watchdog firing too: report where it was stuck
-                        late = tick.t_s + tick.dt_s >= time_limit_s - 1e-9
-                        reason = "watchdog" if late else "device_end"
-                        break
-                    update(read(), tick)
-                    if tick.t_s >= time_limit_s:
-                        reason = "watchdog"
-                        break
+            try:
+                if plan.start(tick):
+                    while True:
+                        if not step(tick):
+                            break
+                        left, right, steer = output(tick)
+                        write(left, right, steer)
+                        ticks += 1
+                        if not sync():
+                            # a device that stops at the time limit itself (the simulator
+                            # does) is the watchdog firing too: report where it was stuck
+                            late = tick.t_s + tick.dt_s >= time_limit_s - 1e-9
+                            reason = "watchdog" if late else "device_end"
+                            break
+                        update(read(), tick)
+                        if tick.t_s >= time_limit_s:
+                            reason = "watchdog"
+                            break
+            except RunFailure as exc:  # an expression that cannot be evaluated: a located failure
+                reason = "run_error"
+                error = {"t_s": tick.t_s, "state": log.label, "where": str(exc.span) if exc.span else "",
+                         "section": plan.item.name if plan.item else "", "message": exc.message}
+                log.add(tick.t_s, "run_error", log.label, exc.message, exc.span)
             if reason == "watchdog":
                 t_s = max(tick.t_s, time_limit_s)
                 stuck = {"t_s": t_s, "state": log.label, "where": str(log.where) if log.where else "",
@@ -299,4 +308,4 @@ class Program:
         log.add(tick.t_s, "run_end", self.name, reason)
         return RunResult(self.name, reason, tick.t_s, ticks, plan.results, log, stuck,
                          dict(ctx.values), {"black": black, "white": white,
-                                            "threshold": self.calibration.threshold})
+                                            "threshold": self.calibration.threshold}, error)

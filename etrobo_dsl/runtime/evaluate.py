@@ -64,6 +64,11 @@ class ValueStore(dict[str, Any]):
     """Values produced by actions during the run (``read_barcode() -> layout``)."""
 
 
+class RunFailure(StrategyError):
+    """An expression that cannot be evaluated while the robot runs (a division by
+    zero): the run ends there, as a ``run_error`` failure at ``span``."""
+
+
 def run_error(message: str, span: ir.Span | None, hint: str | None = None) -> StrategyError:
     """A bind-time error the linter did not catch: still located, still with a hint."""
     err = StrategyError(message, span=span)
@@ -205,6 +210,8 @@ class _Compiler:
         if e.op in ("and", "or"):
             return _logic(e.op, left, right)
         op = _COMPARE.get(e.op) or _ARITH.get(e.op)
+        if e.op == "/" and not (left.const and right.const):
+            op = _divide(e)
         if op is None:
             raise run_error(f"unknown operator '{e.op}'", e.span)
         if left.const and right.const:
@@ -213,6 +220,18 @@ class _Compiler:
             except (TypeError, ZeroDivisionError) as exc:
                 raise run_error(f"cannot evaluate '{e.op}': {exc}", e.span) from None
         return _specialise(op, left, right)
+
+
+def _divide(e: ir.Binary) -> Callable[[Any, Any], Any]:
+    """``/`` that ends the run with a located failure when the divisor is 0."""
+    span = e.span
+
+    def divide(a: Any, b: Any) -> Any:
+        if b == 0:
+            raise RunFailure("division by zero: the divisor became 0 during the run", span=span)
+        return a / b
+
+    return divide
 
 
 def _logic(op: str, left: Compiled, right: Compiled) -> Compiled:

@@ -16,7 +16,8 @@ from typing import Any, Mapping, Sequence
 
 from etrobo_dsl.errors import UsageError
 from etrobo_dsl.trials.summary import format_rate, summarize
-from etrobo_dsl.units import UNITS, dimension_of, format_quantity, from_canonical, to_canonical
+from etrobo_dsl.units import (UNITS, dimension_of, format_quantity, from_canonical, number_message,
+                              number_problem, to_canonical)
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*([^\s\d.][^\s]*)?\s*$")
@@ -45,6 +46,10 @@ def _quantity(text: str, spec: str) -> tuple[float, str | None]:
     if unit is not None and unit not in UNITS:
         raise UsageError(f"--grid {spec}: unknown unit '{unit}'",
                          hint="known units: " + ", ".join(UNITS))
+    problem = number_problem(m.group(1), value, unit)
+    if problem is not None:
+        raise UsageError(f"--grid {spec}: {number_message(m.group(1), unit, problem)}",
+                         hint="write it with another unit or a value nearer 1")
     return value, unit
 
 
@@ -70,10 +75,12 @@ def parse_grid(spec: str) -> Grid:
             raise UsageError(f"--grid {spec}: STEP must be positive", hint=GRID_HINT)
         if stop_c < start_c:
             raise UsageError(f"--grid {spec}: STOP is below START", hint=GRID_HINT)
-        count = math.floor((stop_c - start_c) / step_c + 1e-9) + 1
-        if count > MAX_GRID_VALUES:
-            raise UsageError(f"--grid {spec}: {count} values is too many (limit {MAX_GRID_VALUES})",
+        steps = (stop_c - start_c) / step_c
+        if not steps < MAX_GRID_VALUES:  # an infinite ratio too (1e300 mm .. by 1e-300 mm)
+            many = f"{math.floor(steps + 1e-9) + 1:,}" if math.isfinite(steps) else "endlessly many"
+            raise UsageError(f"--grid {spec}: {many} values is too many (limit {MAX_GRID_VALUES})",
                              hint="use a larger STEP")
+        count = math.floor(steps + 1e-9) + 1
         numbers = tuple(round(from_canonical(start_c + k * step_c, unit), 9) for k in range(count))
         values = tuple(format_quantity(v, unit) for v in numbers)
         return Grid(name, values, numbers, unit)

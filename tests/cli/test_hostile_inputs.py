@@ -64,6 +64,16 @@ COURSES = {
     "gatepast.yaml": _course(("at_s_mm: 3000", "at_s_mm: 9000")),
     "gateneg.yaml": _course(("at_s_mm: 3000", "at_s_mm: -5")),
     "halfgrid.yaml": BASE + "grids:\n  - {name: g, frame: {at_s_mm: 1000}, size: 0.5, layout: []}\n",
+    "div0.etr": SHORT.read_text(encoding="utf-8").replace(
+        "until course_distance >= 500 mm", "until distance / (distance - distance) >= 1"),
+    "div0run.etr": SHORT.read_text(encoding="utf-8").replace(
+        "until course_distance >= 500 mm", "until distance / (distance - distance + 0 mm) >= 1"),
+    "over.etr": SHORT.read_text(encoding="utf-8").replace("500 mm", "1e300 mm * 1e300"),
+    "over_m.etr": SHORT.read_text(encoding="utf-8").replace("500 mm", "1e308 m"),
+    "under.etr": SHORT.read_text(encoding="utf-8").replace("500 mm", "1e-400 mm"),
+    "digits.yaml": "strategy: t\ntarget: " + "9" * 5000 + "\n",
+    "hex.yaml": "strategy: t\ntarget: 0x" + "F" * 300 + "\n",
+    "digits_unit.yaml": "strategy: t\ntarget: " + "9" * 400 + " s\n",
     "big.yaml": BASE + "doc: |\n" + ("  " + "x" * 78 + "\n") * 13_000,
 }
 
@@ -112,6 +122,36 @@ CASES = [
     row("course-gate-negative", on("gateneg.yaml"), 2, "gates[0].at_s_mm: must be >= 0, found -5"),
     row("course-grid-half", on("halfgrid.yaml"), 2, "grids[0].size: expected a whole number, found 0.5"),
     row("course-exponent-numbers", on("exp.yaml"), 0, "exp.yaml, seed 0"),
+    # ------------------------------------------------ overflowing numbers (item 5)
+    row("set-overflow-lint", ["lint", R, "--set", "back_up=1e400mm"], 1,
+        "--set:1:9: E010 [bad-override] the number 1e400 mm is too large"),
+    row("set-overflow-sim", ["sim", "{short}", "--set", "back_up=1e400mm"], 1, "the number 1e400 mm is too large"),
+    row("set-underflow", ["lint", R, "--set", "back_up=1e-400mm"], 1, "the number 1e-400 mm is too small"),
+    row("set-overflow-in-unit", ["lint", R, "--set", "back_up=1e308m"], 1, "the number 1e308 m is too large"),
+    row("set-overflow-product", ["lint", R, "--set", "back_up=1e300mm*1e300"], 1,
+        "E307 [bad-arithmetic] '1e+300 mm * 1e+300' is too large"),
+    row("sweep-grid-overflow-list", ["sweep", "{short}", "-n", "1", "--workers", "1", "--grid", "back_up=1e400mm"],
+        1, "the number 1e400 mm is too large"),
+    row("sweep-grid-overflow-range", ["sweep", "{short}", "-n", "1", "--workers", "1", "--grid",
+                                      "back_up=0mm..1e400mm:5mm"], 2, "the number 1e400 mm is too large"),
+    row("sweep-grid-endless-range", ["sweep", "{short}", "--grid", "back_up=0mm..1e300mm:1e-300mm"], 2,
+        "endlessly many values is too many"),
+    row("etr-overflow-in-unit", ["lint", "{over_m.etr}"], 1, "over_m.etr:11:30: E001 [syntax-error] the number 1e308 m"),
+    row("etr-overflow-product", ["lint", "{over.etr}"], 1, "over.etr:11:30: E307"),
+    row("etr-underflow", ["lint", "{under.etr}"], 1, "under.etr:11:30: E001 [syntax-error] the number 1e-400 mm is too small"),
+    # ------------------------------------------------------- internal errors (item 8)
+    row("yaml-target-5000-digits", ["lint", "{digits.yaml}"], 1, "digits.yaml:2:9: E006"),
+    row("yaml-target-hex", ["lint", "{hex.yaml}"], 1, "hex.yaml:2:9: E006"),
+    row("yaml-target-digits-unit", ["lint", "{digits_unit.yaml}"], 1, "digits_unit.yaml:2:9: E001"),
+    row("set-self", ["sim", "{short}", "--set", "back_up=back_up"], 1,
+        "E306 [unknown-override] --set back_up: the value uses 'back_up', the param it replaces"),
+    row("set-self-plus", ["sim", "{short}", "--set", "back_up=back_up + 1 mm"], 1,
+        "--set back_up: the value uses 'back_up'"),
+    row("div-zero-lint", ["lint", "{div0.etr}"], 1,
+        "div0.etr:11:23: E307 [bad-arithmetic] division by zero: the divisor 'distance - distance'"),
+    row("div-zero-run", ["sim", "{div0run.etr}"], 0, "failure: run_error at 0.00 s section go state go"),
+    row("div-zero-run-json", ["sim", "{div0run.etr}", "--json"], 0,
+        'div0run.etr:11:11",\n    "detail": "division by zero: the divisor became 0 during the run"'),
 ]
 
 

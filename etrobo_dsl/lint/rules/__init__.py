@@ -6,7 +6,7 @@ The E0xx syntax codes are emitted by the loader and documented from its table
 
 from __future__ import annotations
 
-from etrobo_dsl.lint.rules import (bad_config, budget_not_time, budget_over_target,
+from etrobo_dsl.lint.rules import (bad_arithmetic, bad_config, budget_not_time, budget_over_target,
                                    dead_end_state, done_never_fires, duplicate_name,
                                    initial_state, machine_recursion, missing_argument,
                                    missing_sensor, missing_unit, no_final_state,
@@ -29,7 +29,7 @@ RULE_MODULES = (
     value_before_produced,
     # E3xx parameters and units
     missing_argument, wrong_type, missing_unit, wrong_dimension, out_of_range,
-    unknown_override,
+    unknown_override, bad_arithmetic,
     # E4xx time budgets
     budget_over_target, budget_not_time, over_time_limit, second_goal,
     # E5xx course and plan
