@@ -128,7 +128,8 @@ def _hits(found: dict[tuple[str, str], list[int]], line: int, codes: tuple[str, 
 def _same_comment(placed: "Suppression", sup: "Suppression", source: str, text: str) -> bool:
     """The output suppression is the source's (the same ``# etrobo: ...`` text)."""
     def frag(s: "Suppression", t: str) -> str:
-        row = t.split("\n")[s.line - 1]
+        rows = t.splitlines()  # the lines find_suppressions counts
+        row = rows[s.line - 1] if s.line <= len(rows) else ""
         return row[s.column - 1:s.end_column - 1]
 
     return frag(placed, text) == frag(sup, source)

@@ -38,13 +38,15 @@ from etrobo_dsl.lang.writer_etr import Line
 _BLOCK_HEADER = re.compile(r"[|>][-+0-9]*")
 #: characters a YAML comment may not hold (the YAML reader's own rule)
 _YAML_UNPRINTABLE = yaml.reader.Reader.NON_PRINTABLE
+#: what YAML takes for a line break (its marks count lines by these)
+_YAML_BREAKS = re.compile("\r\n|[\r\n\x85\u2028\u2029]")
 #: libyaml's scanner when present (same tokens and marks as the Python one, tested)
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def scan_yaml(text: str) -> tuple[list[Comment], list[str]]:
     """All comments of YAML ``text`` (already known to load) and the code part of each line."""
-    rows = text.split("\n")
+    rows = _YAML_BREAKS.split(text)
     covered: list[list[tuple[int, int]]] = [[] for _ in rows]  # 0-based [start, end) columns
     if "#" in text:
         for token in yaml.scan(text, Loader=_LOADER):
@@ -148,8 +150,9 @@ def _top_level_word(line: Line, root: int) -> str | None:
 
 
 def _clean(text: str, target: str) -> str:
-    """A comment's text safe in the target syntax (YAML refuses some raw characters)."""
-    return _YAML_UNPRINTABLE.sub("?", text) if target == "yaml" else text
+    """A comment's text safe in the target syntax: YAML refuses some raw characters and
+    ends a line (so the comment) at CR, U+0085, U+2028 and U+2029."""
+    return _YAML_BREAKS.sub("?", _YAML_UNPRINTABLE.sub("?", text)) if target == "yaml" else text
 
 
 def _blocks(s: ir.Strategy) -> list[tuple[ir.Span, bool]]:

@@ -28,3 +28,13 @@ MAX_EXPR_DEPTH = 100
 
 #: syntax errors reported per file before giving up
 MAX_SYNTAX_ERRORS = 20
+
+#: machines running one inside another (a state's ``do`` runs a sub-machine): the plan's
+#: machine is level 1. The linter (E206) and the runtime refuse the same depth.
+MAX_MACHINE_DEPTH = 16
+
+
+def machine_depth_message(name: str, depth: int) -> tuple[str, str]:
+    """The message and hint for a machine that would run ``depth`` levels deep."""
+    return (f"machine '{name}' would run {depth} machines deep, one inside another; the limit is "
+            f"{MAX_MACHINE_DEPTH}", "run some of them one after another (a state each) instead of nesting them")

@@ -75,20 +75,19 @@ def _actions(indent: str, key: str, refs: tuple[ir.ActionRef, ...]) -> Iterator[
 def name_clashes(s: ir.Strategy) -> list[str]:
     """Names given twice where YAML needs them as mapping keys (params, profiles,
     machines, states, machine params): YAML cannot hold such a strategy."""
-    groups: list[tuple[str, list[str]]] = [
-        ("param", [p.name for p in s.params]), ("profile", [p.name for p in s.profiles]),
-        ("machine", [m.name for m in s.machines])]
-    for m in s.machines:
-        groups.append((f"state of machine '{m.name}'", [st.name for st in m.states]))
-        groups.append((f"param of machine '{m.name}'", [p.name for p in m.params]))
+    groups: list[tuple[str, str, list[str]]] = [
+        ("param", "", [p.name for p in s.params]), ("profile", "", [p.name for p in s.profiles]),
+        ("machine", "", [m.name for m in s.machines])]
+    for m in s.machines:  # (what, whose: "" for the strategy's own, names)
+        groups.append(("state", f"of machine '{m.name}'", [st.name for st in m.states]))
+        groups.append(("param", f"of machine '{m.name}'", [p.name for p in m.params]))
     out = []
-    for kind, names in groups:
+    for kind, owner, names in groups:
         seen: set[str] = set()
         for n in names:
             if n in seen:
-                out.append(f"two of the {kind}s are named '{n}'" if "of" not in kind
-                           else f"'{n}' is the name of two of the {kind.split(' ', 1)[0]}s "
-                                f"{kind.split(' ', 1)[1]}")
+                out.append(f"'{n}' is the name of two of the {kind}s {owner}" if owner
+                           else f"two of the {kind}s are named '{n}'")
             seen.add(n)
     return out
 

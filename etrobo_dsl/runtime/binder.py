@@ -28,10 +28,7 @@ from etrobo_dsl.runtime.engine import (ActionSpec, MachineRunner, RunContext, St
 from etrobo_dsl.runtime.evaluate import (Compiled, Detectors, Scope, ValueStore, compile_expr,
                                          run_error)
 from etrobo_dsl.runtime.events import EventLog
-
-#: sub-machines nest at most this deep (a machine calling itself is refused by the linter)
-MAX_DEPTH = 16
-
+from etrobo_dsl.lang.limits import MAX_MACHINE_DEPTH, machine_depth_message
 
 @dataclass
 class Implementations:
@@ -153,7 +150,7 @@ class _Binder:
                                          tuple(dets.slots), until,
                                          self._budget(item.budget), item.reqs, item.goal))
             else:
-                runner = self._machine_call(item.machine, self.root, item.label, 0)
+                runner = self._machine_call(item.machine, self.root, item.label, 1)
                 spec = ActionSpec(item.machine.func, item.machine.span, None, _returns(runner))
                 entries.append(PlanEntry("run", item.label, item.span, spec, (),
                                          _runner_done(runner), self._budget(item.budget),
@@ -186,9 +183,9 @@ class _Binder:
         machine = self.strategy.machine(call.func)
         if machine is None:
             raise run_error(f"no machine '{call.func}'", call.span)
-        if depth > MAX_DEPTH:
-            raise run_error(f"machine '{call.func}' nests deeper than {MAX_DEPTH}", call.span,
-                            "a machine must not run itself, directly or through another")
+        if depth > MAX_MACHINE_DEPTH:
+            message, hint = machine_depth_message(call.func, depth)
+            raise run_error(message, call.span, hint)
         locals_: dict[str, Compiled] = {}
         given = _match_args(call, [p.name for p in machine.params])
         for p in machine.params:

@@ -74,6 +74,9 @@ COURSES = {
     "digits.yaml": "strategy: t\ntarget: " + "9" * 5000 + "\n",
     "hex.yaml": "strategy: t\ntarget: 0x" + "F" * 300 + "\n",
     "digits_unit.yaml": "strategy: t\ntarget: " + "9" * 400 + " s\n",
+    "cr.yaml": "strategy: t\rrobot: nxtrike\r# a comment\rtarget: 10 s  # etrobo: ignore[E402]\r",
+    "ls.etr": "strategy t\n# a \u2028 comment\ntarget 10 s  # x \x85 y\n",
+    "twoprofiles.etr": "strategy t\nprofile p = pid(kp=1, ki=0, kd=0)\nprofile p = pid(kp=2, ki=0, kd=0)\n",
     "big.yaml": BASE + "doc: |\n" + ("  " + "x" * 78 + "\n") * 13_000,
 }
 
@@ -84,7 +87,7 @@ def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     files = {}
     for name, text in COURSES.items():
         files[name] = root / name
-        files[name].write_text(text, encoding="utf-8")
+        files[name].write_text(text, encoding="utf-8", newline="")
     return files
 
 
@@ -145,6 +148,11 @@ CASES = [
     row("yaml-target-digits-unit", ["lint", "{digits_unit.yaml}"], 1, "digits_unit.yaml:2:9: E001"),
     row("set-self", ["sim", "{short}", "--set", "back_up=back_up"], 1,
         "E306 [unknown-override] --set back_up: the value uses 'back_up', the param it replaces"),
+    row("convert-cr-only-yaml", ["convert", "{cr.yaml}", "--to", "etr"], 0, "# a comment\ntarget 10 s"),
+    row("convert-line-separator-comment", ["convert", "{ls.etr}", "--to", "yaml"], 0,
+        "# a ? comment\ntarget: 10 s  # x ? y"),
+    row("convert-profile-twice", ["convert", "{twoprofiles.etr}", "--to", "yaml"], 1,
+        "two of the profiles are named 'p'"),
     row("set-self-plus", ["sim", "{short}", "--set", "back_up=back_up + 1 mm"], 1,
         "--set back_up: the value uses 'back_up'"),
     row("div-zero-lint", ["lint", "{div0.etr}"], 1,

@@ -1,7 +1,8 @@
-"""Machines call each other in a cycle (directly or through other machines).
+"""Machines call each other in a cycle, or run more than 16 deep one inside another.
 
 A sub-machine call runs the callee to a final state; a machine that (indirectly)
-calls itself nests without end.
+calls itself nests without end. A chain of distinct machines may nest at most 16
+deep (the plan's machine is the first); the runtime refuses the same depth.
 
 Failing example (etr):
 
@@ -73,6 +74,8 @@ from __future__ import annotations
 from typing import Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
+from etrobo_dsl.ir import Section, Span
+from etrobo_dsl.lang.limits import MAX_MACHINE_DEPTH, machine_depth_message
 from etrobo_dsl.lint.context import LintContext
 
 CODE = "E206"
@@ -90,3 +93,26 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
         yield Diagnostic(CODE, NAME, SEVERITY, f"machines call each other in a cycle: {path}",
                          span or ctx.machines[first].span,
                          "break the cycle: a sub-machine must not call back into its caller")
+    yield from _too_deep(ctx)
+
+
+def _too_deep(ctx: LintContext) -> Iterator[Diagnostic]:
+    """The first call in each too-deep chain from the plan, as the runtime binds them."""
+    calls = ctx.flow.calls
+    roots: list[tuple[str, Span | None]] = []
+    for item in ctx.strategy.plan:
+        call = item.do.call if isinstance(item, Section) else item.machine
+        if call.func in ctx.machines and ctx.catalog.get(call.func) is None:
+            roots.append((call.func, call.span))
+    seen: set[tuple[str, int]] = set()
+    stack = [(name, 1, span) for name, span in roots]
+    while stack:  # depth first, without recursion (a chain may be long)
+        name, depth, span = stack.pop()
+        if depth > MAX_MACHINE_DEPTH:
+            message, hint = machine_depth_message(name, depth)
+            yield Diagnostic(CODE, NAME, SEVERITY, message, span, hint)
+            return
+        if (name, depth) in seen:
+            continue
+        seen.add((name, depth))
+        stack.extend((callee, depth + 1, sp) for callee, sp in calls.get(name, ()))
