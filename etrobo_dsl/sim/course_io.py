@@ -87,7 +87,8 @@ def _check_depth(text: str, source: str) -> None:
                 depth += 1
                 if depth > MAX_COURSE_DEPTH:
                     mark = event.start_mark
-                    raise CourseError(f"{source}:{mark.line + 1}:{mark.column + 1}: nested more than "
+                    where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark is not None else source
+                    raise CourseError(f"{where}: nested more than "
                                       f"{MAX_COURSE_DEPTH} lists or mappings deep",
                                       hint="a course file needs only a few levels")
             elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):

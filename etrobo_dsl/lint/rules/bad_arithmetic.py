@@ -52,9 +52,9 @@ from dataclasses import fields
 from typing import Any, Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
-from etrobo_dsl.ir import Binary, Expr, Machine, Span
+from etrobo_dsl.ir import ARITHMETIC, Binary, Expr, Machine, Span
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.types import ARITHMETIC, expr_text
+from etrobo_dsl.lint.types import expr_text
 from etrobo_dsl.lint.util import walk_expr
 
 CODE = "E307"
