@@ -42,6 +42,15 @@ def _course(*edits: tuple[str, str]) -> str:
     return text
 
 
+def _machines(depth: int) -> str:
+    """The plan runs m0, each machine runs the next: ``depth`` machines one inside another."""
+    lines = ["strategy deep", "robot nxtrike", "course straight", "plan { run m0() }"]
+    for i in range(depth):
+        body = f"do m{i + 1}()" if i < depth - 1 else "do stop()"
+        lines.append(f"machine m{i} {{ initial s state s {{ {body} on done -> finish }} final finish }}")
+    return "\n".join(lines) + "\n"
+
+
 COURSES = {
     "mat20m.yaml": _course(("5000, height_mm: 1000", "20000, height_mm: 20000")),
     "mat50m.yaml": _course(("width_mm: 5000", "width_mm: 50000")),
@@ -77,6 +86,9 @@ COURSES = {
     "cr.yaml": "strategy: t\rrobot: nxtrike\r# a comment\rtarget: 10 s  # etrobo: ignore[E402]\r",
     "ls.etr": "strategy t\n# a \u2028 comment\ntarget 10 s  # x \x85 y\n",
     "twoprofiles.etr": "strategy t\nprofile p = pid(kp=1, ki=0, kd=0)\nprofile p = pid(kp=2, ki=0, kd=0)\n",
+    "flat.etr": "strategy t\ntarget " + " + ".join(["1 s"] * 101) + "\n",
+    "longsum.etr": "strategy t\ntarget " + " + ".join(["1 s"] * 30_000) + "\n",
+    "deep17.etr": _machines(17),
     "big.yaml": BASE + "doc: |\n" + ("  " + "x" * 78 + "\n") * 13_000,
 }
 
@@ -142,6 +154,14 @@ CASES = [
     row("etr-overflow-in-unit", ["lint", "{over_m.etr}"], 1, "over_m.etr:11:30: E001 [syntax-error] the number 1e308 m"),
     row("etr-overflow-product", ["lint", "{over.etr}"], 1, "over.etr:11:30: E307"),
     row("etr-underflow", ["lint", "{under.etr}"], 1, "under.etr:11:30: E001 [syntax-error] the number 1e-400 mm is too small"),
+    # ------------------------------------------------------ flat chains (item 4)
+    row("flat-sum-message", ["lint", "{flat.etr}"], 1,
+        "E008 [input-too-large] expression more than 100 levels deep: each operator adds a level"),
+    row("long-flat-sum", ["lint", "{longsum.etr}"], 1, "longsum.etr:2:"),
+    # ------------------------------------------------ machine depth (item 14)
+    row("machine-depth-lint", ["lint", "{deep17.etr}"], 1,
+        "E206 [machine-recursion] machine 'm16' would run 17 machines deep"),
+    row("machine-depth-sim", ["sim", "{deep17.etr}"], 1, "machine 'm16' would run 17 machines deep"),
     # ------------------------------------------------------- internal errors (item 8)
     row("yaml-target-5000-digits", ["lint", "{digits.yaml}"], 1, "digits.yaml:2:9: E006"),
     row("yaml-target-hex", ["lint", "{hex.yaml}"], 1, "hex.yaml:2:9: E006"),
