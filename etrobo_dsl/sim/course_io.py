@@ -33,6 +33,9 @@ MAX_DRAWN_MM = 100_000.0
 MAX_LINE_WIDTH_MM = 100.0
 #: entries of any one list (pieces, gates, boards, polygon points ...)
 MAX_ENTRIES = 1000
+#: points of one polygon, and boards on a course (boards are checked pairwise for overlap)
+MAX_POLYGON_POINTS = 32
+MAX_BOARDS = 64
 #: cells on a side of an obstacle grid
 MAX_GRID_SIZE = 16
 
@@ -233,7 +236,8 @@ class Node:
         value = self.data.get(key)
         if not isinstance(value, list) or len(value) < 3:
             self.fail("expected a list of at least 3 [x, y] points", key)
-        self.bounded(value, key)
+        if len(value) > MAX_POLYGON_POINTS:
+            self.fail(f"{len(value):,} points; the limit is {MAX_POLYGON_POINTS}", key)
         out = []
         for i, p in enumerate(value):
             if not isinstance(p, list) or len(p) != 2:

@@ -7,8 +7,8 @@ import math
 from typing import Sequence
 
 from etrobo_dsl.sim.course import Board, Poly
-from etrobo_dsl.sim.course_io import Node
-from etrobo_dsl.sim.geometry import point_in_polygon, segments_cross
+from etrobo_dsl.sim.course_io import MAX_BOARDS, Node
+from etrobo_dsl.sim.geometry import bbox, point_in_polygon, segments_cross
 
 #: mm² below which a board's outline has no area to stand on
 MIN_BOARD_AREA_MM2 = 1.0
@@ -65,6 +65,9 @@ def _centre(poly: Poly) -> tuple[float, float]:
 
 def _overlap(a: Poly, b: Poly) -> bool:
     """The two outlines share area (touching edges or corners do not count)."""
+    (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = bbox(a), bbox(b)
+    if ax1 <= bx0 or bx1 <= ax0 or ay1 <= by0 or by1 <= ay0:
+        return False  # apart (or touching) boxes: no shared area
     for e in _edges(a):
         for f in _edges(b):
             if segments_cross(*e, *f):
@@ -77,6 +80,8 @@ def check_boards(root: Node, boards: Sequence[Board]) -> None:
     """Boards have unique names, an outline with area that does not cross itself, and
     do not overlap each other."""
     check_unique(root, "boards", [b.name for b in boards])
+    if len(boards) > MAX_BOARDS:
+        root.fail(f"{len(boards)} boards; the limit is {MAX_BOARDS}", "boards")
     for i, board in enumerate(boards):
         where = f"boards[{i}] ({board.name!r})"
         if abs(_area(board.polygon)) < MIN_BOARD_AREA_MM2:
