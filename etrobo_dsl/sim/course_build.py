@@ -13,6 +13,8 @@ from etrobo_dsl.sim.geometry import LinePath, Piece, Pose
 
 TOP_KEYS = ("name", "doc", "mat", "time_limit_s", "line", "start", "marks", "markers", "gates",
             "boards", "obstacles", "grids", "barcodes", "parking", "train", "sections")
+#: the tightest curve a course may draw (the R course's T-junction corner is 10 mm)
+MIN_RADIUS_MM = 1.0
 SECTION_KINDS = ("bridge", "area", "figure_l", "shinkansen", "parking", "other")
 
 
@@ -32,7 +34,7 @@ def _path(node: Node, key: str = "path") -> tuple[Piece, ...]:
         elif kind == "arc":
             arc = item.child("arc")
             arc.check_keys(("radius_mm", "left_deg", "right_deg"))
-            r = arc.num("radius_mm", positive=True)
+            r = arc.num("radius_mm", minimum=MIN_RADIUS_MM)
             if arc.has("left_deg") == arc.has("right_deg"):
                 arc.fail("give exactly one of left_deg or right_deg")
             ang = arc.num("left_deg") if arc.has("left_deg") else -arc.num("right_deg")
@@ -194,7 +196,7 @@ class _Builder:
         tr.check_keys(("frame", "straight_mm", "radius_mm"))
         f = self.frame(tr)
         straight = tr.num("straight_mm", minimum=0.0)
-        radius = tr.num("radius_mm", positive=True)
+        radius = tr.num("radius_mm", minimum=MIN_RADIUS_MM)
         # stadium centred on the frame origin, straights along the frame heading, counter-clockwise
         loop = LinePath("track", f.local(-straight / 2, -radius),
                         (Piece("straight", straight) if straight else Piece("straight", 1e-6),

@@ -59,6 +59,9 @@ COURSES = {
     "arcs.yaml": _course(("straight: 4400", "arc: {radius_mm: 400, left_deg: 3600000}")),
     "wide.yaml": _course(("path:", "width_mm: 5000\n  path:")),
     "pieces.yaml": _course(("- straight: 4400", "\n".join(["    - straight: 1"] * 1500)[4:])),
+    "tinyarc.yaml": _course(("straight: 4400", "arc: {radius_mm: 4.9e-324, left_deg: 360}")),
+    "points.yaml": BASE + "boards:\n  - {name: p, polygon: [" + ", ".join(f"[{i}, {i * i % 7}]" for i in range(40))
+    + "]}\n",
     "nan.yaml": _course(("straight: 4400", "straight: .nan")),
     "inf.yaml": _course(("at_s_mm: 3000", "at_s_mm: .inf")),
     "bigint.yaml": _course(("straight: 4400", "straight: " + "9" * 400)),
@@ -122,6 +125,8 @@ CASES = [
     row("course-many-pieces", on("pieces.yaml"), 2, "line.path: 1,500 entries; the limit is 1,000"),
     row("course-50mb", on("big.yaml"), 2, "big.yaml: the course file is 1,0"),
     # ------------------------------------------------ course files: values (item 12)
+    row("course-arc-tiny-radius", on("tinyarc.yaml"), 2, "line.path[0].arc.radius_mm: must be >= 1, found 4.94066e-324"),
+    row("course-polygon-points", on("points.yaml"), 2, "boards[0].polygon: 40 points; the limit is 32"),
     row("course-nan", on("nan.yaml"), 2, "line.path[0].straight: expected a finite number, found nan"),
     row("course-inf", on("inf.yaml"), 2, "gates[0].at_s_mm: expected a finite number, found inf"),
     row("course-huge-int", on("bigint.yaml"), 2, "bigint.yaml: line 6: the number 9999"),
