@@ -118,7 +118,7 @@ def run_cli(args: list[str]) -> tuple[int, str]:
 
 
 def fuzz(kind: str, count: int, seed: int, keep: Path | None = None,
-         report: Callable[[str], None] = print) -> Counter[int]:
+         report: Callable[[str], None] = print, progress: int = 0) -> Counter[int]:
     """Run ``count`` inputs of ``kind``; returns how many command runs ended with each exit code."""
     codes: Counter[int] = Counter()
     with tempfile.TemporaryDirectory(prefix=f"fuzz-{kind}-") as tmp:
@@ -133,12 +133,16 @@ def fuzz(kind: str, count: int, seed: int, keep: Path | None = None,
                 if code == 3:
                     report(f"exit 3: {kind} input {number} (from {name}), {args[0]}: "
                            f"{output.strip().splitlines()[-1][:200] if output.strip() else ''}")
+                    sys.stdout.flush()
                     if keep is not None:
                         keep.mkdir(parents=True, exist_ok=True)
                         (keep / f"{kind}-{seed}-{number}.{ext}").write_text(
                             text, encoding="utf-8", errors="surrogatepass", newline="")
             for leftover in folder.glob("x.*"):
                 leftover.unlink()
+            if progress and (number + 1) % progress == 0:
+                print(f"{kind}: {number + 1} inputs, exit codes {dict(sorted(codes.items()))}",
+                      file=sys.stderr, flush=True)
     return codes
 
 
@@ -148,6 +152,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--kind", choices=(*KINDS, "all"), default="all")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--keep", type=Path, help="save the inputs that gave exit 3 in this folder")
+    ap.add_argument("--progress", type=int, default=0, metavar="N",
+                    help="report the exit codes so far every N inputs (on stderr)")
     args = ap.parse_args(argv)
     # the course runs draw rasters: keep their disk cache out of the user's
     os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="fuzz-cache-")
@@ -155,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'kind':7} {'inputs':>7} {'runs':>7}  exit codes (runs)               seconds")
     for kind in (KINDS if args.kind == "all" else (args.kind,)):
         t0 = time.perf_counter()
-        codes = fuzz(kind, args.n, args.seed, args.keep)
+        codes = fuzz(kind, args.n, args.seed, args.keep, progress=args.progress)
         seconds = time.perf_counter() - t0
         failed += codes[3]
         shown = ", ".join(f"{code}: {codes[code]}" for code in sorted(codes))

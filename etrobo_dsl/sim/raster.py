@@ -242,6 +242,8 @@ def render(course: Course, spot_mm: float) -> Raster:
         m = 3 * k
         x0, x1 = max(0, int(min(xs)) - 2 * m), min(img.shape[1], int(max(xs)) + 2 * m + 1)
         y0, y1 = max(0, int(min(ys)) - 2 * m), min(img.shape[0], int(max(ys)) + 2 * m + 1)
+        if x0 >= x1 or y0 >= y1:
+            continue  # the barcode lies off the mat: nothing of it to see
         win = _to_u8(_box_blur(img[y0:y1, x0:x1], k))
         cx0, cy0 = (m if x0 > 0 else 0), (m if y0 > 0 else 0)
         cx1 = win.shape[1] - (m if x1 < img.shape[1] else 0)
