@@ -131,8 +131,8 @@ def fuzz(kind: str, count: int, seed: int, keep: Path | None = None,
                 code, output = run_cli(args)
                 codes[code] += 1
                 if code == 3:
-                    report(f"exit 3: {kind} input {number} (from {name}), {args[0]}: "
-                           f"{output.strip().splitlines()[-1][:200] if output.strip() else ''}")
+                    why = [ln for ln in output.splitlines() if "internal error" in ln or "exception out" in ln]
+                    report(f"exit 3: {kind} input {number} (from {name}), {args[0]}: {(why or [''])[0][:200]}")
                     sys.stdout.flush()
                     if keep is not None:
                         keep.mkdir(parents=True, exist_ok=True)
@@ -155,8 +155,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--progress", type=int, default=0, metavar="N",
                     help="report the exit codes so far every N inputs (on stderr)")
     args = ap.parse_args(argv)
-    # the course runs draw rasters: keep their disk cache out of the user's
-    os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="fuzz-cache-")
+    with tempfile.TemporaryDirectory(prefix="fuzz-cache-") as cache:
+        # the course runs draw rasters: keep their disk cache out of the user's
+        os.environ["XDG_CACHE_HOME"] = cache
+        return _run_all(args)
+
+
+def _run_all(args: argparse.Namespace) -> int:
     failed = 0
     print(f"{'kind':7} {'inputs':>7} {'runs':>7}  exit codes (runs)               seconds")
     for kind in (KINDS if args.kind == "all" else (args.kind,)):
