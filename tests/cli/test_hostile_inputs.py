@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
-
 import pytest
 
 from .conftest import SHORT, Outcome, run_cli
+from .test_bad_input import row
 
 R = "strategies/r_course.etr"
 
@@ -105,10 +104,6 @@ def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
         files[name] = root / name
         files[name].write_text(text, encoding="utf-8", newline="")
     return files
-
-
-def row(name: str, args: list[str], code: int, fragment: str, *marks: Any) -> Any:
-    return pytest.param(args, code, fragment, id=name, marks=marks)
 
 
 def on(course: str) -> list[str]:
