@@ -46,6 +46,9 @@ BINDER_REFUSES = {
     "machine as an entry action": ("plan { run m() }\nmachine m { initial a state a { entry n() do stop()"
                                    " on done -> f } final f }\nmachine n { initial x final x }"),
     "done as a param default": "param p = done\nplan { section s { do stop() until done } }",
+    "machines 17 deep": "plan { run m0() }\n" + "".join(
+        f"machine m{i} {{ initial s state s {{ do m{i + 1}() on done -> f }} final f }}\n" for i in range(16))
+        + "machine m16 { initial s state s { do stop() on done -> f } final f }",
     "division by zero in a param": ("param p = 10 mm / 0\n"
                                     "plan { section s { do drive(left=30 %, right=30 %, distance=p) until done } }"),
 }
