@@ -17,8 +17,9 @@ import yaml
 
 from etrobo_dsl.errors import CourseError
 
-#: bytes of a course file (the shipped R course is 5 KB)
-MAX_COURSE_BYTES = 1_000_000
+#: bytes of a course file (the shipped R course is 5 KB; the pure-Python YAML reader
+#: takes seconds per MB)
+MAX_COURSE_BYTES = 256_000
 #: nesting of YAML mappings and lists (a course needs 5)
 MAX_COURSE_DEPTH = 32
 #: every number in a course file: |value| at most this (mm, degrees, seconds)
@@ -85,7 +86,7 @@ def _check_depth(text: str, source: str) -> None:
     (PyYAML composes recursively: a 5,000-deep list would overflow the stack)."""
     depth = 0
     try:
-        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):  # libyaml recurses: not the C one
             if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
                 depth += 1
                 if depth > MAX_COURSE_DEPTH:
