@@ -13,6 +13,8 @@ from etrobo_dsl.sim.geometry import LinePath, Piece, Pose
 
 TOP_KEYS = ("name", "doc", "mat", "time_limit_s", "line", "start", "marks", "markers", "gates",
             "boards", "obstacles", "grids", "barcodes", "parking", "train", "sections")
+#: the smallest side of a mat (it is drawn in 2 mm pixels; the robot is about 300 mm long)
+MIN_MAT_SIDE_MM = 100.0
 #: the tightest curve a course may draw (the R course's T-junction corner is 10 mm)
 MIN_RADIUS_MM = 1.0
 SECTION_KINDS = ("bridge", "area", "figure_l", "shinkansen", "parking", "other")
@@ -119,8 +121,8 @@ class _Builder:
         r = self.root
         mat = r.child("mat")
         mat.check_keys(("width_mm", "height_mm"))
-        mat_mm = (mat.num("width_mm", positive=True, maximum=MAX_MAT_SIDE_MM),
-                  mat.num("height_mm", positive=True, maximum=MAX_MAT_SIDE_MM))
+        mat_mm = (mat.num("width_mm", minimum=MIN_MAT_SIDE_MM, maximum=MAX_MAT_SIDE_MM),
+                  mat.num("height_mm", minimum=MIN_MAT_SIDE_MM, maximum=MAX_MAT_SIDE_MM))
         if mat_mm[0] * mat_mm[1] > MAX_MAT_AREA_MM2:
             r.fail(f"{mat_mm[0]:g} x {mat_mm[1]:g} mm is {mat_mm[0] * mat_mm[1] / 1e6:g} m²; the limit is "
                    f"{MAX_MAT_AREA_MM2 / 1e6:g} m²", "mat", hint="the official mat is 5460 x 3640 mm")

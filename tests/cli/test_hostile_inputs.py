@@ -62,6 +62,7 @@ COURSES = {
     "points.yaml": BASE + "boards:\n  - {name: p, polygon: [" + ", ".join(f"[{i}, {i * i % 7}]" for i in range(40))
     + "]}\n",
     "offmat.yaml": BASE + "barcodes:\n  - {name: bc, frame: {x_mm: 9000, y_mm: 500, heading_deg: 0}}\n",
+    "tinymat.yaml": _course(("height_mm: 1000", "height_mm: 4.9e-324")),
     "nan.yaml": _course(("straight: 4400", "straight: .nan")),
     "inf.yaml": _course(("at_s_mm: 3000", "at_s_mm: .inf")),
     "bigint.yaml": _course(("straight: 4400", "straight: " + "9" * 400)),
@@ -124,6 +125,7 @@ CASES = [
     row("course-arc-tiny-radius", on("tinyarc.yaml"), 2, "line.path[0].arc.radius_mm: must be >= 1, found 4.94066e-324"),
     row("course-polygon-points", on("points.yaml"), 2, "boards[0].polygon: 40 points; the limit is 32"),
     row("course-barcode-off-mat", on("offmat.yaml"), 0, "not completed"),
+    row("course-mat-tiny", on("tinymat.yaml"), 2, "mat.height_mm: must be >= 100, found 4.94066e-324"),
     row("course-nan", on("nan.yaml"), 2, "line.path[0].straight: expected a finite number, found nan"),
     row("course-inf", on("inf.yaml"), 2, "gates[0].at_s_mm: expected a finite number, found inf"),
     row("course-huge-int", on("bigint.yaml"), 2, "bigint.yaml: line 6: the number 9999"),
