@@ -2,6 +2,10 @@
 
 Shipped profiles live in ``etrobo_dsl/data/robots/NAME.yaml``; a path to a YAML file
 works too. Pure YAML, no numpy: the linter uses this for robot-dependent limits.
+
+A profile declares its ``drive`` (docs/robots.md): ``steered_trike`` (two driven rear
+wheels and a steered front wheel, the NXTrike; the default) or ``differential`` (two
+driven wheels and a free caster; it turns by wheel speeds and can spin on the spot).
 """
 
 from __future__ import annotations
@@ -15,6 +19,15 @@ from typing import Any
 import yaml
 
 from etrobo_dsl.errors import CourseError
+from etrobo_dsl.locate import is_path
+
+
+STEERED_TRIKE = "steered_trike"
+DIFFERENTIAL = "differential"
+#: the drives a profile may declare
+DRIVES: tuple[str, ...] = (STEERED_TRIKE, DIFFERENTIAL)
+#: geometry a differential profile must give (the simulator and odometry need them)
+_DIFFERENTIAL_NEEDS = ("wheel_diameter_mm", "tread_mm", "caster_mm")
 
 
 @dataclass(frozen=True)
@@ -25,6 +38,15 @@ class RobotProfile:
     @property
     def period_s(self) -> float:
         return float(self.data.get("period_ms", 4)) / 1000.0
+
+    @property
+    def drive(self) -> str:
+        """``steered_trike`` or ``differential`` (validated when the profile loads)."""
+        return str(self.data.get("drive", STEERED_TRIKE))
+
+    @property
+    def differential(self) -> bool:
+        return self.drive == DIFFERENTIAL
 
     @property
     def limits(self) -> dict[str, float]:
@@ -46,11 +68,24 @@ def shipped_robots() -> list[str]:
 
 @lru_cache(maxsize=16)
 def load_robot(name_or_path: str) -> RobotProfile:
-    """Load a shipped profile by name or a profile file by path."""
+    """Load a shipped profile by name or a profile file by path (see :mod:`etrobo_dsl.locate`).
+
+    A path that is not there, or a file that is not a profile, is a
+    :class:`CourseError` naming the path and saying which of the two it is.
+    """
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") and path.exists():
-        text = path.read_text(encoding="utf-8")
+    if is_path(name_or_path):
+        what = f"robot profile file {name_or_path!r}"
+        if not path.is_file():
+            raise CourseError(f"{what} not found" if not path.exists() else f"{what} is not a file",
+                              hint="give a .yaml robot profile or a shipped robot name: "
+                              + ", ".join(shipped_robots()))
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise CourseError(f"malformed {what}: cannot read it as UTF-8 text ({exc})") from None
     else:
+        what = f"robot profile {name_or_path!r}"
         res = resources.files("etrobo_dsl") / "data" / "robots" / f"{name_or_path}.yaml"
         if not res.is_file():
             known = ", ".join(shipped_robots())
@@ -59,7 +94,34 @@ def load_robot(name_or_path: str) -> RobotProfile:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise CourseError(f"robot profile {name_or_path!r} is not valid YAML: {exc}") from None
+        mark = getattr(exc, "problem_mark", None)
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "a YAML error"
+        raise CourseError(f"malformed {what}: not valid YAML{at}: {problem}") from None
     if not isinstance(data, dict) or "name" not in data:
-        raise CourseError(f"robot profile {name_or_path!r} must be a mapping with a 'name'")
+        raise CourseError(f"malformed {what}: it must be a mapping with a 'name'",
+                          hint="the shipped profiles in etrobo_dsl/data/robots/ show the format")
+    _check_drive(name_or_path, data)
     return RobotProfile(str(data["name"]), data)
+
+
+def _check_drive(where: str, data: dict[str, Any]) -> None:
+    """The ``drive:`` key and the geometry its kind needs, with a clear message."""
+    drive = data.get("drive", STEERED_TRIKE)
+    if drive not in DRIVES:
+        raise CourseError(f"robot profile {where!r}: drive: {drive!r} is not a drive",
+                          hint="use one of: " + ", ".join(DRIVES))
+    if drive != DIFFERENTIAL:
+        return
+    geo = data.get("geometry")
+    geo = geo if isinstance(geo, dict) else {}
+    for key in _DIFFERENTIAL_NEEDS:
+        value = geo.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise CourseError(f"robot profile {where!r}: geometry.{key} must be a number for a "
+                              "differential drive", hint="see docs/robots.md for the profile format")
+        if key != "caster_mm" and value <= 0:
+            raise CourseError(f"robot profile {where!r}: geometry.{key} must be positive")
+    if geo["caster_mm"] == 0:
+        raise CourseError(f"robot profile {where!r}: geometry.caster_mm must not be 0 "
+                          "(the caster sits ahead of (+) or behind (-) the wheel axle)")

@@ -1,7 +1,7 @@
 # Generated from r_course.etr by `etrobo-dsl convert --to yaml`: the same strategy
 # (equal IR, the same comments). Edit r_course.etr and run
 # `python -m tests.strategies.twins`.
-# The seed team's R-course strategy (shared/seed/, DIGEST.md "Control strategies").
+# The seed team's R-course strategy (the seed's design model: docs/facts.md).
 # Basic running: straight / curve / sharp-curve sections, each with its own
 # Advanced-PID profile (REQ02-05); turn back right after the first goal gate R to keep
 # the 45 s budget (REQ02-02); then the difficult sections after the goal gate:
@@ -94,7 +94,7 @@ plan:
   # when the sensor meets the return line again, the robot then heading along it.
   - section: turn_back
     do: circle_turn(angle=200 deg, radius=210 mm, speed=50 %)
-    until: line_found and distance >= 400 mm
+    until: line_found and distance >= 400 mm  # etrobo: ignore[W211] a turn that misses the line has left the course
     req: [REQ02-02]
   # out of the turn the robot overshoots the line to its right side; trace the return
   # straight on the line's right edge, slowly (15 %) until it has settled: faster, the

@@ -10,7 +10,7 @@ route starts ``approach`` before the entry side (default ``APPROACH_CELLS``; fro
 cells on there is room to move sideways before column 0). Positions are the rear
 axle's; the body reaches ``overhang`` ahead of it and ``REAR_CELLS`` behind.
 
-The seed's rules [interpreted, DIGEST.md "Area II"]:
+The seed's rules [interpreted, docs/facts.md "The seed's experiments"]:
 
 * two obstacles in neighbouring columns at grid distance >= sqrt(5) can be passed
   between (:func:`passable`); closer ones cannot;
@@ -42,9 +42,9 @@ from typing import Mapping, Sequence
 
 from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_arg
 from etrobo_dsl.mechanisms.base import Action, Tick
-from etrobo_dsl.mechanisms.running.common import finish
+from etrobo_dsl.mechanisms.running.common import Geometry, finish
 
-#: FACTS.md: area II is a 4 x 4 grid of 260 mm cells
+#: docs/facts.md: area II is a 4 x 4 grid of 260 mm cells
 GRID_SIZE = 4
 CELL_MM = 260.0
 #: assumption: obstacle footprint (the simulator's grid obstacles are squares this wide)
@@ -82,8 +82,9 @@ BOARD_MARGIN_MM = 8.0
 @dataclass(frozen=True, slots=True)
 class Board:
     """The board the route starts on, centred on the entry line: ``width_mm`` across,
-    its far end ``gap_mm`` before the area's entry side; the robot's wheels: the front
-    one ``wheelbase_mm`` ahead of the rear axle, the rear ones ``tread_mm`` apart."""
+    its far end ``gap_mm`` before the area's entry side; the robot's wheels: the third
+    one (a trike's front wheel, a caster) ``wheelbase_mm`` ahead of the driven wheels'
+    axle (negative: behind it), the driven ones ``tread_mm`` apart."""
 
     width_mm: float
     gap_mm: float
@@ -140,7 +141,7 @@ def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
 class _Plan:
     """Places the S-bends of lane sequences and checks the body clears every obstacle.
 
-    Cell units throughout. The body is the rectangle from ``REAR_CELLS`` behind the rear
+    Cell units throughout. The body is the rectangle from ``rear`` (``REAR_CELLS``) behind the rear
     axle to ``overhang`` ahead of it, ``HALF_WIDTH_MM`` each side; an obstacle is the
     circle round its square plus ``MARGIN_MM``. Each bend is placed as early as the
     previous one and the obstacles allow: sideways before the obstacle that blocks
@@ -148,8 +149,10 @@ class _Plan:
     """
 
     def __init__(self, layout: Sequence[int], overhang: float,
-                 approach: float = APPROACH_CELLS, board: Board | None = None) -> None:
+                 approach: float = APPROACH_CELLS, board: Board | None = None,
+                 rear: float = REAR_CELLS) -> None:
         self.layout = tuple(layout)
+        self.rear = rear
         self.board = board
         self.approach = approach
         self.n = len(self.layout)
@@ -157,7 +160,7 @@ class _Plan:
         self.hw = HALF_WIDTH_MM / CELL_MM
         clear = (OBSTACLE_MM / 2.0 * math.sqrt(2.0) + MARGIN_MM) / CELL_MM
         self.clear2 = clear * clear
-        body = math.hypot(max(overhang, REAR_CELLS), self.hw)
+        body = math.hypot(max(overhang, rear), self.hw)
         self.reach = (body + clear) ** 2
         self.side = self.hw + clear  # closest lateral distance that passes an obstacle
         self._bends: dict[float, list[tuple[float, float, float]]] = {}
@@ -191,7 +194,7 @@ class _Plan:
             if dx * dx + dy * dy > reach:
                 continue  # outside the body's bounding circle
             ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
-            px = -REAR_CELLS if ax < -REAR_CELLS else (self.front if ax > self.front else ax)
+            px = -self.rear if ax < -self.rear else (self.front if ax > self.front else ax)
             py = -self.hw if ay < -self.hw else (self.hw if ay > self.hw else ay)
             if (ax - px) ** 2 + (ay - py) ** 2 < self.clear2:
                 return True
@@ -233,7 +236,7 @@ class _Plan:
             if e * e >= c2:
                 continue
             m = math.sqrt(c2 - e * e)
-            if x0 - REAR_CELLS - m < ox < x1 + self.front + m:
+            if x0 - self.rear - m < ox < x1 + self.front + m:
                 return False
         return True
 
@@ -326,8 +329,8 @@ class _Plan:
 
 
 def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float,
-          board: Board | None = None) -> Route | None:
-    plan = _Plan(layout, overhang, approach, board)
+          board: Board | None = None, rear: float = REAR_CELLS) -> Route | None:
+    plan = _Plan(layout, overhang, approach, board, rear)
     found = plan.best(0, plan.n / 2.0, -approach, exit_y)
     if found is None:
         return None
@@ -347,19 +350,22 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
 
 
 def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
-               approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None) -> Route:
+               approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None,
+               rear_mm: float = REAR_CELLS * CELL_MM) -> Route:
     """The route through the grid for ``layout`` (a row per column), starting
-    ``approach_mm`` before the entry side, on ``board`` when given."""
+    ``approach_mm`` before the entry side, on ``board`` when given; the body reaches
+    ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it."""
     lay = tuple(int(v) for v in layout)
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
     overhang = overhang_mm / CELL_MM
     approach = approach_mm / CELL_MM
-    route = _best(lay, exit_y, overhang, approach, board)
+    rear = rear_mm / CELL_MM
+    route = _best(lay, exit_y, overhang, approach, board, rear)
     if route is not None:
         return route
     for alt in _corrections(lay):
-        route = _best(alt, exit_y, overhang, approach, board)
+        route = _best(alt, exit_y, overhang, approach, board, rear)
         if route is not None:
             return Route(route.legs, route.lanes, alt, corrected=True)
     # nothing passes: go straight along the middle and let the contact escape act
@@ -370,19 +376,20 @@ class PlanRoute(Action):
     """``plan_route(layout, exit_side, approach, board_width, board_gap) -> route``;
     completes at once."""
 
-    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board")
+    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board", "rear_mm")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.args = args  # the layout is produced by an earlier state: read it at start
         self.exit_side = str(args.get("exit_side") or "right")
         self.approach_mm = num(args, "approach", APPROACH_CELLS * CELL_MM)
-        # the body's front: light sensor ahead of the front axle, plus a bumper margin
-        self.overhang_mm = (robot_value(robot, "wheelbase_mm", 170.0)
-                            + robot_value(robot, "sensor_offset_mm", 60.0) + 20.0)
+        # the body's front: the light sensor, plus a bumper margin
+        geo = Geometry(robot)
+        self.overhang_mm = geo.light_ahead + 20.0
+        # behind the axle: the trike's wheels and frame, or a trailing caster plus a margin
+        self.rear_mm = max(REAR_CELLS * CELL_MM, -geo.third_wheel + 20.0)
         width = num(args, "board_width", 0.0)
-        self.board = (Board(width, num(args, "board_gap", 0.0),
-                            robot_value(robot, "wheelbase_mm", 170.0),
-                            robot_value(robot, "tread_mm", 150.0)) if width > 0.0 else None)
+        self.board = (Board(width, num(args, "board_gap", 0.0), geo.third_wheel, geo.tread)
+                      if width > 0.0 else None)
 
     def start(self, tick: Tick) -> None:
         layout = value_arg(self.args, "layout")
@@ -390,7 +397,7 @@ class PlanRoute(Action):
             raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
                                  hint="read the barcode first: read_barcode() -> layout")
         self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm,
-                                 self.board)
+                                 self.board, self.rear_mm)
         finish(self, tick)
 
     def step(self, tick: Tick) -> None:
