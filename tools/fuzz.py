@@ -59,26 +59,29 @@ def seeds(kind: str) -> list[tuple[str, str]]:
 
 
 def mutate(text: str, rng: random.Random) -> str:
-    """``text`` with one to four random edits."""
+    """``text`` with one to four random edits (the edits of tests/lang/test_property.py,
+    plus repeated spans and swapped numbers)."""
     for _ in range(rng.randint(1, 4)):
         i = rng.randint(0, len(text))
         j = rng.randint(i, min(len(text), i + 40))
-        kind = rng.choice(("delete", "insert", "replace", "duplicate", "number", "number"))
         piece = "".join(rng.choice(PIECES) for _ in range(rng.randint(1, 3)))
-        if kind == "delete":
-            text = text[:i] + text[j:]
-        elif kind == "insert":
-            text = text[:i] + piece + text[i:]
-        elif kind == "replace":
-            text = text[:i] + piece + text[j:]
-        elif kind == "duplicate":
-            text = text[:i] + text[i:j] * rng.randint(1, 3) + text[i:]
+        head, span, tail = text[:i], text[i:j], text[j:]
+        edit = rng.choice(("delete", "insert", "replace", "duplicate", "number", "number"))
+        if edit == "number":
+            text = _swap_number(text, rng)
         else:
-            found = list(_NUMBER.finditer(text))
-            if found:
-                m = rng.choice(found)
-                text = text[:m.start()] + rng.choice(NUMBERS) + text[m.end():]
+            middle = {"delete": "", "insert": piece + span, "replace": piece,
+                      "duplicate": span * (rng.randint(1, 3) + 1)}[edit]
+            text = head + middle + tail
     return text
+
+
+def _swap_number(text: str, rng: random.Random) -> str:
+    found = list(_NUMBER.finditer(text))
+    if not found:
+        return text
+    m = rng.choice(found)
+    return text[:m.start()] + rng.choice(NUMBERS) + text[m.end():]
 
 
 def inputs(kind: str, count: int, seed: int) -> Iterator[tuple[str, str]]:
