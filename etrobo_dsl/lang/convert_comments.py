@@ -51,6 +51,8 @@ def scan_yaml(text: str) -> tuple[list[Comment], list[str]]:
     if "#" in text:
         for token in yaml.scan(text, Loader=_LOADER):
             start, end = token.start_mark, token.end_mark
+            if start.line >= len(rows):
+                continue  # libyaml's closing tokens may sit on a line after the text's last
             if isinstance(token, yaml.ScalarToken) and token.style in ("|", ">"):
                 # a block scalar's own header line may end in a comment: cover the
                 # indicator only there, the content lines below in full
