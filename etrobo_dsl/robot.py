@@ -19,6 +19,7 @@ from typing import Any
 import yaml
 
 from etrobo_dsl.errors import CourseError
+from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.locate import is_path
 
 
@@ -76,8 +77,9 @@ def load_robot(name_or_path: str) -> RobotProfile:
     path = Path(name_or_path)
     if is_path(name_or_path):
         what = f"robot profile file {name_or_path!r}"
-        if not path.is_file():
-            raise CourseError(f"{what} not found" if not path.exists() else f"{what} is not a file",
+        problem = input_problem(path)
+        if problem is not None:  # a FIFO would hang the read: named, never opened
+            raise CourseError(f"{what} not found" if problem == "no such file" else f"{what}: {problem}",
                               hint="give a .yaml robot profile or a shipped robot name: "
                               + ", ".join(shipped_robots()))
         try:

@@ -25,6 +25,7 @@ import time
 from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.locate import strategy_course, strategy_robot
 from etrobo_dsl.reasons import End, SimEvent, Timeline, run_reason, section_reasons
 from etrobo_dsl.robot import load_robot
@@ -53,11 +54,9 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
     from etrobo_dsl.lint import lint_file
 
     path = os.fspath(strategy)
-    if os.path.isdir(path):
-        raise UsageError(f"cannot read strategy {path}: it is a directory",
-                         hint="give a strategy file (.etr, .yaml or .yml)")
-    if not os.path.isfile(path):
-        raise UsageError(f"cannot read strategy {path}: no such file",
+    problem = input_problem(path)
+    if problem is not None:  # "no such file", "it is a FIFO (named pipe)...", a symlink loop
+        raise UsageError(f"cannot read strategy {path}: {problem}",
                          hint="give a strategy file (.etr, .yaml or .yml)")
     report = lint_file(path, overrides=list(overrides), robot=robot, course=course)
     errors = tuple(d for d in report.diagnostics if d.is_error)
@@ -135,11 +134,6 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         sim.close()
     score = sim.score()
     run_wall_s = time.perf_counter() - run0
-    saved = None
-    if recorder is not None and trace_path:  # a recorder exactly when there is a trace path
-        recorder.meta.update({"strategy": ir_strategy.name, "strategy_path": path,
-                              "overrides": list(overrides)})
-        saved = str(recorder.save(trace_path))
     out = assemble(result, score, strategy_path=path, course=course_name, seed=seed,
                    overrides=overrides, randomize=rand, events=events,
                    sim_events=sim.events, end=_end_of(sim, program))
@@ -147,6 +141,11 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         out["start"] = start
     if from_item:
         out["from_item"] = from_item
+    saved = None
+    if recorder is not None and trace_path:  # a recorder exactly when there is a trace path
+        recorder.meta.update({"strategy": ir_strategy.name, "strategy_path": path,
+                              "overrides": list(overrides), "result": _trace_result(out)})
+        saved = str(recorder.save(trace_path))
     out["wall_time_s"] = time.perf_counter() - wall0
     out["setup_s"] = run0 - wall0
     out["course_s"] = course_s
@@ -155,6 +154,14 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     if saved:
         out["trace"] = saved
     return out
+
+
+def _trace_result(out: Mapping[str, Any]) -> dict[str, Any]:
+    """The outcome a trace keeps (``replay`` highlights failed runs with it)."""
+    keep = ("completed", "run_time_s", "bonus_s", "result_time_s", "failure", "end_reason")
+    return {**{k: out.get(k) for k in keep},
+            "sections": [{"name": s.get("name"), "cleared": bool(s.get("cleared")), "why": s.get("why", "")}
+                         for s in out.get("sections", ()) if s.get("kind") == "difficult"]}
 
 
 #: runtime event kinds under the names the trace format uses for them

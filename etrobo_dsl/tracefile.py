@@ -8,7 +8,8 @@ events, labels and metadata, so ``numpy.load`` (or pandas via ``load_trace(...).
 reads it in milliseconds.
 
 Coordinates: the course frame (x right, y up, mm; heading counter-clockwise from +x in
-degrees); steering + = right; powers in % (+ = forward).
+degrees); steering + = right; powers in % (+ = forward). A recorder may add columns
+beyond :data:`COLUMNS` (the simulator adds ``gyro_dps``); readers keep any they find.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import numpy as np
 
 from etrobo_dsl.errors import UsageError
 # re-exported: these lived here first and callers import them from this module
-from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path  # noqa: F401
+from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path, input_problem  # noqa: F401
 
 #: the columns every trace has, in row order
 COLUMNS: tuple[str, ...] = ("t_s", "x_mm", "y_mm", "heading_deg", "light_raw", "sonar_cm",
@@ -51,6 +52,8 @@ class TraceRecorder:
         self._label_index: dict[str, int] = {"": 0}
         self.label = 0
         self.meta: dict[str, Any] = dict(meta or {})
+        #: columns beyond COLUMNS (e.g. ``gyro_dps``), one value per row, by :meth:`extra`
+        self._extra: dict[str, array] = {}
 
     # -- recording ---------------------------------------------------------
     def row(self, t_s: float, x_mm: float, y_mm: float, heading_deg: float, light_raw: float,
@@ -59,6 +62,14 @@ class TraceRecorder:
         """Append one tick (the current label is added)."""
         self._rows.extend((t_s, x_mm, y_mm, heading_deg, light_raw, sonar_cm, left_pct, right_pct,
                            steer_deg, speed_mm_s, self.label))
+
+    def extra(self, name: str, value: float) -> None:
+        """The value of an extra column for the row just appended (a column that misses
+        rows is left out of the saved trace rather than misaligned)."""
+        col = self._extra.get(name)
+        if col is None:
+            col = self._extra[name] = array("d")
+        col.append(value)
 
     def set_label(self, text: str) -> None:
         """Label the following rows (e.g. ``"section first_straight"``; used for colouring)."""
@@ -79,7 +90,11 @@ class TraceRecorder:
     def columns(self) -> dict[str, np.ndarray]:
         data = np.frombuffer(self._rows, dtype=np.float64).reshape(-1, len(COLUMNS)) if len(self._rows) \
             else np.zeros((0, len(COLUMNS)))
-        return {name: data[:, i].copy() for i, name in enumerate(COLUMNS)}
+        cols = {name: data[:, i].copy() for i, name in enumerate(COLUMNS)}
+        for name, values in self._extra.items():
+            if len(values) == len(data) and name not in cols:
+                cols[name] = np.frombuffer(values, dtype=np.float64).copy()
+        return cols
 
     def to_trace(self) -> "Trace":
         return Trace(self.columns(), list(self.events), list(self.labels), dict(self.meta))
@@ -135,7 +150,11 @@ def load_trace(path: str | Path) -> Trace:
     if p.is_dir():
         raise UsageError(f"{p}: is a directory, not a trace file",
                          hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
-    if not p.is_file():
+    problem = input_problem(p)
+    if problem not in (None, "no such file"):  # a FIFO would hang np.load
+        raise UsageError(f"{p}: cannot read the trace: {problem}",
+                         hint="trace files are written by 'etrobo-dsl sim --trace FILE'")
+    if problem is not None:
         old = p.with_name(p.name + ".npz")
         # earlier versions appended ".npz" to the name given to --trace
         hint = f"there is {str(old)!r}: pass that name" if p.suffix != ".npz" and old.is_file() \
@@ -155,9 +174,32 @@ def load_trace(path: str | Path) -> Trace:
     missing = [c for c in COLUMNS if c not in cols]
     if missing:
         raise UsageError(f"{p}: trace lacks columns {', '.join(missing)}")
+    _check_columns(p, cols)
     try:
         events = [Event(float(e[0]), str(e[1]), str(e[2]), str(e[3])) for e in meta.get("events", [])]
         return Trace(cols, events, list(meta.get("labels", [""])), dict(meta.get("meta", {})))
     except (TypeError, ValueError, IndexError):
         raise UsageError(f"{p}: damaged trace file (its events or labels cannot be read)",
                          hint="write it again with 'etrobo-dsl sim --trace FILE'") from None
+
+
+def _check_columns(p: Path, cols: dict[str, np.ndarray]) -> None:
+    """Every column one-dimensional, numeric and as long as ``t_s``; labels finite
+    whole numbers. A hand-made or damaged trace is refused here with the column's name,
+    not deep inside the plotting code (a ragged column, a 2-D one, one of strings)."""
+    rows = None
+    for name in COLUMNS:
+        a = cols[name]
+        why = None
+        if a.ndim != 1:
+            why = f"is {a.ndim}-dimensional {a.shape}, not one value per row"
+        elif a.dtype.kind not in "biuf":
+            why = f"holds {a.dtype} values, not numbers"
+        elif rows is not None and len(a) != rows:
+            why = f"has {len(a)} rows, but t_s has {rows}"
+        elif name == "label" and len(a) and not (np.isfinite(a).all() and (a == np.round(a)).all()):
+            why = "holds values that are not whole numbers (label indexes)"
+        if why is not None:
+            raise UsageError(f"{p}: damaged trace file: column {name} {why}",
+                             hint="write it again with 'etrobo-dsl sim --trace FILE'")
+        rows = len(a) if rows is None else rows

@@ -11,13 +11,12 @@ import argparse
 import json
 import tempfile
 from pathlib import Path
-from typing import Any, Mapping, Sequence
-
-from rich.console import Console
-from rich.markup import escape
-from rich.table import Table
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError
+
+if TYPE_CHECKING:  # rich is imported by the human output only (``--json`` needs none)
+    from rich.console import Console
 
 
 def seed_value(text: str) -> int:
@@ -85,6 +84,7 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
     from etrobo_dsl.simulate import simulate
 
     from etrobo_dsl.sim.plot import check_image_path
+    from etrobo_dsl.fileio import refuse_same_file
     from etrobo_dsl.tracefile import check_output_path
 
     # every output path is checked before the first run: a typo costs no simulation
@@ -97,6 +97,8 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             check_output_path(trace_i, "trace")
         if plot_i:
             check_image_path(plot_i)
+        refuse_same_file(trace_i, *paths)  # `--trace r.etr` would destroy the strategy
+        refuse_same_file(plot_i, *paths)
         for out in (trace_i, plot_i):
             if out and out in seen:  # a/x.etr and b/x.etr: the second run would overwrite the first's
                 from etrobo_dsl.errors import UsageError
@@ -223,27 +225,28 @@ def _s(value: Any, signed: bool = False) -> str:
     return f"{float(value):+.2f} s" if signed else f"{float(value):.2f} s"
 
 
-class _PipeConsole(Console):
-    """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
-    the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
-
-    def on_broken_pipe(self) -> None:
-        import os
-        import sys
-
-        self.quiet = True
-        try:  # nothing more reaches the closed pipe, not even the flush at exit
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        except (OSError, ValueError):  # stdout is not a file descriptor (captured)
-            pass
-        raise BrokenPipeError
-
-
 #: ``--color`` of the command that is printing (auto: colour only on a terminal)
 COLOR = {"mode": "auto"}
 
 
 def _console() -> Console:
+    from rich.console import Console
+
+    class _PipeConsole(Console):
+        """rich's Console, but a closed pipe (``sim ... | head``) ends the command the way
+        the CLI ends it everywhere (exit 0), not with rich's own ``SystemExit(1)``."""
+
+        def on_broken_pipe(self) -> None:
+            import os
+            import sys
+
+            self.quiet = True
+            try:  # nothing more reaches the closed pipe, not even the flush at exit
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            except (OSError, ValueError):  # stdout is not a file descriptor (captured)
+                pass
+            raise BrokenPipeError
+
     mode = COLOR["mode"]
     force = True if mode == "always" else (False if mode == "never" else None)
     con = _PipeConsole(highlight=False, force_terminal=force)
@@ -262,12 +265,20 @@ def _stdout_tty() -> bool:
 def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
     """The human summary of one run: score, plan items against budgets, difficult
     sections cleared or not and why, the failure."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    from etrobo_dsl.textsafe import escape_controls
+
+    def user(text: Any) -> str:  # a path or --set text: no markup, no terminal controls
+        return escape(escape_controls(str(text)))
+
     con = _console()
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
-    con.print(f"[bold]{r['strategy']}[/] ({r['path']}) on course [bold]{r['course']}[/], "
+    con.print(f"[bold]{user(r['strategy'])}[/] ({user(r['path'])}) on course [bold]{user(r['course'])}[/], "
               f"seed {r['seed']}: {done}")
     if r.get("overrides"):
-        con.print("  overrides: " + ", ".join(r["overrides"]))
+        con.print("  overrides: " + ", ".join(user(o) for o in r["overrides"]))
     con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
               f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
     if r.get("reason"):
@@ -368,6 +379,8 @@ def combined_title(runs: Sequence[Mapping[str, Any]]) -> str:
 
 def print_combined(runs: Sequence[Mapping[str, Any]], combined: Mapping[str, Any]) -> None:
     """The team result: each course's run time, bonus and result, and their sum."""
+    from rich.table import Table
+
     con = _console()
     t = Table(title=combined_title(runs), title_justify="left", show_edge=False, pad_edge=False)
     for col in ("course", "strategy", "run time", "bonus", "result", "sections", "budgets"):

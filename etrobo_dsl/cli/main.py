@@ -27,10 +27,13 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "sim": ("cmd_sim", "simulate a strategy and print its score"),
     "score": ("cmd_score", "simulate the L and R strategies and print the combined score"),
     "plot": ("cmd_plot", "draw a run from its trace file"),
+    "replay": ("cmd_replay", "write a self-contained HTML page that replays traces"),
+    "diff": ("cmd_diff", "compare two runs: where they part, event and duration differences"),
     "trials": ("cmd_trials", "run many randomized trials and summarise success rates"),
     "sweep": ("cmd_sweep", "run trials over a parameter grid"),
     "trace": ("cmd_trace", "print the requirements traceability matrix"),
     "run": ("cmd_run", "run a strategy on a robot through a device backend"),
+    "sim-server": ("cmd_sim_server", "stand in for the official simulator (UDP) on loopback"),
     "courses": ("cmd_courses", "list the shipped courses and robot profiles"),
     "lsp": ("cmd_lsp", "serve the Language Server Protocol for editors (stdio)"),
     "help": ("cmd_help", "print a reference page shipped with etrobo-dsl (language, rules, cli, ...)"),
@@ -69,6 +72,7 @@ def _command_parser(name: str) -> tuple[argparse.ArgumentParser, object]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     from etrobo_dsl.errors import EtroboError
+    from etrobo_dsl.textsafe import escape_controls
 
     args_list = list(sys.argv[1:] if argv is None else argv)
     top = build_parser()
@@ -92,8 +96,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except SystemExit as exc:  # argparse: --help (0) or usage error (2)
             return int(exc.code or 0)
         return int(module.run(args))  # type: ignore[attr-defined]
-    except EtroboError as exc:
-        print(f"etrobo-dsl: error: {exc}", file=sys.stderr)
+    except EtroboError as exc:  # the message may quote user text: no terminal controls
+        print(f"etrobo-dsl: error: {escape_controls(str(exc), keep=chr(10))}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("etrobo-dsl: interrupted", file=sys.stderr)
@@ -102,7 +106,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except Exception as exc:  # noqa: BLE001 - last line of defence: no bare traceback
         print(
-            f"etrobo-dsl: internal error: {type(exc).__name__}: {exc}\n"
+            f"etrobo-dsl: internal error: {type(exc).__name__}: {escape_controls(str(exc))}\n"
             "  This is a bug in etrobo-dsl; please report it with the command you ran "
             "(set ETROBO_DSL_DEBUG=1 for the traceback).",
             file=sys.stderr,

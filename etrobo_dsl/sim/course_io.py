@@ -43,8 +43,9 @@ MAX_GRID_SIZE = 16
 _INT_DIGITS = 30  # an integer longer than this cannot be a course value
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe loader that rejects duplicate keys and non-string keys (``on:`` → True).
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+    """Safe loader (libyaml's when PyYAML has it) that rejects duplicate keys and
+    non-string keys (``on:`` → True).
 
     It also reads ``1e9`` as a number: YAML 1.1 wants a dot in a float (``1.0e9``),
     YAML 1.2 and every course author do not.

@@ -111,10 +111,11 @@ def step(s: "Simulator") -> None:
             if piv is not None:
                 nx, ny, nth, phi = piv
                 blocked = 0
-    if zone & Z_OBSTACLE or (zone & Z_TRACK and s.world.train_near(t, nx, ny)):
-        if zone & Z_TRACK:
+    near = bool(zone & Z_TRACK) and s.world.train_near(t, nx, ny)  # a car could touch the robot
+    if near or zone & Z_OBSTACLE:
+        if near:
             s.world.place_train(t)
-        names, train = s.world.contacts(nx, ny, nth)
+        names, train = s.world.contacts(nx, ny, nth, near)
         if names or train:
             new = [m for m in names + (["train"] if train else []) if m not in s.contacts]
             for m in new:
@@ -152,10 +153,9 @@ def step(s: "Simulator") -> None:
         s._parking_check()
     if t >= s._next_sonar:
         s._next_sonar = t + s.sonar_period - 1e-9
-        s.world.place_train(t)
         sa = s.sonar_ahead
         d = s.world.sonar_mm(s.x + sa * _cos(s.th), s.y + sa * _sin(s.th), s.th, s.sonar_cone,
-                             s.sonar_max * 10.0)
+                             s.sonar_max * 10.0, t)
         if d == math.inf:
             s.sonar = 255.0
         else:  # whole cm with a little jitter; 3 cm is the closest the sensor reports
@@ -202,19 +202,24 @@ def _boards(s: "Simulator", t: float, x: float, y: float, th: float,
     for wheel i: 0 front, 1 rear-left, 2 rear-right), 0 when none; may end the run."""
     ter = s.terrain
     half = 0.5 * s.tread
+    lv = s.levels
+    if lv[0] < 0 and lv[1] < 0 and lv[2] < 0 and not ter.near_board(nx, ny, max(s.wheelbase, half) + 1.0):
+        s.push_since[1] = s.push_since[2] = -1.0  # every wheel on the mat and staying there
+        return 0
     offs = ((s.wheelbase, 0.0), (0.0, half), (0.0, -half))
-    levels = list(s.levels)
+    levels = list(lv)
     blocked = 0
     cl = s.climb
+    c1, s1 = _cos(nth), _sin(nth)  # _wheel's arithmetic, its trigonometry once per pose
     for i, (ahead, left) in enumerate(offs):
-        ax, ay = _wheel(x, y, th, ahead, left)
-        bx, by = _wheel(nx, ny, nth, ahead, left)
+        bx, by = nx + c1 * ahead - s1 * left, ny + s1 * ahead + c1 * left
         old = levels[i]
         new = ter.board_at(bx, by)
         if new == old:
             if i:
                 s.push_since[i] = -1.0
             continue
+        ax, ay = _wheel(x, y, th, ahead, left)
         if old < 0:  # meeting a board from the mat
             board = ter.boards[new]
             edge = ter.edge(new, ax, ay, bx, by)

@@ -10,6 +10,7 @@ hash, so the records do not depend on which engine or how many workers ran them.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -29,6 +30,23 @@ TrialFn = Callable[["Trial"], Mapping[str, Any]]
 WALL_CLOCK_FIELDS = ("wall_time_s", "worker",
                      # simulate()'s set-up/run split and where the course raster came from
                      "setup_s", "course_s", "run_wall_s", "raster")
+
+
+#: most trials one run may plan (``-n`` times the settings of a sweep): the summary
+#: keeps every record in memory, so this bounds the memory a run can take
+MAX_TRIALS = 50_000
+
+
+def check_trial_count(n: int, settings: int = 1) -> int:
+    """``n`` trials for each of ``settings`` settings, refused (a :class:`UsageError`)
+    unless ``n`` is at least 1 and the run plans at most :data:`MAX_TRIALS` trials."""
+    if n < 1:
+        raise UsageError(f"-n must be at least 1, got {n}")
+    if n * settings > MAX_TRIALS:
+        many = f"-n {n}" if settings == 1 else f"-n {n} times {settings} settings"
+        raise UsageError(f"{many} is more than {MAX_TRIALS} trials, the limit of one run",
+                         hint="split the run: --seed gives each part other trials")
+    return n
 
 
 #: what ``--randomize`` accepts if the simulator does not publish its own list
@@ -115,7 +133,9 @@ def make_trials(
     first_index: int = 0,
 ) -> list[Trial]:
     """The ``n`` trials of one setting. Every setting of a sweep uses the same seeds
-    (common random numbers), so settings are compared on the same disturbances."""
+    (common random numbers), so settings are compared on the same disturbances.
+    ``n`` is at most :data:`MAX_TRIALS`."""
+    check_trial_count(n)
     path = str(strategy)
     try:
         data = Path(path).read_bytes()
@@ -130,6 +150,21 @@ def make_trials(
               course=course, overrides=ovr, randomize=rand, strategy_sha=sha, source=source)
         for i in range(first_index, first_index + n)
     ]
+
+
+def with_traces(trials: Sequence[Trial], folder: str | Path) -> list[Trial]:
+    """The trials, each writing its trace to ``folder/<strategy>-<index>.npz`` (the
+    folder is made if missing). A trace is a trial function option, not part of the
+    trial's key: ``--resume`` still matches trials run without it."""
+    root = Path(folder).resolve()
+    if root.exists() and not root.is_dir():
+        raise UsageError(f"--traces {folder}: is a file, not a folder", hint="give a folder for the traces")
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--traces {folder}: cannot make the folder: {exc.strerror or exc}") from None
+    return [dataclasses.replace(t, options=t.options + (
+        ("trace_path", str(root / f"{Path(t.strategy).stem}-{t.index:03d}.npz")),)) for t in trials]
 
 
 def _header(trial: Trial) -> dict[str, Any]:
