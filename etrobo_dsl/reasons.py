@@ -122,6 +122,9 @@ def run_reason(run: Mapping[str, Any], tl: Timeline, end: End) -> tuple[str, str
         return (f"{what} at {float(failure['t_s']):.1f} s "
                 f"{_place(failure['x_mm'], failure['y_mm'], active)}"
                 f" (course s {float(failure.get('s_mm', end.s_mm)):.0f} mm)", f"{what} in {active}")
+    if kind == "run_error":  # a value that could not be computed (a division by zero)
+        return (f"{failure.get('detail')} at {float(failure['t_s']):.1f} s in {active} ({failure.get('source')})",
+                f"run error in {active}")
     if kind in ("time_limit", "stuck") or run.get("end_reason") == "watchdog":
         ongoing = [e for e in stalls if e[2].endswith(("the time limit", "the end of the run"))]
         if ongoing:

@@ -20,9 +20,21 @@ MAX_YAML_DEPTH = 64
 #: them exponentially often)
 MAX_YAML_NODES = 1_000_000
 
-#: nesting of one expression (parentheses, operators, calls): the IR is walked
-#: recursively by later layers, so it must stay far below Python's recursion limit
+#: levels of one expression: every binary operator is one (``a + b + c`` is
+#: ``(a + b) + c``, two levels), as are parentheses, calls, ``not`` and ``-``. The IR
+#: is walked recursively by later layers, so it must stay far below Python's
+#: recursion limit. Parsing stays linear in the length of a flat chain.
 MAX_EXPR_DEPTH = 100
 
 #: syntax errors reported per file before giving up
 MAX_SYNTAX_ERRORS = 20
+
+#: machines running one inside another (a state's ``do`` runs a sub-machine): the plan's
+#: machine is level 1. The linter (E206) and the runtime refuse the same depth.
+MAX_MACHINE_DEPTH = 16
+
+
+def machine_depth_message(name: str, depth: int) -> tuple[str, str]:
+    """The message and hint for a machine that would run ``depth`` levels deep."""
+    return (f"machine '{name}' would run {depth} machines deep, one inside another; the limit is "
+            f"{MAX_MACHINE_DEPTH}", "run some of them one after another (a state each) instead of nesting them")

@@ -29,7 +29,7 @@ from etrobo_dsl.lang.limits import MAX_EXPR_DEPTH, MAX_SYNTAX_ERRORS
 from etrobo_dsl.lang.syntax_errors import Problem, to_diagnostic
 from etrobo_dsl.lang.items import ExprTooDeep
 from etrobo_dsl.lang.transformer import IRBuilder
-from etrobo_dsl.units import UNITS
+from etrobo_dsl.units import UNITS, number_problem
 
 START_SYMBOLS = ("start", "expr_start", "action_start")
 
@@ -114,6 +114,8 @@ def _simple(text: str, start: str, path: str, line: int, column: int) -> Any:
         if m is None:
             return None
         value = float(m.group(2))
+        if number_problem(m.group(2), value, m.group(3)) is not None:
+            return None  # the parser reports it
         return fastnew.number(-value if m.group(1) else value, m.group(3), end)
     m = _SIMPLE_NAME.match(text) or _SIMPLE_CALL.match(text)
     if m is None:
@@ -194,8 +196,9 @@ def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,
         try:
             node = _drive(t, text, start, errors, context)
         except ExprTooDeep as err:
-            errors.append(diag("E008", f"{context}expression nested more than {MAX_EXPR_DEPTH} levels deep",
-                               err.span, "split it into named params or simpler conditions"))
+            errors.append(diag("E008", f"{context}expression more than {MAX_EXPR_DEPTH} levels deep: each "
+                               "operator adds a level (a + b + c has two), as do parentheses, calls, "
+                               "'not' and '-'", err.span, "split it into named params or simpler conditions"))
             node = None
         return (None if errors else node), errors + builder.diagnostics
 

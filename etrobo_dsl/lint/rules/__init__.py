@@ -6,7 +6,8 @@ The E0xx syntax codes are emitted by the loader and documented from its table
 
 from __future__ import annotations
 
-from etrobo_dsl.lint.rules import (bad_config, bidi_control, budget_not_time, budget_over_target,
+from etrobo_dsl.lint.rules import (bad_arithmetic, bad_config, bidi_control, budget_not_time,
+                                   budget_over_target,
                                    dead_end_state, done_never_fires, duplicate_name,
                                    impossible_condition,
                                    initial_state, machine_recursion, missing_argument,
@@ -31,7 +32,7 @@ RULE_MODULES = (
     value_before_produced, impossible_condition, shadowed_transition,
     # E3xx parameters and units
     missing_argument, wrong_type, missing_unit, wrong_dimension, out_of_range,
-    unknown_override,
+    unknown_override, bad_arithmetic,
     # E4xx time budgets
     budget_over_target, budget_not_time, over_time_limit, second_goal,
     # E5xx course and plan
