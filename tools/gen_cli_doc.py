@@ -37,6 +37,7 @@ EXAMPLES: dict[str, str] = {
     "replay": "etrobo-dsl replay runs/*.npz -o l.html",
     "diff": "etrobo-dsl diff runs/l_course-000.npz runs/l_course-006.npz --format json",
     "trials": "etrobo-dsl trials strategies/r_course.etr -n 100 --randomize battery,light --out r.jsonl",
+    "robustness": "etrobo-dsl robustness examples/01_line_trace.etr -n 3 --items 22:30",
     "sweep": "etrobo-dsl sweep strategies/r_course.etr --grid back_up=0mm..30mm:5mm -n 30 --section figure_l",
     "trace": "etrobo-dsl trace strategies/r_course.etr strategies/l_course.etr -r strategies/requirements.yaml",
     "run": "etrobo-dsl run strategies/r_course.etr --device nxt --address usb --trace robot.npz",

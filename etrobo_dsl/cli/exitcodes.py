@@ -36,6 +36,11 @@ EXIT_CODES: dict[str, dict[int, str]] = {
     "sweep": {0: "the sweep ran", 1: "a grid value or --set fails lint: no trial ran; or every "
               "trial raised: nothing was measured",
               2: "no --grid, malformed --grid, the options of trials"},
+    "robustness": {0: "the report was printed (knife-edge items are flagged in it)",
+                   1: "the strategy (with --set) has lint errors: no trial ran; --strict: an item "
+                      "is knife-edge",
+                   2: "missing file, no item to probe, an unknown --items name, bad -n/--target/"
+                      "--knife-edge/--workers/--set, unknown course, unwritable --out"},
     "trace": {0: "the matrix was printed", 1: "--strict: a spec is uncovered or an id is unknown",
               2: "a strategy or the requirements file is missing or unreadable"},
     "run": {0: "the run ended normally", 1: "lint errors, or sensors the robot does not have: nothing moved",

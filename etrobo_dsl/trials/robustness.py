@@ -1,0 +1,311 @@
+"""Robustness windows: how far each param or numeric literal may move before the
+strategy stops clearing its sections.
+
+An *item* is a declared ``param`` (moved with a ``--set`` override, inside its
+declared range) or a numeric literal of the plan or a machine (moved by rewriting
+its text at its source span in a temporary copy of the file; every other byte
+stays the same). A *probe* runs N randomized trials at one value and passes when
+the run completes and every difficult section clears in at least ``target`` of
+them. Each edge of the window is found by expanding steps from the current value
+(step, 2 step, 4 step, ...) until a probe fails, then by bisection down to half
+the knife-edge threshold.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterator, Mapping, Sequence
+
+from etrobo_dsl.errors import UsageError
+from etrobo_dsl.ir import Number, RunMachine, Section, Span, Strategy, Unary
+
+#: units by dimension; the knife-edge threshold of a dimension is in its first unit
+DISTANCE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
+ANGLE = {"deg": 1.0, "rad": 180.0 / math.pi}
+#: default knife-edge thresholds: 10 mm, 3 deg, 10 % of the value (times, powers, the rest)
+KNIFE_EDGE = {"distance": 10.0, "angle": 3.0, "relative": 0.10}
+MAX_EXPAND = 7  # steps 1, 2, 4 ... 64 times the threshold from the current value
+
+
+@dataclass(frozen=True)
+class Item:
+    """One thing to move: a param (``name``) or a literal (``file:line:col``)."""
+
+    name: str
+    kind: str  # "param" or "literal"
+    value: float
+    unit: str | None
+    low: float | None = None  # the declared range (params)
+    high: float | None = None
+    span: Span | None = None
+    index: int = -1  # the literal's position in walk order (rewrites are checked by it)
+
+
+@dataclass
+class Probe:
+    value: float
+    passed: bool
+    rate: float  # the worst of completion and every difficult section
+    reason: str  # why the trials that failed failed (most frequent), "" when all passed
+
+
+@dataclass
+class Window:
+    item: Item
+    low: float | None = None
+    high: float | None = None
+    low_reason: str = ""
+    high_reason: str = ""
+    low_bound: bool = False  # the edge is the end of the declared range, not a failure
+    high_bound: bool = False
+    probes: list[Probe] = field(default_factory=list)
+    current: Probe | None = None
+
+    @property
+    def margin(self) -> float | None:
+        if self.low is None or self.high is None:
+            return None
+        return min(self.item.value - self.low, self.high - self.item.value)
+
+
+def dimension(unit: str | None) -> str:
+    if unit in DISTANCE:
+        return "distance"
+    if unit in ANGLE:
+        return "angle"
+    return "relative"
+
+
+def threshold(item: Item, knife: Mapping[str, float] = KNIFE_EDGE) -> float:
+    """The knife-edge margin of ``item`` in its own unit (never zero)."""
+    dim = dimension(item.unit)
+    if dim == "distance":
+        return knife["distance"] / DISTANCE[item.unit or "mm"]
+    if dim == "angle":
+        return knife["angle"] / ANGLE[item.unit or "deg"]
+    return knife["relative"] * abs(item.value) or knife["relative"]
+
+
+# --------------------------------------------------------------------------- items
+
+
+def _numbers(node: Any) -> Iterator[Number]:
+    """Every numeric literal under ``node``, in field order; budgets are left out
+    (a budget is a checkpoint, not something the robot does)."""
+    if isinstance(node, Number):
+        yield node
+    elif isinstance(node, (tuple, list)):
+        for x in node:
+            yield from _numbers(x)
+    elif dataclasses.is_dataclass(node) and not isinstance(node, type):
+        for f in dataclasses.fields(node):
+            if f.name in ("span", "initial_span") or (
+                    f.name == "budget" and isinstance(node, (Section, RunMachine))):
+                continue
+            yield from _numbers(getattr(node, f.name))
+
+
+def literals(strategy: Strategy) -> list[Number]:
+    found = [n for n in _numbers((strategy.plan, strategy.machines)) if n.span is not None]
+    return found
+
+
+def collect_items(strategy: Strategy, path: str) -> list[Item]:
+    items: list[Item] = []
+    for p in strategy.params:
+        if isinstance(p.default, Number):
+            low = p.low.value if isinstance(p.low, Number) else None
+            high = p.high.value if isinstance(p.high, Number) else None
+            items.append(Item(p.name, "param", p.default.value, p.default.unit, low, high, p.span))
+    if Path(path).suffix == ".etr":  # YAML scalars are not rewritten by span (yet)
+        for i, n in enumerate(literals(strategy)):
+            assert n.span is not None
+            items.append(Item(f"{path}:{n.span.line}:{n.span.column}", "literal", n.value, n.unit,
+                              span=n.span, index=i))
+    return items
+
+
+def select(items: Sequence[Item], wanted: Sequence[str]) -> list[Item]:
+    """The items named by ``wanted`` (a param name or ``line:col`` / ``file:line:col``)."""
+    if not wanted:
+        return list(items)
+    chosen = []
+    for w in wanted:
+        hits = [it for it in items if it.name == w or (it.kind == "literal" and it.name.endswith(":" + w))]
+        if not hits:
+            raise UsageError(f"--items: no param or literal '{w}'",
+                             hint="a param name, or a literal's LINE:COL (see the full report)")
+        chosen.extend(h for h in hits if h not in chosen)
+    return chosen
+
+
+# --------------------------------------------------------------------------- rewriting
+
+
+def format_value(value: float, unit: str | None) -> str:
+    text = f"{value:.6g}"
+    if "e" in text:
+        text = f"{value:.6f}".rstrip("0").rstrip(".")
+    return f"{text} {unit}" if unit else text
+
+
+def rewrite_literal(source: str, span: Span, text: str) -> str:
+    """``source`` with the characters of ``span`` replaced by ``text``."""
+    lines = source.splitlines(keepends=True)
+    if span.line != span.end_line or span.line > len(lines):
+        raise UsageError(f"{span}: cannot rewrite a literal spanning lines")
+    line = lines[span.line - 1]
+    lines[span.line - 1] = line[:span.column - 1] + text + line[span.end_column - 1:]
+    return "".join(lines)
+
+
+def check_rewrite(new_source: str, path: str, item: Item, value: float) -> str | None:
+    """None when ``new_source`` parses and the item's literal now reads ``value``;
+    else the first problem (a lint or parse message)."""
+    from etrobo_dsl.lang import load_text
+
+    loaded = load_text(new_source, path)
+    if loaded.strategy is None:
+        bad = next(iter(loaded.diagnostics), None)
+        return bad.message if bad is not None else "does not parse"
+    nums = literals(loaded.strategy)
+    if item.index >= len(nums):
+        return "the rewritten file has fewer literals"
+    got = nums[item.index]
+    neg = isinstance(got, Unary)
+    if neg or not math.isclose(got.value, value, rel_tol=1e-9, abs_tol=1e-9):
+        return f"the literal reads {got.value} after the rewrite, not {value}"
+    return None
+
+
+# --------------------------------------------------------------------------- judging
+
+
+def judge(records: Sequence[Mapping[str, Any]], target: float) -> tuple[bool, float, str]:
+    """(passed, worst rate, most frequent failure reason) of one probe's records."""
+    from collections import Counter
+
+    from etrobo_dsl.trials.summary import summarize
+
+    s = summarize(records)
+    if s["n"] == 0:
+        first = next((r.get("error") or {} for r in records), {})
+        return False, 0.0, f"every trial raised: {first.get('type', '?')}: {first.get('message', '')}"
+    rates = [s["completion"]["rate"], *(sec["rate"] for sec in s["sections"])]
+    worst = min(rates)
+    reasons = Counter(str(r.get("reason")) for r in records
+                      if r.get("status", "ok") == "ok" and r.get("reason_key") not in (None, "ok"))
+    for sec in s["section_reasons"]:
+        reasons[f"{sec['section']}: {sec['example']['reason']}"] += sec.get("count", 1)
+    reason = reasons.most_common(1)[0][0] if reasons else ""
+    return worst >= target - 1e-12, worst, reason
+
+
+ProbeFn = Callable[[Item, float], Probe]
+
+
+def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolution: float,
+                bound: float | None, window: Window) -> tuple[float, str, bool]:
+    """(the last passing value, the reason beyond it, whether it is the range's end)."""
+    good = item.value
+    bad: float | None = None
+    reason = ""
+    for k in range(MAX_EXPAND):
+        value = item.value + direction * step * (2 ** k)
+        if bound is not None and (value - bound) * direction >= 0:
+            value = bound
+        p = probe(item, value)
+        window.probes.append(p)
+        if not p.passed:
+            bad, reason = value, p.reason
+            break
+        good = value
+        if bound is not None and value == bound:
+            return good, "", True
+    if bad is None:  # never failed within the expansion: the window is at least this wide
+        return good, f"still clears at {format_value(good, item.unit)} (search limit)", True
+    while abs(bad - good) > resolution:
+        mid = (good + bad) / 2
+        p = probe(item, mid)
+        window.probes.append(p)
+        if p.passed:
+            good = mid
+        else:
+            bad, reason = mid, p.reason
+    return good, reason, False
+
+
+def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE) -> Window:
+    window = Window(item)
+    window.current = probe(item, item.value)
+    if not window.current.passed:
+        return window  # no window: it already fails where it stands
+    step = threshold(item, knife)
+    for direction in (-1, 1):
+        bound = item.low if direction < 0 else item.high
+        edge, reason, at_bound = search_edge(item, probe, direction, step, step / 2, bound, window)
+        if direction < 0:
+            window.low, window.low_reason, window.low_bound = edge, reason, at_bound
+        else:
+            window.high, window.high_reason, window.high_bound = edge, reason, at_bound
+    return window
+
+
+def knife_edge(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> bool:
+    """Below the threshold on a side that fails (a range end is not a failure)."""
+    t = threshold(window.item, knife)
+    if window.current is None or not window.current.passed:
+        return True
+    v = window.item.value
+    low_tight = not window.low_bound and window.low is not None and v - window.low < t
+    high_tight = not window.high_bound and window.high is not None and window.high - v < t
+    return low_tight or high_tight
+
+
+def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> dict[str, Any]:
+    it = window.item
+    return {
+        "item": it.name, "kind": it.kind, "value": it.value, "unit": it.unit,
+        "passes_now": bool(window.current and window.current.passed),
+        "rate_now": window.current.rate if window.current else None,
+        "reason_now": window.current.reason if window.current else "",
+        "low": window.low, "high": window.high, "margin": window.margin,
+        "low_is_range_end": window.low_bound, "high_is_range_end": window.high_bound,
+        "beyond_low": window.low_reason, "beyond_high": window.high_reason,
+        "threshold": threshold(it, knife), "knife_edge": knife_edge(window, knife),
+        "probes": [{"value": p.value, "passed": p.passed, "rate": p.rate} for p in window.probes],
+    }
+
+
+def _end(at_end: bool, reason: str) -> str:
+    if not at_end:
+        return ""
+    return " (search limit)" if reason else " (range end)"
+
+
+def format_report(rows: Sequence[Mapping[str, Any]], title: str) -> str:
+    from etrobo_dsl.textsafe import escape_controls
+
+    out = [escape_controls(title)]
+    for r in rows:
+        name = escape_controls(str(r["item"]))
+        unit = r["unit"]
+        now = format_value(r["value"], unit)
+        if not r["passes_now"]:
+            out.append(f"  KNIFE-EDGE {name} = {now}: fails at its current value "
+                       f"({r['rate_now']:.0%}): {escape_controls(r['reason_now'])}")
+            continue
+        lo = format_value(r["low"], unit) + _end(r["low_is_range_end"], r["beyond_low"])
+        hi = format_value(r["high"], unit) + _end(r["high_is_range_end"], r["beyond_high"])
+        flag = "KNIFE-EDGE " if r["knife_edge"] else ""
+        out.append(f"  {flag}{name} = {now}: window {lo} .. {hi}, margin "
+                   f"{format_value(r['margin'], unit)} ({len(r['probes']) + 1} probes)")
+        for side, key in (("below", "beyond_low"), ("above", "beyond_high")):
+            if r[key]:
+                out.append(f"      {side}: {escape_controls(r[key])}")
+    flagged = sum(1 for r in rows if r["knife_edge"])
+    out.append(f"{len(rows)} items, {flagged} knife-edge")
+    return "\n".join(out)
