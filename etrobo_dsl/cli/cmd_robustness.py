@@ -136,7 +136,9 @@ def run(args: argparse.Namespace) -> int:
         items = [it for it in items if it.kind == "param"]
     items = select(items, args.items)
     if not items:
-        raise UsageError(f"{path}: no param or numeric literal to probe")
+        raise UsageError(f"{path}: no param or numeric literal to probe",
+                         hint="literals are probed in .etr files; convert a YAML strategy with "
+                              "'etrobo-dsl convert' to probe its literals")
     rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:
