@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from etrobo_dsl.errors import UsageError
-from etrobo_dsl.ir import Number, RunMachine, Section, Span, Strategy, Unary
+from etrobo_dsl.ir import Number, RunMachine, Section, Span, Strategy
 
 #: units by dimension; the knife-edge threshold of a dimension is in its first unit
 DISTANCE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
@@ -109,8 +109,7 @@ def _numbers(node: Any) -> Iterator[Number]:
 
 
 def literals(strategy: Strategy) -> list[Number]:
-    found = [n for n in _numbers((strategy.plan, strategy.machines)) if n.span is not None]
-    return found
+    return [n for n in _numbers((strategy.plan, strategy.machines)) if n.span is not None]
 
 
 def collect_items(strategy: Strategy, path: str) -> list[Item]:
@@ -175,8 +174,7 @@ def check_rewrite(new_source: str, path: str, item: Item, value: float) -> str |
     if item.index >= len(nums):
         return "the rewritten file has fewer literals"
     got = nums[item.index]
-    neg = isinstance(got, Unary)
-    if neg or not math.isclose(got.value, value, rel_tol=1e-9, abs_tol=1e-9):
+    if not math.isclose(got.value, value, rel_tol=1e-9, abs_tol=1e-9):
         return f"the literal reads {got.value} after the rewrite, not {value}"
     return None
 
