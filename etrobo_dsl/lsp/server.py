@@ -140,7 +140,9 @@ def to_lsp(d: Diagnostic) -> t.Diagnostic:
         related = [t.DiagnosticRelatedInformation(t.Location(uri, rng), f"hint: {d.hint}")]
     href = _rule_href(d.code, d.name)
     return t.Diagnostic(
-        range=rng, message=d.message + (f"\nhint: {d.hint}" if d.hint else ""),
+        # the hint goes with the finding as related information (editors show it beneath);
+        # without a location to attach it to, it stays in the message
+        range=rng, message=d.message + (f"\nhint: {d.hint}" if d.hint and related is None else ""),
         severity=_SEVERITY.get(d.severity, t.DiagnosticSeverity.Error), code=d.code,
         code_description=t.CodeDescription(href=href) if href else None,
         source="etrobo-dsl", related_information=related,

@@ -38,7 +38,10 @@ async def test_a_change_gets_the_findings_lint_gives(client: LanguageClient, wor
         [(d.code, d.span.line, d.span.column) for d in want if d.span]
     e104 = [d for d in diags if d.code == "E104"]
     assert e104 and e104[0].severity == types.DiagnosticSeverity.Error
-    assert "clmb" in e104[0].message and "climb" in e104[0].message  # the hint comes along
+    assert "clmb" in e104[0].message
+    related = e104[0].related_information or []  # the hint comes along, as related information
+    assert related and "climb" in related[0].message and related[0].message.startswith("hint: ")
+    assert related[0].location.range == e104[0].range
     assert e104[0].source == "etrobo-dsl"
     # fixing it clears the findings again
     assert await change(client, uri, 3, text) == []
