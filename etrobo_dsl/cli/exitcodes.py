@@ -36,6 +36,10 @@ EXIT_CODES: dict[str, dict[int, str]] = {
     "sweep": {0: "the sweep ran", 1: "a grid value or --set fails lint: no trial ran; or every "
               "trial raised: nothing was measured",
               2: "no --grid, malformed --grid, the options of trials"},
+    "tune": {0: "the search ran and the best point was re-checked on held-out seeds",
+             1: "the strategy (with --set) has lint errors: nothing ran",
+             2: "the [tune] extra (optuna) is missing, no --param, a param without a range, "
+                "a --storage study searched with other options, the options of trials"},
     "trace": {0: "the matrix was printed", 1: "--strict: a spec is uncovered or an id is unknown",
               2: "a strategy or the requirements file is missing or unreadable"},
     "run": {0: "the run ended normally", 1: "lint errors, or sensors the robot does not have: nothing moved",

@@ -31,6 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "diff": ("cmd_diff", "compare two runs: where they part, event and duration differences"),
     "trials": ("cmd_trials", "run many randomized trials and summarise success rates"),
     "sweep": ("cmd_sweep", "run trials over a parameter grid"),
+    "tune": ("cmd_tune", "search params' ranges (Optuna) for the fastest setting that completes reliably"),
     "trace": ("cmd_trace", "print the requirements traceability matrix"),
     "run": ("cmd_run", "run a strategy on a robot through a device backend"),
     "sim-server": ("cmd_sim_server", "stand in for the official simulator (UDP) on loopback"),
