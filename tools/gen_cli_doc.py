@@ -38,6 +38,7 @@ EXAMPLES: dict[str, str] = {
     "diff": "etrobo-dsl diff runs/l_course-000.npz runs/l_course-006.npz --format json",
     "trials": "etrobo-dsl trials strategies/r_course.etr -n 100 --randomize battery,light --out r.jsonl",
     "sweep": "etrobo-dsl sweep strategies/r_course.etr --grid back_up=0mm..30mm:5mm -n 30 --section figure_l",
+    "tune": "etrobo-dsl tune strategies/r_course.etr --param back_up -n 40 --storage study.db --write-strategy tuned.etr",
     "trace": "etrobo-dsl trace strategies/r_course.etr strategies/l_course.etr -r strategies/requirements.yaml",
     "run": "etrobo-dsl run strategies/r_course.etr --device nxt --address usb --trace robot.npz",
     "courses": "etrobo-dsl courses",
