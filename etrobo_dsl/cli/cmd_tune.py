@@ -183,6 +183,8 @@ def _search(optuna: Any, study: Any, args: argparse.Namespace, path: Path, lint:
             best, feasible = _best(study)
             point = point_of(best.params)
             held = measure(engine, point, args.holdout, HOLDOUT_FIRST)
+            # the declared defaults on the same held-out runs: what the tuning changed
+            held["baseline"] = measure(engine, [], args.holdout, HOLDOUT_FIRST)
     if seeds[True] & seeds[False]:  # 31-bit hashes: never seen, but never trusted either
         raise UsageError("the held-out seeds overlap the search's; try another --seed")
     held["seeds"] = {"search": sorted(seeds[False]), "holdout": sorted(seeds[True])}
@@ -192,7 +194,7 @@ def _search(optuna: Any, study: Any, args: argparse.Namespace, path: Path, lint:
 def _report(args: argparse.Namespace, path: Path, lint: Any, study: Any, best: Any, feasible: bool,
             point: list[tuple[str, str]], held: dict[str, Any], spaces: list[Any]) -> int:
     from etrobo_dsl.textsafe import escape_controls
-    from etrobo_dsl.trials.tune import score, value_text
+    from etrobo_dsl.trials.tune import score
 
     median, low = score(held)
     comp = held["completion"]
@@ -205,18 +207,25 @@ def _report(args: argparse.Namespace, path: Path, lint: Any, study: Any, best: A
         _plots(args.plot, study)
     if args.json:
         print(json.dumps({"set": dict(point), "search_trials": len(study.trials),
-                          "feasible": feasible, "holdout": {
-                              "n": held["n"], "completed": comp["successes"], "ci_low": comp["ci_low"],
-                              "median_result_time_s": held["result_time_s"]["median"]},
-                          "seeds": held["seeds"]}, indent=2))
+                          "feasible": feasible, "holdout": _figures(held),
+                          "baseline": _figures(held["baseline"]), "seeds": held["seeds"]}, indent=2))
         return 0
     print(f"{escape_controls(str(path))}: {len(study.trials)} points searched, best of them "
           f"re-checked on {held['n']} held-out runs:")
     print(f"  completed {comp['successes']}/{held['n']} (95% lower bound {low:.2f}), "
           f"median result time {median:.3f} s")
+    base = held["baseline"]
+    print(f"  (the declared defaults on the same runs: completed {base['completion']['successes']}/"
+          f"{base['n']}, median result time {score(base)[0]:.3f} s)")
     for name, value in point:
         print(f"--set {name}={value}")
     return 0
+
+
+def _figures(summary: dict[str, Any]) -> dict[str, Any]:
+    comp = summary["completion"]
+    return {"n": summary["n"], "completed": comp["successes"], "ci_low": comp["ci_low"],
+            "median_result_time_s": summary["result_time_s"]["median"]}
 
 
 def _write(args: argparse.Namespace, path: Path, lint: Any, best: Any, spaces: list[Any]) -> None:

@@ -58,7 +58,9 @@ def test_resumes_holds_out_and_rewrites(strategy: Path, tmp_path: Path,
     seeds = second["seeds"]
     assert len(seeds["search"]) == 2 and len(seeds["holdout"]) == 2
     assert not set(seeds["search"]) & set(seeds["holdout"])
-    assert second["holdout"]["n"] == 2
+    assert second["holdout"]["n"] == 2 and second["baseline"]["n"] == 2
+    # the declared 50 % is slower, on the same held-out runs, than what the search found
+    assert second["holdout"]["median_result_time_s"] < second["baseline"]["median_result_time_s"]
     value = second["set"]["pace"]
     assert value.endswith("%") and 30 <= float(value[:-1]) <= 100
     tuned = out.read_text(encoding="utf-8")
