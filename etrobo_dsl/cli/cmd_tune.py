@@ -92,7 +92,8 @@ def _open_study(optuna: Any, args: argparse.Namespace, path: Path, spaces: list[
         study = optuna.create_study(study_name=name, storage=storage, load_if_exists=True,
                                     direction="minimize")
     except Exception as exc:  # noqa: BLE001 - a file that is not a study database
-        raise UsageError(f"--storage {args.storage}: cannot open the study: {exc}") from None
+        raise UsageError(f"--storage {args.storage}: cannot open the study: "
+                         f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from None
     stored = study.user_attrs.get("setting")
     if stored is None:
         study.set_user_attr("setting", setting)

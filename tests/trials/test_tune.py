@@ -109,3 +109,22 @@ def test_names_the_extra_without_optuna(strategy: Path, monkeypatch: pytest.Monk
     monkeypatch.setitem(sys.modules, "optuna", None)
     code, _, err = tune(capsys, str(strategy), "--param", "pace")
     assert code == 2 and "etrobo-dsl[tune]" in err
+
+
+def test_refuses_a_storage_that_is_not_a_study(strategy: Path, tmp_path: Path,
+                                               capsys: pytest.CaptureFixture[str]) -> None:
+    db = tmp_path / "notes.db"
+    db.write_text("my notes\n", encoding="utf-8")
+    code, _, err = tune(capsys, str(strategy), "--param", "pace", *FAST, "--storage", str(db))
+    assert code == 2 and "cannot open the study: (sqlite3.DatabaseError)" in err
+    assert db.read_text(encoding="utf-8") == "my notes\n"
+
+
+def test_rewrites_a_yaml_default_in_place() -> None:
+    from etrobo_dsl.trials.tune import rewrite_defaults
+
+    path = Path(__file__).parents[2] / "strategies" / "r_course.yaml"
+    before = path.read_text(encoding="utf-8")
+    after = rewrite_defaults(path, lint_file(str(path)).strategy, {"back_up": "16.5 mm"})
+    changed = [(a, b) for a, b in zip(before.splitlines(), after.splitlines()) if a != b]
+    assert changed == [("    value: 15 mm", "    value: 16.5 mm")]
