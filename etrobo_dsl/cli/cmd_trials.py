@@ -44,12 +44,7 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
                              "or all (default) or none")
     parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param, e.g. --set back_up=20mm (repeatable)")
-    parser.add_argument("--workers", type=int, metavar="N",
-                        help=f"parallel trials, 1 to {MAX_WORKERS} (default: all cores)")
-    parser.add_argument("--engine", choices=("local", "dask"), default="local",
-                        help="local process pool (default) or a Dask distributed cluster")
-    parser.add_argument("--scheduler", metavar="ADDR",
-                        help="Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster)")
+    add_engine_arguments(parser)
     parser.add_argument("--out", metavar="FILE", help="stream every trial's record to this JSONL file")
     parser.add_argument("--resume", action="store_true", help="skip the trials already in --out")
     parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
@@ -57,6 +52,16 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
                         help="advanced: run this function (Trial -> result dict) instead of the simulator")
     add_start_arguments(parser)
     add_color(parser)
+
+
+def add_engine_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--workers``, ``--engine`` and ``--scheduler`` (trials, sweep, tune)."""
+    parser.add_argument("--workers", type=int, metavar="N",
+                        help=f"parallel trials, 1 to {MAX_WORKERS} (default: all cores)")
+    parser.add_argument("--engine", choices=("local", "dask"), default="local",
+                        help="local process pool (default) or a Dask distributed cluster")
+    parser.add_argument("--scheduler", metavar="ADDR",
+                        help="Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster)")
 
 
 def add_start_arguments(parser: argparse.ArgumentParser) -> None:

@@ -15,7 +15,7 @@ from etrobo_dsl.errors import UsageError
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from etrobo_dsl.cli.cmd_sim import add_color, seed_value
-    from etrobo_dsl.trials.executor import MAX_WORKERS
+    from etrobo_dsl.cli.cmd_trials import add_engine_arguments
 
     parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr or .yaml)")
     parser.add_argument("--param", dest="params", action="append", default=[], metavar="NAME",
@@ -40,11 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="comma-separated disturbances, or all (default) or none")
     parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                         help="fix another param, e.g. --set lap=6100mm (repeatable)")
-    parser.add_argument("--workers", type=int, metavar="N",
-                        help=f"parallel runs, 1 to {MAX_WORKERS} (default: all cores)")
-    parser.add_argument("--engine", choices=("local", "dask"), default="local",
-                        help="local process pool (default) or a Dask distributed cluster")
-    parser.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler, e.g. tcp://HOST:8786")
+    add_engine_arguments(parser)
     parser.add_argument("--write-strategy", metavar="OUT",
                         help="write the strategy with the tuned defaults to OUT (comments kept)")
     parser.add_argument("--plot", metavar="PREFIX",
@@ -66,6 +62,7 @@ def _optuna() -> Any:
 
 def _check(args: argparse.Namespace) -> None:
     from etrobo_dsl.fileio import check_output_path, refuse_same_file
+    from etrobo_dsl.trials.executor import check_scheduler_address, check_workers
     from etrobo_dsl.trials.spec import check_trial_count
 
     if not args.params:
@@ -76,6 +73,10 @@ def _check(args: argparse.Namespace) -> None:
         raise UsageError(f"--trials-budget must be at least 1, got {args.trials_budget}")
     if not 0.0 < args.target_rate <= 1.0:
         raise UsageError(f"--target-rate must be above 0 and at most 1, got {args.target_rate}")
+    if args.workers is not None:
+        check_workers(args.workers)
+    if args.scheduler:
+        check_scheduler_address(args.scheduler)
     if args.write_strategy:
         check_output_path(args.write_strategy, "--write-strategy")
         refuse_same_file(args.write_strategy, args.strategy)
