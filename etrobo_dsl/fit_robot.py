@@ -1,0 +1,258 @@
+"""Fit a robot profile's motor, steering and sensor values to recorded runs (``fit-robot``).
+
+The models are the simulator's (``etrobo_dsl/sim/physics.py``), so a profile fitted here
+makes the simulator reproduce the runs:
+
+- **Drive.** Each recorded row is predicted from the one before by the simulator's drive
+  step: each rear wheel pushes towards ``v0 · PWM/100 · V/V_nom`` with the time constant
+  ``tau`` (bounded by traction), the trike's front wheel adds its side grip; the speed and
+  the yaw rate before the step come from the row before (the yaw rate from the heading).
+  ``v0`` and ``tau`` are fitted; ``v0`` gives ``motor.no_load_rpm`` through the wheel
+  diameter. Rows that are not one control period apart, and stalls, are left out.
+- **Steering slew** (steered trike): the steering P control saturates at ``pwm_max`` for
+  errors above a few degrees, so the largest steady per-row steering change is the slew
+  ``max_rate_deg_s · V/V_nom``; it is fitted from the rows at that plateau.
+- **Light.** The ``calibration`` event's black and white samples, when the trace has them;
+  the noise is the spread of the readings while the robot stands still before it moves.
+
+Each value comes with its standard error from the Jacobian at the solution,
+``sqrt(diag(inv(J^T J)) · s²)`` with ``s²`` the residual variance, and the residual RMS.
+SciPy is imported only here (the optional ``[fit]`` extra).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from etrobo_dsl.errors import UsageError
+from etrobo_dsl.robot import RobotProfile
+from etrobo_dsl.tracefile import Trace
+
+@dataclass(frozen=True)
+class Fitted:
+    """One fitted profile value: ``section.key``, value, standard error, residual RMS."""
+
+    section: str
+    key: str
+    value: float
+    stderr: float
+    residual: float
+    unit: str
+    rows: int
+    old: float | None
+
+    @property
+    def name(self) -> str:
+        return f"{self.section}.{self.key}"
+
+
+def _scipy_optimize() -> Any:
+    try:
+        from scipy import optimize
+    except ImportError:
+        raise UsageError("fit-robot needs SciPy, which is not installed",
+                         hint="pip install 'etrobo-dsl[fit]'") from None
+    return optimize
+
+
+def _stderr(jac: np.ndarray, resid: np.ndarray) -> np.ndarray:
+    n, p = jac.shape
+    s2 = float(resid @ resid) / max(1, n - p)
+    try:
+        cov = np.linalg.inv(jac.T @ jac) * s2
+    except np.linalg.LinAlgError:
+        return np.full(p, math.inf)
+    return np.sqrt(np.abs(np.diag(cov)))
+
+
+class _Setup:
+    """What the models need from the profile and each trace."""
+
+    def __init__(self, robot: RobotProfile) -> None:
+        mot, geo, sim = robot.section("motor"), robot.section("geometry"), robot.section("sim")
+        self.period_s = robot.period_s
+        self.dt = self.period_s / max(1, math.ceil(self.period_s / 0.005 - 1e-9))
+        self.r_wheel = float(geo.get("wheel_diameter_mm", 81.6)) / 2
+        self.v_nom = float(mot.get("nominal_v", 9.0))
+        self.new_v = float(robot.section("battery").get("new_v", 9.0))
+        self.amax = float(sim.get("traction_accel_mm_s2", 5500))
+        self.rpm = float(mot.get("no_load_rpm", 170))
+        self.tau = float(mot.get("time_constant_s", 0.06))
+        self.trike = robot.data.get("drive") == "steered_trike"
+        self.steps = max(1, math.ceil(self.period_s / 0.005 - 1e-9))
+        self.tread = float(geo.get("tread_mm", 150))
+        self.wheelbase = float(geo.get("wheelbase_mm", 170)) if self.trike else 1.0
+        self.yaw_radius = float(sim.get("yaw_radius_mm", 100))
+        self.front_grip = float(sim.get("front_grip_mm_s2", 2350)) if self.trike else 0.0
+
+    def vb(self, trace: Trace) -> float:
+        v = trace.meta.get("battery_v")
+        return (float(v) if isinstance(v, (int, float)) and v > 0 else self.new_v) / self.v_nom
+
+
+def _drive_rows(setup: _Setup, traces: list[Trace]) -> dict[str, np.ndarray]:
+    """Per usable row: the state before (speed, yaw rate from the heading), the commands
+    (times V/V_nom), the steering angle and the speed after."""
+    cols: dict[str, list[np.ndarray]] = {k: [] for k in ("v", "om", "ul", "ur", "delta", "now")}
+    for tr in traces:
+        t, v = tr["t_s"], tr["speed_mm_s"]
+        if len(t) < 3:
+            continue
+        vb = setup.vb(tr)
+        h = np.diff(t)
+        th = np.unwrap(np.radians(tr["heading_deg"]))
+        om = np.diff(th) / np.where(h > 0, h, np.inf)  # om[i]: the yaw rate after row i+1's step
+        steps = np.rint(h / setup.dt)
+        # row k (k >= 2) starts from row k-1's speed and yaw rate (om[k-2])
+        k = np.arange(2, len(t))
+        ok = ((steps[k - 1] == setup.steps) & (np.abs(h[k - 1] - steps[k - 1] * setup.dt) < 0.25 * setup.dt)
+              & (steps[k - 2] >= 1) & ~((v[k] == 0.0) & (v[k - 1] != 0.0))
+              & np.isfinite(v[k]) & np.isfinite(v[k - 1]) & np.isfinite(om[k - 2]))
+        k = k[ok]
+        for name, a in (("v", v[k - 1]), ("om", om[k - 2]), ("ul", tr["left_pct"][k] * vb),
+                        ("ur", tr["right_pct"][k] * vb), ("delta", np.radians(tr["steer_deg"][k])), ("now", v[k])):
+            cols[name].append(a)
+    return {n: np.concatenate(a) if a else np.zeros(0) for n, a in cols.items()}
+
+
+def _predict(setup: _Setup, rows: dict[str, np.ndarray], v0: float, tau: float) -> np.ndarray:
+    """The simulator's drive step (physics.step without boards and contacts), vectorised."""
+    dt, half, rho2, amax = setup.dt, 0.5 * setup.tread, setup.yaw_radius ** 2, 0.5 * setup.amax
+    wl, wr = v0 * 0.01 * rows["ul"], v0 * 0.01 * rows["ur"]
+    v, om = rows["v"].copy(), rows["om"].copy()
+    sd, lcd = np.sin(rows["delta"]), setup.wheelbase * np.cos(rows["delta"])
+    den = sd * sd + lcd * lcd / rho2
+    jmax = setup.front_grip * dt
+    for _ in range(setup.steps):
+        fl = np.clip((wl - v + om * half) / (2 * tau), -amax, amax)
+        fr = np.clip((wr - v - om * half) / (2 * tau), -amax, amax)
+        v = v + (fl + fr) * dt
+        om = om + (fr - fl) * half / rho2 * dt
+        j = np.clip(-(v * sd + om * lcd) / den, -jmax, jmax)
+        v = v + j * sd
+        om = om + j * lcd / rho2
+    return v
+
+
+def fit_drive(setup: _Setup, traces: list[Trace]) -> list[Fitted]:
+    """``motor.no_load_rpm`` and ``motor.time_constant_s`` by nonlinear least squares."""
+    rows = _drive_rows(setup, traces)
+    now = rows["now"]
+    if len(now) < 20 or np.count_nonzero(rows["ul"] + rows["ur"]) < 10 or np.ptp(now) < 50.0:
+        raise UsageError(f"too few usable rows to fit the drive ({len(now)}): the traces need "
+                         "rows one control period apart with the robot driving and its speed changing",
+                         hint="record a run from standstill, e.g. 'etrobo-dsl sim S --trace run.trace'")
+    optimize = _scipy_optimize()
+    v0_start = setup.rpm / 60.0 * 2 * math.pi * setup.r_wheel
+
+    def resid(p: np.ndarray) -> np.ndarray:
+        return _predict(setup, rows, p[0], p[1]) - now
+
+    res = optimize.least_squares(resid, [v0_start, setup.tau], bounds=([1.0, 2.0 * setup.dt], [1e5, 10.0]),
+                                 x_scale=[v0_start, setup.tau])
+    se = _stderr(res.jac, res.fun)
+    rms = float(np.sqrt(np.mean(res.fun ** 2)))
+    k = 60.0 / (2 * math.pi * setup.r_wheel)
+    return [Fitted("motor", "no_load_rpm", float(res.x[0]) * k, float(se[0]) * k, rms, "rpm", len(now), setup.rpm),
+            Fitted("motor", "time_constant_s", float(res.x[1]), float(se[1]), rms, "s", len(now), setup.tau)]
+
+
+def fit_steer(setup: _Setup, robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
+    """``steering.max_rate_deg_s`` from the rows where the steering slews at full PWM."""
+    rates, old = [], robot.section("steering").get("max_rate_deg_s")
+    for tr in traces:
+        h = np.diff(tr["t_s"])
+        d = np.abs(np.diff(tr["steer_deg"]))
+        ok = h > 0
+        rates.append(d[ok] / h[ok] / setup.vb(tr))
+    r = np.concatenate(rates) if rates else np.zeros(0)
+    if not len(r) or r.max() <= 0:
+        return []
+    top = r[r >= 0.98 * r.max()]
+    if len(top) < 5:  # no plateau: the steering never slewed at full PWM for long
+        return []
+    value = float(np.mean(top))
+    resid = top - value
+    se = _stderr(np.ones((len(top), 1)), resid)[0]
+    return [Fitted("steering", "max_rate_deg_s", value, float(se), float(np.sqrt(np.mean(resid ** 2))),
+                   "deg/s", len(top), float(old) if isinstance(old, (int, float)) else None)]
+
+
+def fit_light(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
+    """``light.black_raw``/``white_raw`` from calibration events, ``noise_raw`` at standstill."""
+    lt = robot.section("light")
+    out: list[Fitted] = []
+    samples: dict[str, list[float]] = {"black": [], "white": []}
+    for tr in traces:
+        for e in tr.events:
+            if e.kind == "calibration":
+                for name in samples:
+                    hit = re.search(rf"\b{name}\s*[=:]?\s*(-?\d+(?:\.\d+)?)", e.text)
+                    if hit:
+                        samples[name].append(float(hit.group(1)))
+    for name, vals in samples.items():
+        if vals:
+            a = np.asarray(vals)
+            value = float(a.mean())
+            resid = a - value
+            se = _stderr(np.ones((len(a), 1)), resid)[0] if len(a) > 1 else math.nan
+            old = lt.get(f"{name}_raw")
+            out.append(Fitted("light", f"{name}_raw", value, float(se), float(np.sqrt(np.mean(resid ** 2))),
+                              "raw", len(a), float(old) if isinstance(old, (int, float)) else None))
+    still = [tr["light_raw"][: _still_rows(tr)] for tr in traces]
+    still = [s - s.mean() for s in still if len(s) >= 10]
+    if still:
+        r = np.concatenate(still)
+        sd = float(np.sqrt(r @ r / max(1, len(r) - len(still))))
+        old = lt.get("noise_raw")
+        out.append(Fitted("light", "noise_raw", sd, sd / math.sqrt(2 * max(1, len(r) - 1)), sd, "raw",
+                          len(r), float(old) if isinstance(old, (int, float)) else None))
+    return out
+
+
+def _still_rows(tr: Trace) -> int:
+    """How many leading rows the robot stands still (no power, no speed)."""
+    moving = (tr["left_pct"] != 0) | (tr["right_pct"] != 0) | (tr["speed_mm_s"] != 0)
+    idx = np.flatnonzero(moving)
+    return int(idx[0]) if len(idx) else len(moving)
+
+
+def fit_profile(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
+    """Every value the traces determine (the drive always; the others when they can)."""
+    setup = _Setup(robot)
+    fitted = fit_drive(setup, traces)
+    if setup.trike:
+        fitted += fit_steer(setup, robot, traces)
+    return fitted + fit_light(robot, traces)
+
+
+def _fmt(value: float) -> str:
+    return f"{value:.4g}" if abs(value) < 1 else f"{value:.1f}" if abs(value) < 1000 else f"{value:.0f}"
+
+
+def rewrite_profile(text: str, fitted: list[Fitted]) -> str:
+    """The profile text with each fitted ``section: key:`` value replaced in place
+    (comments and layout kept); a key the section lacks is added under it."""
+    lines = text.splitlines(keepends=True)
+    for f in fitted:
+        head = next((i for i, ln in enumerate(lines) if re.match(rf"{re.escape(f.section)}\s*:\s*(#.*)?$", ln)), None)
+        if head is None:
+            lines.append(f"{f.section}:\n")
+            head = len(lines) - 1
+        j, done = head + 1, False
+        while j < len(lines) and (lines[j].startswith((" ", "\t")) or not lines[j].strip()):
+            hit = re.match(rf"(\s+{re.escape(f.key)}\s*:\s*)([^#\n]*?)[ \t]*(#.*)?(\n?)$", lines[j])
+            if hit:
+                was = hit.group(2).strip()
+                lines[j] = f"{hit.group(1)}{_fmt(f.value)}   # fitted by etrobo-dsl fit-robot (was {was}){hit.group(4)}"
+                done = True
+                break
+            j += 1
+        if not done:
+            lines.insert(head + 1, f"  {f.key}: {_fmt(f.value)}   # fitted by etrobo-dsl fit-robot\n")
+    return "".join(lines)
