@@ -41,6 +41,7 @@ EXAMPLES: dict[str, str] = {
     "tune": "etrobo-dsl tune strategies/r_course.etr --param back_up -n 40 --storage study.db --write-strategy tuned.etr",
     "trace": "etrobo-dsl trace strategies/r_course.etr strategies/l_course.etr -r strategies/requirements.yaml",
     "run": "etrobo-dsl run strategies/r_course.etr --device nxt --address usb --trace robot.npz",
+    "fit-robot": "etrobo-dsl fit-robot run.trace --robot nxtrike -o my_robot.yaml",
     "courses": "etrobo-dsl courses",
     "help": "etrobo-dsl help language",
     "lsp": "etrobo-dsl lsp --stdio",
