@@ -14,6 +14,8 @@ makes the simulator reproduce the runs:
   ``max_rate_deg_s · V/V_nom``; it is fitted from the rows at that plateau.
 - **Light.** The ``calibration`` event's black and white samples, when the trace has them;
   the noise is the spread of the readings while the robot stands still before it moves.
+- **Sonar noise.** The spread of the readings about straight lines through short windows
+  while a target is in range, less the whole-cm rounding (:func:`fit_sonar`).
 
 Each value comes with its standard error from the Jacobian at the solution,
 ``sqrt(diag(inv(J^T J)) · s²)`` with ``s²`` the residual variance, and the residual RMS.
@@ -208,9 +210,11 @@ def fit_light(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
     still = [s - s.mean() for s in still if len(s) >= 10]
     if still:
         r = np.concatenate(still)
-        sd = float(np.sqrt(r @ r / max(1, len(r) - len(still))))
+        s2 = float(r @ r) / max(1, len(r) - len(still))
+        sd = math.sqrt(max(0.0, s2 - 1.0 / 12.0))  # less the whole-raw rounding, as for the sonar
+        se = s2 * math.sqrt(2.0 / max(1, len(r) - len(still))) / (2.0 * sd) if sd > 0 else math.inf
         old = lt.get("noise_raw")
-        out.append(Fitted("light", "noise_raw", sd, sd / math.sqrt(2 * max(1, len(r) - 1)), sd, "raw",
+        out.append(Fitted("light", "noise_raw", sd, se, math.sqrt(s2), "raw",
                           len(r), float(old) if isinstance(old, (int, float)) else None))
     return out
 
@@ -222,13 +226,48 @@ def _still_rows(tr: Trace) -> int:
     return int(idx[0]) if len(idx) else len(moving)
 
 
+def fit_sonar(robot: RobotProfile, traces: list[Trace], window: int = 8) -> list[Fitted]:
+    """``sim.sonar_noise_cm``: the spread of the sonar readings (one per sonar period)
+    about a straight line through each ``window`` consecutive readings in range, less
+    the whole-cm rounding's 1/12 cm² (Sheppard's correction: good for a moving robot and
+    noise of about 0.5 cm and up). None when fewer than five windows are in range."""
+    period = max(0.015, float(robot.section("sonar").get("period_ms", 40)) / 1000.0)
+    resid, dof, rows = [], 0, 0
+    for tr in traces:
+        t, cm = tr["t_s"], tr["sonar_cm"]
+        slot = np.floor(t / period + 1e-9)
+        first = np.flatnonzero(np.diff(slot, prepend=slot[0] - 1) > 0)
+        y, x = cm[first], t[first]
+        good = (y > 3) & (y < 254) & np.isfinite(y)
+        for run in np.split(np.arange(len(y)), np.flatnonzero(np.diff(good.astype(int)) != 0) + 1):
+            if not good[run[0]]:
+                continue
+            for i in range(0, len(run) - window + 1, window):
+                k = run[i:i + window]
+                if np.abs(np.diff(y[k])).max() > 15:  # a new target came into the beam
+                    continue
+                coef = np.polyfit(x[k], y[k], 1)
+                resid.append(y[k] - np.polyval(coef, x[k]))
+                dof += window - 2
+                rows += window
+    if len(resid) < 5:
+        return []
+    r = np.concatenate(resid)
+    s2 = float(r @ r) / dof
+    sd = math.sqrt(max(0.0, s2 - 1.0 / 12.0))
+    se = s2 * math.sqrt(2.0 / dof) / (2.0 * sd) if sd > 0 else math.inf
+    old = robot.section("sim").get("sonar_noise_cm")
+    return [Fitted("sim", "sonar_noise_cm", sd, se, math.sqrt(s2), "cm", rows,
+                   float(old) if isinstance(old, (int, float)) else None)]
+
+
 def fit_profile(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
     """Every value the traces determine (the drive always; the others when they can)."""
     setup = _Setup(robot)
     fitted = fit_drive(setup, traces)
     if setup.trike:
         fitted += fit_steer(setup, robot, traces)
-    return fitted + fit_light(robot, traces)
+    return fitted + fit_light(robot, traces) + fit_sonar(robot, traces)
 
 
 def _fmt(value: float) -> str:

@@ -87,3 +87,35 @@ def test_missing_scipy_names_the_extra(tmp_path: Path, capsys: pytest.CaptureFix
     monkeypatch.setitem(sys.modules, "scipy", None)  # import scipy now raises ImportError
     got = run_cli(["fit-robot", str(trace), "--robot", "nxtrike"], capsys)
     assert got.code == 2 and "etrobo-dsl[fit]" in got.err
+
+
+def _synthetic(noise_light: float, noise_sonar: float, seed: int = 1) -> "Trace":
+    """A recorded run made by hand: 0.5 s standing on white, then 4 s closing on a wall."""
+    from etrobo_dsl.tracefile import TraceRecorder
+
+    rng = np.random.default_rng(seed)
+    rec = TraceRecorder({"battery_v": 9.0})
+    sonar = 255.0
+    for i in range(1125):
+        t = (i + 1) * 0.004
+        moving = t > 0.5
+        d = 150.0 - 25.0 * max(0.0, t - 0.5)  # cm to the wall, 250 mm/s
+        if i % 10 == 0:  # one reading per 40 ms sonar period, held in between
+            sonar = float(np.clip(np.round(d + noise_sonar * rng.standard_normal()), 3, 254))
+        light = float(np.round(545 + noise_light * rng.standard_normal()))
+        rec.row(t, 0, 0, 0, light, sonar, 40 if moving else 0, 40 if moving else 0, 0, 250 if moving else 0)
+    return rec.to_trace()
+
+
+@pytest.mark.parametrize("sd", [0.6, 1.0, 2.0])
+def test_sensor_noise_is_recovered(sd: float) -> None:
+    from etrobo_dsl.fit_robot import fit_light, fit_sonar
+    from etrobo_dsl.robot import load_robot
+
+    robot = load_robot("nxtrike")
+    traces = [_synthetic(sd, sd, seed) for seed in range(6)]
+    light = {f.key: f for f in fit_light(robot, traces)}
+    assert light["noise_raw"].value == pytest.approx(sd, rel=0.08)
+    (sonar,) = fit_sonar(robot, traces)
+    assert sonar.value == pytest.approx(sd, rel=0.08)
+    assert 0 < sonar.stderr < 0.1 * sd
