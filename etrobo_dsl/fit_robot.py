@@ -77,8 +77,6 @@ class _Setup:
 
     def __init__(self, robot: RobotProfile) -> None:
         mot, geo, sim = robot.section("motor"), robot.section("geometry"), robot.section("sim")
-        self.period_s = robot.period_s
-        self.dt = self.period_s / max(1, math.ceil(self.period_s / 0.005 - 1e-9))
         self.r_wheel = float(geo.get("wheel_diameter_mm", 81.6)) / 2
         self.v_nom = float(mot.get("nominal_v", 9.0))
         self.new_v = float(robot.section("battery").get("new_v", 9.0))
@@ -86,7 +84,6 @@ class _Setup:
         self.rpm = float(mot.get("no_load_rpm", 170))
         self.tau = float(mot.get("time_constant_s", 0.06))
         self.trike = robot.data.get("drive") == "steered_trike"
-        self.steps = max(1, math.ceil(self.period_s / 0.005 - 1e-9))
         self.tread = float(geo.get("tread_mm", 150))
         self.wheelbase = float(geo.get("wheelbase_mm", 170)) if self.trike else 1.0
         self.yaw_radius = float(sim.get("yaw_radius_mm", 100))
@@ -99,45 +96,59 @@ class _Setup:
 
 def _drive_rows(setup: _Setup, traces: list[Trace]) -> dict[str, np.ndarray]:
     """Per usable row: the state before (speed, yaw rate from the heading), the commands
-    (times V/V_nom), the steering angle and the speed after."""
-    cols: dict[str, list[np.ndarray]] = {k: [] for k in ("v", "om", "ul", "ur", "delta", "now")}
+    (times V/V_nom), the steering angle, the physics step and steps, and the speed after.
+
+    A simulated row holds the speed after the step its commands drove; a ``run --trace``
+    row (its meta has ``timing``) holds the reading the tick's commands answered, so
+    there the speed of row k follows the commands of row k-1. The rows' spacing (the
+    control period of the run) is split into physics steps of at most 5 ms, as the
+    simulator does; rows further than a quarter period from it are left out."""
+    cols: dict[str, list[np.ndarray]] = {k: [] for k in ("v", "om", "ul", "ur", "delta", "now", "dt", "n")}
     for tr in traces:
         t, v = tr["t_s"], tr["speed_mm_s"]
-        if len(t) < 3:
+        if len(t) < 4:
             continue
+        lag = 1 if "timing" in tr.meta else 0
         vb = setup.vb(tr)
         h = np.diff(t)
+        period = float(np.median(h))
+        if not period > 0:
+            continue
+        n = max(1, math.ceil(period / 0.005 - 1e-9))
         th = np.unwrap(np.radians(tr["heading_deg"]))
         om = np.diff(th) / np.where(h > 0, h, np.inf)  # om[i]: the yaw rate after row i+1's step
-        steps = np.rint(h / setup.dt)
+        even = np.abs(h - period) < 0.25 * period
         # row k (k >= 2) starts from row k-1's speed and yaw rate (om[k-2])
         k = np.arange(2, len(t))
-        ok = ((steps[k - 1] == setup.steps) & (np.abs(h[k - 1] - steps[k - 1] * setup.dt) < 0.25 * setup.dt)
-              & (steps[k - 2] >= 1) & ~((v[k] == 0.0) & (v[k - 1] != 0.0))
+        ok = (even[k - 1] & even[k - 2] & ~((v[k] == 0.0) & (v[k - 1] != 0.0))
               & np.isfinite(v[k]) & np.isfinite(v[k - 1]) & np.isfinite(om[k - 2]))
         k = k[ok]
-        for name, a in (("v", v[k - 1]), ("om", om[k - 2]), ("ul", tr["left_pct"][k] * vb),
-                        ("ur", tr["right_pct"][k] * vb), ("delta", np.radians(tr["steer_deg"][k])), ("now", v[k])):
+        c = k - lag
+        for name, a in (("v", v[k - 1]), ("om", om[k - 2]), ("ul", tr["left_pct"][c] * vb),
+                        ("ur", tr["right_pct"][c] * vb), ("delta", np.radians(tr["steer_deg"][k])),
+                        ("now", v[k]), ("dt", h[k - 1] / n), ("n", np.full(len(k), n))):
             cols[name].append(a)
     return {n: np.concatenate(a) if a else np.zeros(0) for n, a in cols.items()}
 
 
 def _predict(setup: _Setup, rows: dict[str, np.ndarray], v0: float, tau: float) -> np.ndarray:
     """The simulator's drive step (physics.step without boards and contacts), vectorised."""
-    dt, half, rho2, amax = setup.dt, 0.5 * setup.tread, setup.yaw_radius ** 2, 0.5 * setup.amax
+    dt, nsteps = rows["dt"], rows["n"]
+    half, rho2, amax = 0.5 * setup.tread, setup.yaw_radius ** 2, 0.5 * setup.amax
     wl, wr = v0 * 0.01 * rows["ul"], v0 * 0.01 * rows["ur"]
     v, om = rows["v"].copy(), rows["om"].copy()
     sd, lcd = np.sin(rows["delta"]), setup.wheelbase * np.cos(rows["delta"])
     den = sd * sd + lcd * lcd / rho2
     jmax = setup.front_grip * dt
-    for _ in range(setup.steps):
+    for i in range(int(nsteps.max()) if len(nsteps) else 0):
+        live = nsteps > i
         fl = np.clip((wl - v + om * half) / (2 * tau), -amax, amax)
         fr = np.clip((wr - v - om * half) / (2 * tau), -amax, amax)
-        v = v + (fl + fr) * dt
-        om = om + (fr - fl) * half / rho2 * dt
-        j = np.clip(-(v * sd + om * lcd) / den, -jmax, jmax)
-        v = v + j * sd
-        om = om + j * lcd / rho2
+        v2 = v + (fl + fr) * dt
+        om2 = om + (fr - fl) * half / rho2 * dt
+        j = np.clip(-(v2 * sd + om2 * lcd) / den, -jmax, jmax)
+        v = np.where(live, v2 + j * sd, v)
+        om = np.where(live, om2 + j * lcd / rho2, om)
     return v
 
 
@@ -155,7 +166,7 @@ def fit_drive(setup: _Setup, traces: list[Trace]) -> list[Fitted]:
     def resid(p: np.ndarray) -> np.ndarray:
         return _predict(setup, rows, p[0], p[1]) - now
 
-    res = optimize.least_squares(resid, [v0_start, setup.tau], bounds=([1.0, 2.0 * setup.dt], [1e5, 10.0]),
+    res = optimize.least_squares(resid, [v0_start, setup.tau], bounds=([1.0, 2.0 * float(rows["dt"].max())], [1e5, 10.0]),
                                  x_scale=[v0_start, setup.tau])
     se = _stderr(res.jac, res.fun)
     rms = float(np.sqrt(np.mean(res.fun ** 2)))

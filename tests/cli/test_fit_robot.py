@@ -119,3 +119,23 @@ def test_sensor_noise_is_recovered(sd: float) -> None:
     (sonar,) = fit_sonar(robot, traces)
     assert sonar.value == pytest.approx(sd, rel=0.08)
     assert 0 < sonar.stderr < 0.1 * sd
+
+
+def test_a_device_trace_pairs_each_reading_with_the_commands_before(tmp_path: Path) -> None:
+    """``run --trace`` writes the tick's reading with the commands that answer it: the
+    same run in that layout fits back the same, and read as a simulated trace it does not."""
+    from etrobo_dsl.fit_robot import fit_profile
+    from etrobo_dsl.robot import load_robot
+    from etrobo_dsl.tracefile import Trace
+
+    _hidden, path = _record(tmp_path)
+    sim = load_trace(path)
+    cols = {k: v[:-1].copy() for k, v in sim.columns.items()}
+    cols["left_pct"], cols["right_pct"] = sim["left_pct"][1:], sim["right_pct"][1:]
+    device = Trace(cols, [], list(sim.labels), {"battery_v": 9.0, "timing": {}})
+    fitted = {f.key: f.value for f in fit_profile(load_robot("nxtrike"), [device])}
+    assert fitted["no_load_rpm"] == pytest.approx(150.0, rel=0.01)
+    assert fitted["time_constant_s"] == pytest.approx(0.07, rel=0.01)
+    wrong = Trace(cols, [], list(sim.labels), {"battery_v": 9.0})
+    misread = {f.key: f.value for f in fit_profile(load_robot("nxtrike"), [wrong])}
+    assert misread["time_constant_s"] != pytest.approx(0.07, rel=0.05)
