@@ -41,10 +41,17 @@ EXIT_CODES: dict[str, dict[int, str]] = {
                       "is knife-edge",
                    2: "missing file, no item to probe, an unknown --items name, bad -n/--target/"
                       "--knife-edge/--workers/--set, unknown course, unwritable --out"},
+    "tune": {0: "the search ran and the best point was re-checked on held-out seeds",
+             1: "the strategy (with --set) has lint errors: nothing ran",
+             2: "the [tune] extra (optuna) is missing, no --param, a param without a range, "
+                "a --storage study searched with other options, the options of trials"},
     "trace": {0: "the matrix was printed", 1: "--strict: a spec is uncovered or an id is unknown",
               2: "a strategy or the requirements file is missing or unreadable"},
     "run": {0: "the run ended normally", 1: "lint errors, or sensors the robot does not have: nothing moved",
             2: "the device is absent or failed, unknown robot profile, bad option"},
+    "fit-robot": {0: "fitted (and -o written)",
+                  2: "a trace is missing or not a trace, too few usable rows, unknown robot, "
+                     "-o cannot be written, SciPy (the [fit] extra) is not installed"},
     "courses": {0: "listed"},
     "help": {0: "printed", 2: "unknown topic"},
     "sim-server": {0: "the controller's run ended (--once) or Ctrl-C / SIGTERM",
