@@ -132,19 +132,21 @@ class EtroboPythonDevice:
         except queue.Full:
             pass
 
+    @staticmethod
+    def _set_wheels(devices: dict[str, Any], left: float, right: float) -> None:
+        """The wheels' powers, through the library's own motor objects."""
+        for role, pct in (("left_motor", left), ("right_motor", right)):
+            if role in devices:
+                devices[role].set_power(motor_power(pct))
+
     def _handler(self, hub: Any, **devices: Any) -> None:
         if self._stopping.is_set():
-            for role in ("left_motor", "right_motor"):
-                if role in devices:
-                    devices[role].set_power(0)
-            self._stopped_sent = True
+            self._set_wheels(devices, 0.0, 0.0)
             raise StopIteration
         problem = self._check_peer(hub)
         if problem is not None:
             self.fault = problem
-            for role in ("left_motor", "right_motor"):
-                if role in devices:
-                    devices[role].set_power(0)
+            self._set_wheels(devices, 0.0, 0.0)
             self._stopping.set()
             self._hand(DeviceError(problem))
             return  # the library sends the stop; the next call ends dispatch
@@ -154,10 +156,7 @@ class EtroboPythonDevice:
         except queue.Empty:
             left, right = 0.0, 0.0  # the runtime is gone: stop
             self._stopping.set()
-        if "left_motor" in devices:
-            devices["left_motor"].set_power(motor_power(left))
-        if "right_motor" in devices:
-            devices["right_motor"].set_power(motor_power(right))
+        self._set_wheels(devices, left, right)
 
     def _check_peer(self, hub: Any) -> str | None:
         """The simulator's datagram, read through the library: its magic and version, and a

@@ -125,11 +125,16 @@ def lsp_range(span: Span | None) -> t.Range:
                    t.Position(span.end_line - 1, max(span.end_column - 1, 0)))
 
 
-def _rule_href(code: str, name: str) -> str | None:
+@functools.cache
+def _rules_doc() -> str | None:
+    """The URI of docs/rules.md in a development checkout (looked up once), else None."""
     docs = Path(__file__).resolve().parents[2] / "docs" / "rules.md"
-    if not docs.is_file():
-        return None
-    return f"{from_fs_path(str(docs))}#{code.lower()}-{name}"
+    return from_fs_path(str(docs)) if docs.is_file() else None
+
+
+def _rule_href(code: str, name: str) -> str | None:
+    docs = _rules_doc()
+    return f"{docs}#{code.lower()}-{name}" if docs else None
 
 
 def to_lsp(d: Diagnostic) -> t.Diagnostic:

@@ -212,29 +212,30 @@ class SimServer:
                     with self.lock:
                         self._apply(data)
                     if not self.realtime:
-                        self._step()
-                        clock_us += self.period_us
-                        self._send(self._state(clock_us, h.controller_us))
+                        clock_us = self._tick(clock_us, h.controller_us)
                         next_due = now + self.answer_timeout_s
                         continue
                 if not self.stats.connected:
                     continue
-                if self.realtime and next_due is not None and now >= next_due:
-                    self._step()
-                    clock_us += self.period_us
-                    self._send(self._state(clock_us, clock_us))
-                    next_due += self.sim.period_s
-                elif not self.realtime and next_due is not None and now >= next_due:
-                    self.stats.late += 1  # the controller missed its answer: time goes on
-                    self._step()
-                    clock_us += self.period_us
-                    self._send(self._state(clock_us, clock_us))
-                    next_due = now + self.answer_timeout_s
+                if next_due is not None and now >= next_due:
+                    if self.realtime:
+                        next_due += self.sim.period_s
+                    else:
+                        self.stats.late += 1  # the controller missed its answer: time goes on
+                        next_due = now + self.answer_timeout_s
+                    clock_us = self._tick(clock_us, clock_us)
                 if self.idle_exit_s is not None and now - last_in > self.idle_exit_s:
                     break
         finally:
             self.sock.close()
         return self.stats
+
+    def _tick(self, clock_us: int, controller_us: int) -> int:
+        """One period on: step the world and send it; the new clock."""
+        self._step()
+        clock_us += self.period_us
+        self._send(self._state(clock_us, controller_us))
+        return clock_us
 
     def _send(self, buf: bytearray) -> None:
         try:
