@@ -276,13 +276,13 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
     con = _console()
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
     con.print(f"[bold]{user(r['strategy'])}[/] ({user(r['path'])}) on course [bold]{user(r['course'])}[/], "
-              f"seed {r['seed']}: {done}")
+              f"seed {r['seed']}: {done}", soft_wrap=True)  # a path is never broken
     if r.get("overrides"):
-        con.print("  overrides: " + ", ".join(user(o) for o in r["overrides"]))
+        con.print("  overrides: " + ", ".join(user(o) for o in r["overrides"]), soft_wrap=True)
     con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
               f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
     if r.get("reason"):
-        con.print("  why: " + escape(r["reason"]))
+        con.print("  why: " + escape(r["reason"]), soft_wrap=True)
     plan = [s for s in r["sections"] if s.get("kind") == "plan"]
     if plan:
         t = Table(title="plan", title_justify="left", show_edge=False, pad_edge=False)

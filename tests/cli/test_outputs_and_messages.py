@@ -135,3 +135,16 @@ def test_a_close_name_keeps_its_short_hint(tmp_path: Path, capsys: pytest.Captur
     got = run_cli(["lint", str(path)], capsys)
     hint = next(line for line in got.out.splitlines() if line.startswith("  hint:"))
     assert hint == "  hint: did you mean 'line_trace'?"
+
+
+def test_sim_header_keeps_a_long_course_path_on_one_line(tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """A path in the run's header is never broken at the console width (80 when piped)."""
+    deep = tmp_path.joinpath(*["a-rather-long-folder-name"] * 6)
+    deep.mkdir(parents=True)
+    course = deep / "straight.yaml"
+    course.write_text((ROOT / "etrobo_dsl/data/courses/straight.yaml").read_text())
+    got = run_cli(["sim", "tests/cli/data/short.etr", "--course", str(course)], capsys)
+    assert got.code == 0, got.text
+    header = got.out.splitlines()[0]
+    assert header.endswith(f"on course {course}, seed 0: not completed"), got.out
