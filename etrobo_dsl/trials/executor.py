@@ -96,6 +96,26 @@ def _children_ignore_sigint() -> Iterator[None]:
         signal.signal(signal.SIGINT, old)
 
 
+#: read by dask's config when a worker process imports distributed: its loggers' level
+WORKER_LOG_ENV = "DASK_LOGGING__DISTRIBUTED"
+
+
+@contextlib.contextmanager
+def _quiet_worker_logs() -> Iterator[None]:
+    """Worker processes started inside log only CRITICAL messages (unless the user set
+    :data:`WORKER_LOG_ENV`): a worker whose scheduler closes first, as on an interrupt,
+    would print a heartbeat ERROR with a traceback; a lost worker reaches the user as
+    its trial's error record instead. ``silence_logs`` alone covers this process."""
+    if WORKER_LOG_ENV in os.environ:
+        yield
+        return
+    os.environ[WORKER_LOG_ENV] = "critical"
+    try:
+        yield
+    finally:
+        os.environ.pop(WORKER_LOG_ENV, None)
+
+
 def check_workers(workers: int) -> int:
     """``--workers`` as a number of worker processes: 1 to :data:`MAX_WORKERS`."""
     if not 1 <= workers <= MAX_WORKERS:
@@ -234,11 +254,11 @@ class DaskExecutor(Executor):
         else:
             n = check_workers(default_workers() if workers is None else int(workers))
             try:
-                with _children_ignore_sigint():
+                with _children_ignore_sigint(), _quiet_worker_logs():
                     self._cluster = distributed.LocalCluster(
                         n_workers=n, threads_per_worker=1, processes=processes,
                         host="127.0.0.1", protocol="tcp", dashboard_address=None,
-                        silence_logs=logging.ERROR,
+                        silence_logs=logging.CRITICAL,  # see _quiet_worker_logs
                     )
                 self._client = distributed.Client(self._cluster, set_as_default=False)
             except Exception as exc:  # noqa: BLE001 - dask raises many kinds here

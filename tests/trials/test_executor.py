@@ -114,3 +114,22 @@ def test_a_worker_without_the_strategy_file_runs_a_copy_of_its_text(tmp_path: Pa
 
 
 TINY_TEXT = STRATEGY.read_text()
+
+
+def test_dask_worker_processes_log_only_critical_messages(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A worker whose scheduler closes first (an interrupt) must not print a heartbeat
+    traceback: the worker processes' own ``distributed`` loggers are CRITICAL."""
+    pytest.importorskip("distributed")
+    import logging
+    import operator
+    import os
+
+    from etrobo_dsl.trials.executor import WORKER_LOG_ENV
+
+    monkeypatch.delenv(WORKER_LOG_ENV, raising=False)
+    level = operator.methodcaller("getEffectiveLevel")
+    with DaskExecutor(workers=1) as engine:  # real worker processes
+        # a logger pickles by its name: the worker's own logger answers
+        got = engine._client.submit(level, logging.getLogger("distributed.worker"), pure=False).result()
+    assert got == logging.CRITICAL
+    assert WORKER_LOG_ENV not in os.environ  # the setting was for the workers only
