@@ -128,3 +128,28 @@ def test_rewrites_a_yaml_default_in_place() -> None:
     after = rewrite_defaults(path, lint_file(str(path)).strategy, {"back_up": "16.5 mm"})
     changed = [(a, b) for a, b in zip(before.splitlines(), after.splitlines()) if a != b]
     assert changed == [("    value: 15 mm", "    value: 16.5 mm")]
+
+
+def test_the_held_out_runs_never_reuse_a_search_seed(strategy: Path, monkeypatch: pytest.MonkeyPatch,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    """The seeds the simulator was really given, call by call (not tune's own account):
+    every searched point runs the same seeds, the best point and the declared defaults
+    run the same held-out seeds, and no held-out seed is a search seed."""
+    import etrobo_dsl.trials.runner as runner
+
+    calls: list[list[int]] = []
+    real = runner.run_trials
+
+    def spy(trials, **kw):  # type: ignore[no-untyped-def]
+        calls.append([t.seed for t in trials])
+        return real(trials, **kw)
+
+    monkeypatch.setattr(runner, "run_trials", spy)
+    code, text, err = tune(capsys, str(strategy), "--param", "pace", *FAST, "--trials-budget", "3",
+                           "--holdout", "3", "--json")
+    assert code == 0, err
+    *search, best, baseline = calls
+    assert len(search) == 3 and all(s == search[0] for s in search) and len(search[0]) == 2
+    assert best == baseline and len(best) == 3
+    assert not set(best) & set(search[0])
+    assert json.loads(text)["seeds"] == {"search": sorted(search[0]), "holdout": sorted(best)}
