@@ -217,17 +217,37 @@ def fit_light(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
             old = lt.get(f"{name}_raw")
             out.append(Fitted("light", f"{name}_raw", value, float(se), float(np.sqrt(np.mean(resid ** 2))),
                               "raw", len(a), float(old) if isinstance(old, (int, float)) else None))
-    still = [tr["light_raw"][: _still_rows(tr)] for tr in traces]
-    still = [s - s.mean() for s in still if len(s) >= 10]
-    if still:
-        r = np.concatenate(still)
-        s2 = float(r @ r) / max(1, len(r) - len(still))
-        sd = math.sqrt(max(0.0, s2 - 1.0 / 12.0))  # less the whole-raw rounding, as for the sonar
-        se = s2 * math.sqrt(2.0 / max(1, len(r) - len(still))) / (2.0 * sd) if sd > 0 else math.inf
-        old = lt.get("noise_raw")
-        out.append(Fitted("light", "noise_raw", sd, se, math.sqrt(s2), "raw",
-                          len(r), float(old) if isinstance(old, (int, float)) else None))
-    return out
+    noise = _still_noise(traces, "light_raw", "light", "noise_raw", "raw", lt.get("noise_raw"))
+    return out + ([noise] if noise else [])
+
+
+def fit_gyro(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
+    """``sim.gyro_noise_dps``: the spread of the rate the gyro *read* at standstill
+    (the ``gyro_read_dps`` column of an etrobo-python run log; a simulated trace's
+    ``gyro_dps`` is the true rate, without the noise)."""
+    read = [tr for tr in traces if "gyro_read_dps" in tr.columns]
+    noise = _still_noise(read, "gyro_read_dps", "sim", "gyro_noise_dps", "deg/s",
+                         robot.section("sim").get("gyro_noise_dps"))
+    return [noise] if noise else []
+
+
+def _still_noise(traces: list[Trace], column: str, section: str, key: str, unit: str,
+                 old: Any) -> Fitted | None:
+    """The spread of ``column`` while the robot stands still before it moves (at least
+    10 rows a trace). Readings in whole units lose the rounding's 1/12 unit² (Sheppard's
+    correction, as for the sonar: good for noise of about 0.5 units and up)."""
+    still = [tr[column][: _still_rows(tr)] for tr in traces]
+    still = [s for s in still if len(s) >= 10 and np.isfinite(s).all()]
+    if not still:
+        return None
+    whole = all((s == np.round(s)).all() for s in still)
+    r = np.concatenate([s - s.mean() for s in still])
+    dof = max(1, len(r) - len(still))
+    s2 = float(r @ r) / dof
+    sd = math.sqrt(max(0.0, s2 - (1.0 / 12.0 if whole else 0.0)))
+    se = s2 * math.sqrt(2.0 / dof) / (2.0 * sd) if sd > 0 else math.inf
+    return Fitted(section, key, sd, se, math.sqrt(s2), unit, len(r),
+                  float(old) if isinstance(old, (int, float)) else None)
 
 
 def _still_rows(tr: Trace) -> int:
@@ -273,16 +293,53 @@ def fit_sonar(robot: RobotProfile, traces: list[Trace], window: int = 8) -> list
 
 
 def fit_profile(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
-    """Every value the traces determine (the drive always; the others when they can)."""
+    """Every value the traces determine: the drive (and the trike's steering) from
+    every trace that records its commands, the sensors' values when the runs show
+    them. An etrobo-python run log records no command (:mod:`etrobo_dsl.runlog`)."""
     setup = _Setup(robot)
-    fitted = fit_drive(setup, traces)
-    if setup.trike:
-        fitted += fit_steer(setup, robot, traces)
-    return fitted + fit_light(robot, traces) + fit_sonar(robot, traces)
+    driven = [tr for tr in traces if tr.meta.get("commands", True)]
+    fitted = fit_drive(setup, driven) if driven else []
+    if setup.trike and driven:
+        fitted += fit_steer(setup, robot, driven)
+    fitted += fit_light(robot, traces) + fit_gyro(robot, traces) + fit_sonar(robot, traces)
+    if not fitted:
+        raise UsageError("nothing to fit: the run logs record no commands (for the drive), no "
+                         "standstill of 10 periods (for the light and gyro noise) and no sonar target",
+                         hint="fit the drive from a trace: 'etrobo-dsl run ... --trace run.npz'")
+    return fitted
+
+
+#: what a run without commands cannot give, and why (printed by fit-robot)
+NO_COMMANDS = {
+    "motor.no_load_rpm, motor.time_constant_s":
+        "need the powers the program set, which an etrobo-python run log does not record "
+        "(it records what the devices read); fit them from a 'run --trace' trace",
+    "light.black_raw, light.white_raw":
+        "need calibration samples, which a run log does not mark; the levels a run reads "
+        "depend on where the sensor was over the line",
+}
+
+
+def not_fitted(robot: RobotProfile, traces: list[Trace], fitted: list[Fitted]) -> list[tuple[str, str]]:
+    """The values these runs could not give, each with why (empty when every run is a trace)."""
+    done = {f.name for f in fitted}
+    out = [(names, why) for names, why in NO_COMMANDS.items()
+           if not all(n in done for n in names.split(", "))
+           and any(not tr.meta.get("commands", True) for tr in traces)]
+    if _Setup(robot).trike and "steering.max_rate_deg_s" not in done and not any(
+            tr.meta.get("commands", True) for tr in traces):
+        out.append(("steering.max_rate_deg_s", "needs the steering angle, which a run log does not record"))
+    for name, why in (("light.noise_raw", "needs 10 periods or more standing still before the robot moves"),
+                      ("sim.sonar_noise_cm", "needs a target in the sonar's range for 5 windows of readings")):
+        if name not in done:
+            out.append((name, why))
+    if "sim.gyro_noise_dps" not in done and any("gyro_read_dps" in tr.columns for tr in traces):
+        out.append(("sim.gyro_noise_dps", "needs 10 periods or more standing still before the robot moves"))
+    return out
 
 
 def _fmt(value: float) -> str:
-    return f"{value:.4g}" if abs(value) < 1 else f"{value:.1f}" if abs(value) < 1000 else f"{value:.0f}"
+    return f"{value:.4g}" if abs(value) < 1000 else f"{value:.0f}"  # read back within 1e-3
 
 
 def rewrite_profile(text: str, fitted: list[Fitted]) -> str:

@@ -1,5 +1,6 @@
 """``etrobo-dsl fit-robot TRACE... --robot ROBOT -o my_robot.yaml``: fit a robot profile's
-motor, steering and light values to recorded runs (:mod:`etrobo_dsl.fit_robot`, SciPy)."""
+motor, steering and sensor values to recorded runs: traces and etrobo-python run logs
+(:mod:`etrobo_dsl.fit_robot`, :mod:`etrobo_dsl.runlog`, SciPy)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,9 @@ import argparse
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("traces", nargs="+", metavar="TRACE",
-                        help="trace files written by 'etrobo-dsl sim --trace' or 'etrobo-dsl run --trace'")
+                        help="trace files written by 'etrobo-dsl sim --trace' or 'etrobo-dsl run --trace', "
+                             "or etrobo-python run logs ('run --etrobo-log', dispatch(logfile=...)): "
+                             "told apart by content")
     parser.add_argument("--robot", required=True, metavar="ROBOT",
                         help="the profile the runs were made with (shipped name or .yaml file): "
                              "the start of the fit and the values not fitted")
@@ -32,23 +35,27 @@ def run(args: argparse.Namespace) -> int:
 
     from etrobo_dsl.errors import UsageError
     from etrobo_dsl.fileio import check_output_path, refuse_same_file, write_text_atomic
-    from etrobo_dsl.fit_robot import fit_profile, rewrite_profile
+    from etrobo_dsl.fit_robot import fit_profile, not_fitted, rewrite_profile
     from etrobo_dsl.robot import RobotProfile, load_robot
     from etrobo_dsl.textsafe import escape_controls
-    from etrobo_dsl.tracefile import load_trace
+    from etrobo_dsl.runlog import load_recording
 
     if args.output:
         check_output_path(args.output, "fitted profile")
         refuse_same_file(args.output, *args.traces)
     robot = load_robot(args.robot)  # a missing or malformed profile: its own clear error
-    traces = [load_trace(p) for p in args.traces]
+    traces = [load_recording(p, robot) for p in args.traces]
     fitted = fit_profile(robot, traces)
-    print(f"fitted {len(fitted)} values of {escape_controls(robot.name)} to {len(traces)} trace(s)")
+    logs = sum(1 for tr in traces if not tr.meta.get("commands", True))
+    runs = f"{len(traces) - logs} trace(s)" + (f" and {logs} run log(s)" if logs else "")
+    print(f"fitted {len(fitted)} values of {escape_controls(robot.name)} to {runs}")
     print(f"  {'value':<26} {'profile':>9} {'fitted':>10} {'± stderr':>10} {'residual':>10} {'rows':>6}")
     for f in fitted:
         old = "-" if f.old is None else f"{f.old:.4g}"
         se = "-" if f.stderr != f.stderr else f"{f.stderr:.2g}"  # one sample: no spread
         print(f"  {f.name:<26} {old:>9} {f.value:>10.4g} {se:>10} {f.residual:>10.2g} {f.rows:>6}  {f.unit}")
+    for names, why in not_fitted(robot, traces, fitted):
+        print(f"  not fitted: {names}: {why}")
     if args.output:
         text = rewrite_profile(_profile_text(args.robot), fitted)
         data = yaml.safe_load(text)

@@ -50,8 +50,9 @@ EXIT_CODES: dict[str, dict[int, str]] = {
     "run": {0: "the run ended normally", 1: "lint errors, or sensors the robot does not have: nothing moved",
             2: "the device is absent or failed, unknown robot profile, bad option"},
     "fit-robot": {0: "fitted (and -o written)",
-                  2: "a trace is missing or not a trace, too few usable rows, unknown robot, "
-                     "-o cannot be written, SciPy (the [fit] extra) is not installed"},
+                  2: "a trace is missing or neither a trace nor an etrobo-python run log, a run log "
+                     "is damaged, too few usable rows or nothing to fit, unknown robot, "
+                     "-o cannot be written, SciPy (the [fit] extra) or etrobo-python is not installed"},
     "courses": {0: "listed"},
     "help": {0: "printed", 2: "unknown topic"},
     "sim-server": {0: "the controller's run ended (--once) or Ctrl-C / SIGTERM",

@@ -36,7 +36,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "trace": ("cmd_trace", "print the requirements traceability matrix"),
     "run": ("cmd_run", "run a strategy on a robot through a device backend"),
     "sim-server": ("cmd_sim_server", "stand in for the official simulator (UDP) on loopback"),
-    "fit-robot": ("cmd_fit_robot", "fit a robot profile's motor, steering and light values to recorded runs"),
+    "fit-robot": ("cmd_fit_robot", "fit a robot profile's motor, steering and sensor values to recorded runs and etrobo-python run logs"),
     "courses": ("cmd_courses", "list the shipped courses and robot profiles"),
     "lsp": ("cmd_lsp", "serve the Language Server Protocol for editors (stdio)"),
     "help": ("cmd_help", "print a reference page shipped with etrobo-dsl (language, rules, cli, ...)"),

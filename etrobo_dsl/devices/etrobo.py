@@ -49,6 +49,18 @@ _DEVICE_TYPES = {"left_motor": "Motor", "right_motor": "Motor", "light": "ColorS
                  "sonar": "SonarSensor", "gyro": "GyroSensor", "touch": "TouchSensor"}
 
 
+def sonar_cm_of(distance: Any, in_mm: bool, nothing_mm: float) -> Any:
+    """The library's sonar distance in the port's cm (255 = nothing). SPIKE speaks mm
+    with a fixed maximum for nothing (``in_mm``); a number or a numpy array."""
+    if not in_mm:
+        return distance
+    if isinstance(distance, (int, float)):
+        return 255.0 if distance >= nothing_mm or distance < 0 else distance / 10.0
+    import numpy as np
+
+    return np.where((distance >= nothing_mm) | (distance < 0), 255.0, distance / 10.0)
+
+
 def import_etrobo_python() -> Any:
     try:
         import etrobo_python
@@ -189,8 +201,8 @@ class EtroboPythonDevice:
         left = d["left_motor"].get_count() if "left_motor" in d else 0.0
         right = d["right_motor"].get_count() if "right_motor" in d else 0.0
         sonar = float(d["sonar"].get_distance()) if "sonar" in d else 255.0
-        if self.sonar_mm:  # SPIKE: mm, a fixed maximum for nothing; the port speaks cm, 255 = nothing
-            sonar = 255.0 if sonar >= self.nothing_mm or sonar < 0 else sonar / 10.0
+        if self.sonar_mm:
+            sonar = sonar_cm_of(sonar, True, self.nothing_mm)
         gyro = d["gyro"].get_angular_velocity() if "gyro" in d else 0.0
         touch = bool(d["touch"].is_pressed()) if "touch" in d else False
         if self.backend == "simulator":

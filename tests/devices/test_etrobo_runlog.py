@@ -1,0 +1,150 @@
+"""``fit-robot`` on etrobo-python run logs, recorded through the real library.
+
+One run: ``etrobo-dsl run --device etrobo-python --etrobo-log`` against ``sim-server``
+with a hidden, perturbed hackev (10 s standing, then 1.5 m of line). The library's log
+carries the readings but no command, so the light and gyro noise are fitted back and
+the drive is named as not fitted. The course's right side (UDP 54003/54004) keeps
+these runs off the ports test_etrobo_python.py uses (left, 54001/54002).
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+
+pytest.importorskip("etrobo_python")
+pytest.importorskip("pymunk")
+pytest.importorskip("scipy")
+
+from tests.cli.conftest import run_cli  # noqa: E402
+from tests.devices.etrobo_support import ROOT, cli, start_cli, wait_listening  # noqa: E402
+
+#: the hidden profile: hackev with these values moved (the noise 3-4x the shipped)
+HIDDEN = {("light", "noise_raw"): 1.5, ("sim", "gyro_noise_dps"): 1.2, ("motor", "no_load_rpm"): 150.0}
+
+STRATEGY = "examples/etrobo_python/stand_then_trace.etr"  # 10 s standing, then 1.5 m of line
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The library's run log of one run against sim-server with the hidden profile."""
+    tmp = tmp_path_factory.mktemp("runlog")
+    data = yaml.safe_load((ROOT / "etrobo_dsl/data/robots/hackev.yaml").read_text(encoding="utf-8"))
+    for (section, key), value in HIDDEN.items():
+        data[section][key] = value
+    (tmp / "hidden.yaml").write_text(yaml.safe_dump(data), encoding="utf-8")
+    log = tmp / "run.log"
+    server = start_cli("sim-server", "--course", "oval", "--robot", str(tmp / "hidden.yaml"),
+                       "--side", "right", "--once", "--idle", "1", "--http-port", "0")
+    try:
+        wait_listening(54003)
+        run = cli("run", STRATEGY, "--device", "etrobo-python", "--side", "right",
+                  "--yes", "--etrobo-log", str(log), "--peer-timeout", "3")
+        server.communicate(timeout=60)
+    finally:
+        server.kill()
+    assert run.returncode == 0, run.stderr
+    return log
+
+
+def test_a_run_log_fits_the_noise_back_and_names_what_it_cannot(
+        recorded: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "fitted.yaml"
+    got = run_cli(["fit-robot", str(recorded), "--robot", "hackev", "-o", str(out)], capsys)
+    assert got.code == 0, got.text
+    assert "to 0 trace(s) and 1 run log(s)" in got.out
+    fitted = yaml.safe_load(out.read_text(encoding="utf-8"))
+    for key in (("light", "noise_raw"), ("sim", "gyro_noise_dps")):
+        assert fitted[key[0]][key[1]] == pytest.approx(HIDDEN[key], rel=0.05), key
+    # no command in the log: the drive is left as it was, and the output says why
+    assert fitted["motor"]["no_load_rpm"] == 170
+    assert "not fitted: motor.no_load_rpm, motor.time_constant_s: need the powers" in got.out
+    assert "not fitted: sim.sonar_noise_cm" in got.out  # the oval has nothing in the sonar's range
+
+
+def test_a_log_and_a_trace_are_told_apart_by_content(recorded: Path, tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    named_as_trace = tmp_path / "run.npz"
+    shutil.copy(recorded, named_as_trace)
+    got = run_cli(["fit-robot", str(named_as_trace), "--robot", "hackev"], capsys)
+    assert got.code == 0 and "1 run log(s)" in got.out, got.text
+    trace = tmp_path / "sim.log"  # a simulated trace under a log's name
+    assert cli("sim", "examples/07_official_simulator.etr", "--trace", str(trace)).returncode == 0
+    got = run_cli(["fit-robot", str(trace), "--robot", "hackev"], capsys)
+    assert got.code == 0 and "to 1 trace(s)\n" in got.out and "motor.time_constant_s" in got.out, got.text
+
+
+def _damaged(recorded: Path, tmp_path: Path) -> dict[str, tuple[bytes, str]]:
+    """Damaged copies of the real log, each with the message fit-robot must give."""
+    good = recorded.read_bytes()
+    size = int.from_bytes(good[:2], "big")
+    head, body = good[:2 + size], good[2 + size:]
+    width = 5 + 4 + 4 + 5 + 2 + 4 + 1  # hub, two motors, colour, sonar, gyro, touch
+    assert good[2:2 + size].decode() == ("hub:hub,left_motor:motor,right_motor:motor,light:color_sensor,"
+                                         "sonar:sonar_sensor,gyro:gyro_sensor,touch:touch_sensor")
+    rec = bytearray(body)
+    k = 40  # record 41's clock set to 0 ms: the clock goes back
+    rec[k * width:k * width + 4] = bytes(4)
+    names = b"hub:hub,left:wheel"
+    return {
+        "noise.log": (b"\x00\x05hello", ":byte 0: not an etrobo-dsl trace file (not a .npz archive) nor an "
+                                         "etrobo-python run log (device 1 of its list is 'hello'"),
+        "kind.log": (len(names).to_bytes(2, "big") + names + body,
+                     "device 2 of its list is 'left:wheel', not NAME:hub|motor"),
+        "short.log": (good[:1], ":byte 0: not an etrobo-dsl trace file (not a .npz archive) nor an "
+                                "etrobo-python run log (shorter than a header)"),
+        "cut.log": (head + body[:width + 3], f":byte {2 + size}: the run log holds 1 record(s) of {width} bytes"),
+        "back.log": (head + bytes(rec), f":byte {2 + size + k * width}: record {k + 1}: the hub's clock "
+                                        "goes back from 400 ms to 0 ms"),
+        "nohub.log": (b"\x00\x0aleft:motor" + bytes(40), ":byte 2: the run log has no hub, so no clock"),
+    }
+
+
+def test_a_damaged_log_is_a_located_usage_error(recorded: Path, tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    for name, (data, message) in _damaged(recorded, tmp_path).items():
+        path = tmp_path / name
+        path.write_bytes(data)
+        got = run_cli(["fit-robot", str(path), "--robot", "hackev", "-o", str(tmp_path / "f.yaml")], capsys)
+        assert got.code == 2, (name, got.text)
+        assert message in got.err, (name, got.err)
+        assert "Traceback" not in got.text
+        assert not (tmp_path / "f.yaml").exists()
+
+
+def test_a_log_cut_mid_record_is_read_up_to_the_cut(recorded: Path, tmp_path: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """A run that lost power mid-write: the whole records are read (as the library's
+    own reader does), and the fit is the same as from the whole log bar the tail."""
+    cut = tmp_path / "cut.log"
+    cut.write_bytes(recorded.read_bytes()[:-7])
+    got = run_cli(["fit-robot", str(cut), "--robot", "hackev"], capsys)
+    assert got.code == 0, got.text
+    whole = run_cli(["fit-robot", str(recorded), "--robot", "hackev"], capsys)
+    noise = [ln for ln in whole.out.splitlines() if "light.noise_raw" in ln]
+    assert len(noise) == 1 and noise[0] in got.out.splitlines()  # the cut is in the lap, not the standstill
+
+
+def test_a_spike_log_reads_the_sonar_in_mm_and_the_wheels_by_name(tmp_path: Path) -> None:
+    """A hand-made RasPike log: the sonar in mm (2000 = nothing) becomes the port's cm,
+    the motors named left/right give the speed through the profile's wheel."""
+    from etrobo_dsl.robot import load_robot
+    from etrobo_dsl.runlog import load_recording
+
+    names = b"body:hub,arm:motor,left_wheel:motor,right_wheel:motor,us:sonar_sensor"
+    rows = b""
+    for i, (mm, deg) in enumerate([(123, 0), (2000, 10), (65535, 30)]):  # 65535: the library's -1
+        rows += ((i + 1) * 10).to_bytes(4, "big") + b"\x00" + (999 * i).to_bytes(4, "big", signed=True) \
+            + deg.to_bytes(4, "big", signed=True) * 2 + mm.to_bytes(2, "big")
+    path = tmp_path / "spike.bin"
+    path.write_bytes(len(names).to_bytes(2, "big") + names + rows)
+    robot = load_robot("spike")
+    trace = load_recording(path, robot)
+    assert list(trace["t_s"]) == [0.01, 0.02, 0.03]
+    assert list(trace["sonar_cm"]) == [12.3, 255.0, 255.0]
+    mm_per_deg = 3.141592653589793 * robot.section("geometry")["wheel_diameter_mm"] / 360.0
+    assert trace["speed_mm_s"][1:] == pytest.approx([10 * mm_per_deg / 0.01, 20 * mm_per_deg / 0.01])
+    assert trace.meta["commands"] is False and (trace["left_pct"] == 0).all()
