@@ -1,10 +1,11 @@
 """``fit-robot`` on etrobo-python run logs, recorded through the real library.
 
 One run: ``etrobo-dsl run --device etrobo-python --etrobo-log`` against ``sim-server``
-with a hidden, perturbed hackev (10 s standing, then 1.5 m of line). The library's log
-carries the readings but no command, so the light and gyro noise are fitted back and
-the drive is named as not fitted. The course's right side (UDP 54003/54004) keeps
-these runs off the ports test_etrobo_python.py uses (left, 54001/54002).
+with a hidden, perturbed hackev (30 s standing in front of an obstacle, then 500 mm of
+line). The library's log carries the readings but no command, so the light, gyro and
+sonar noise are fitted back and the drive is named as not fitted. The course's right
+side (UDP 54003/54004) keeps these runs off the ports test_etrobo_python.py uses (left,
+54001/54002).
 """
 
 from __future__ import annotations
@@ -23,9 +24,10 @@ from tests.cli.conftest import run_cli  # noqa: E402
 from tests.devices.etrobo_support import ROOT, cli, start_cli, wait_listening  # noqa: E402
 
 #: the hidden profile: hackev with these values moved (the noise 3-4x the shipped)
-HIDDEN = {("light", "noise_raw"): 1.5, ("sim", "gyro_noise_dps"): 1.2, ("motor", "no_load_rpm"): 150.0}
+HIDDEN = {("light", "noise_raw"): 1.5, ("sim", "gyro_noise_dps"): 1.2, ("sim", "sonar_noise_cm"): 1.5,
+          ("motor", "no_load_rpm"): 150.0}
 
-STRATEGY = "examples/etrobo_python/stand_then_trace.etr"  # 10 s standing, then 1.5 m of line
+STRATEGY = "examples/etrobo_python/stand_then_trace.etr"  # 30 s standing, then 500 mm of line
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +39,8 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
         data[section][key] = value
     (tmp / "hidden.yaml").write_text(yaml.safe_dump(data), encoding="utf-8")
     log = tmp / "run.log"
-    server = start_cli("sim-server", "--course", "oval", "--robot", str(tmp / "hidden.yaml"),
+    server = start_cli("sim-server", "--course", "grid", "--start", "200mm,900mm,2deg",  # faces an obstacle
+                       "--robot", str(tmp / "hidden.yaml"),
                        "--side", "right", "--once", "--idle", "1", "--http-port", "0")
     try:
         wait_listening(54003)
@@ -57,12 +60,12 @@ def test_a_run_log_fits_the_noise_back_and_names_what_it_cannot(
     assert got.code == 0, got.text
     assert "to 0 trace(s) and 1 run log(s)" in got.out
     fitted = yaml.safe_load(out.read_text(encoding="utf-8"))
-    for key in (("light", "noise_raw"), ("sim", "gyro_noise_dps")):
+    for key in (("light", "noise_raw"), ("sim", "gyro_noise_dps"), ("sim", "sonar_noise_cm")):
         assert fitted[key[0]][key[1]] == pytest.approx(HIDDEN[key], rel=0.05), key
     # no command in the log: the drive is left as it was, and the output says why
     assert fitted["motor"]["no_load_rpm"] == 170
     assert "not fitted: motor.no_load_rpm, motor.time_constant_s: need the powers" in got.out
-    assert "not fitted: sim.sonar_noise_cm" in got.out  # the oval has nothing in the sonar's range
+    assert "not fitted: light.black_raw, light.white_raw: need calibration samples" in got.out
 
 
 def test_a_log_and_a_trace_are_told_apart_by_content(recorded: Path, tmp_path: Path,
