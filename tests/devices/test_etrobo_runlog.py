@@ -151,3 +151,15 @@ def test_a_spike_log_reads_the_sonar_in_mm_and_the_wheels_by_name(tmp_path: Path
     mm_per_deg = 3.141592653589793 * robot.section("geometry")["wheel_diameter_mm"] / 360.0
     assert trace["speed_mm_s"][1:] == pytest.approx([10 * mm_per_deg / 0.01, 20 * mm_per_deg / 0.01])
     assert trace.meta["commands"] is False and (trace["left_pct"] == 0).all()
+
+
+def test_a_log_that_shows_nothing_fittable_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Wheels turning from the first record, no sonar target: nothing a log can give."""
+    names = b"hub:hub,left_motor:motor,right_motor:motor,light:color_sensor"
+    rows = b"".join((i * 10).to_bytes(4, "big") + b"\x00" + (5 * i).to_bytes(4, "big") * 2
+                    + bytes([40 + i % 3, 0, 0, 0, 0]) for i in range(200))
+    path = tmp_path / "moving.log"
+    path.write_bytes(len(names).to_bytes(2, "big") + names + rows)
+    got = run_cli(["fit-robot", str(path), "--robot", "hackev", "-o", str(tmp_path / "f.yaml")], capsys)
+    assert got.code == 2 and "nothing to fit: the run logs record no commands" in got.err, got.text
+    assert not (tmp_path / "f.yaml").exists()
