@@ -152,27 +152,66 @@ def _predict(setup: _Setup, rows: dict[str, np.ndarray], v0: float, tau: float) 
     return v
 
 
-def fit_drive(setup: _Setup, traces: list[Trace]) -> list[Fitted]:
-    """``motor.no_load_rpm`` and ``motor.time_constant_s`` by nonlinear least squares."""
-    rows = _drive_rows(setup, traces)
+def fit_drive(setup: _Setup, traces: list[Trace], notes: list[str] | None = None) -> list[Fitted]:
+    """``motor.no_load_rpm`` and ``motor.time_constant_s`` by nonlinear least squares:
+    on the speed of the traces without encoder angles (simulated ones), on the counted
+    angles of those with them (``run --trace``, :mod:`etrobo_dsl.fit_encoders`, each
+    delay of :data:`~etrobo_dsl.fit_encoders.DELAYS` tried, the least residual kept).
+    ``notes`` gets what the output should say about how the drive was fitted."""
+    from etrobo_dsl.fit_encoders import DELAYS, EncoderFit, has_encoders
+
+    counted = [tr for tr in traces if has_encoders(tr)]
+    rows = _drive_rows(setup, [tr for tr in traces if not has_encoders(tr)])
     now = rows["now"]
-    if len(now) < 20 or np.count_nonzero(rows["ul"] + rows["ur"]) < 10 or np.ptp(now) < 50.0:
+    enc = EncoderFit(setup, counted) if counted else None
+    enc_ok = enc is not None and enc.driven()
+    speed_ok = len(now) >= 20 and np.count_nonzero(rows["ul"] + rows["ur"]) >= 10 and np.ptp(now) >= 50.0
+    if not (speed_ok or enc_ok):
         raise UsageError(f"too few usable rows to fit the drive ({len(now)}): the traces need "
                          "rows one control period apart with the robot driving and its speed changing",
                          hint="record a run from standstill, e.g. 'etrobo-dsl sim S --trace run.trace'")
+    if not speed_ok:
+        rows = {k: v[:0] for k, v in rows.items()}
     optimize = _scipy_optimize()
     v0_start = setup.rpm / 60.0 * 2 * math.pi * setup.r_wheel
+    tau_min = 2.0 * float(rows["dt"].max()) if len(rows["dt"]) else 0.01
 
-    def resid(p: np.ndarray) -> np.ndarray:
-        return _predict(setup, rows, p[0], p[1]) - now
+    def resid(p: np.ndarray, delay: int | None) -> np.ndarray:
+        speed = _predict(setup, rows, p[0], p[1]) - rows["now"]
+        return speed if delay is None else np.concatenate([speed, enc.residual(p, delay)])  # type: ignore[union-attr]
 
-    res = optimize.least_squares(resid, [v0_start, setup.tau], bounds=([1.0, 2.0 * float(rows["dt"].max())], [1e5, 10.0]),
-                                 x_scale=[v0_start, setup.tau])
-    se = _stderr(res.jac, res.fun)
+    best, by_delay = None, {}
+    for delay in (DELAYS if enc_ok else (None,)):
+        res = optimize.least_squares(resid, [v0_start, setup.tau], args=(delay,), bounds=(
+            [1.0, tau_min], [1e5, 10.0]), x_scale=[v0_start, setup.tau])
+        by_delay[delay] = float(np.sqrt(np.mean(res.fun ** 2)))
+        if best is None or res.cost < best[1].cost:
+            best = (delay, res)
+    assert best is not None
+    delay, res = best
+    if delay is not None and notes is not None:
+        tried = ", ".join(f"{d}: {r:.3g}" for d, r in by_delay.items())
+        notes.append(f"drive: from the encoder angles of {len(counted)} device trace(s); the commands "
+                     f"drive the wheels {delay} period(s) after the reading they answer "
+                     f"(the least residual, mm/s, of {tried})")
+    stale = sum(1 for tr in traces if not has_encoders(tr) and "timing" in tr.meta)
+    if stale and notes is not None:
+        notes.append(f"drive: {stale} device trace(s) without encoder angles (written before "
+                     "etrobo-dsl recorded them): fitted on the odometry's speed, whose 50 ms filter "
+                     "reads as a slower motor (motor.time_constant_s comes out high); record the run again")
+    jac = res.jac
+    if delay is not None:
+        # the counted angles step where a wheel starts or stops slipping (the encoder
+        # counts its spin then): the standard errors from central differences over
+        # 1 % of each value, not from the solver's Jacobian across one such step
+        jac = np.stack([(resid(res.x + dx, delay) - resid(res.x - dx, delay)) / (2 * dx.sum())
+                        for dx in np.diag(0.01 * res.x)], axis=1)
+    se = _stderr(jac, res.fun)
     rms = float(np.sqrt(np.mean(res.fun ** 2)))
     k = 60.0 / (2 * math.pi * setup.r_wheel)
-    return [Fitted("motor", "no_load_rpm", float(res.x[0]) * k, float(se[0]) * k, rms, "rpm", len(now), setup.rpm),
-            Fitted("motor", "time_constant_s", float(res.x[1]), float(se[1]), rms, "s", len(now), setup.tau)]
+    n = len(res.fun)
+    return [Fitted("motor", "no_load_rpm", float(res.x[0]) * k, float(se[0]) * k, rms, "rpm", n, setup.rpm),
+            Fitted("motor", "time_constant_s", float(res.x[1]), float(se[1]), rms, "s", n, setup.tau)]
 
 
 def fit_steer(setup: _Setup, robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
@@ -292,13 +331,14 @@ def fit_sonar(robot: RobotProfile, traces: list[Trace], window: int = 8) -> list
                    float(old) if isinstance(old, (int, float)) else None)]
 
 
-def fit_profile(robot: RobotProfile, traces: list[Trace]) -> list[Fitted]:
+def fit_profile(robot: RobotProfile, traces: list[Trace], notes: list[str] | None = None) -> list[Fitted]:
     """Every value the traces determine: the drive (and the trike's steering) from
     every trace that records its commands, the sensors' values when the runs show
-    them. An etrobo-python run log records no command (:mod:`etrobo_dsl.runlog`)."""
+    them. An etrobo-python run log records no command (:mod:`etrobo_dsl.runlog`).
+    ``notes`` gets what the output should say about how the values were fitted."""
     setup = _Setup(robot)
     driven = [tr for tr in traces if tr.meta.get("commands", True)]
-    fitted = fit_drive(setup, driven) if driven else []
+    fitted = fit_drive(setup, driven, notes) if driven else []
     if setup.trike and driven:
         fitted += fit_steer(setup, robot, driven)
     fitted += fit_light(robot, traces) + fit_gyro(robot, traces) + fit_sonar(robot, traces)

@@ -45,7 +45,8 @@ def run(args: argparse.Namespace) -> int:
         refuse_same_file(args.output, *args.traces)
     robot = load_robot(args.robot)  # a missing or malformed profile: its own clear error
     traces = [load_recording(p, robot) for p in args.traces]
-    fitted = fit_profile(robot, traces)
+    notes: list[str] = []
+    fitted = fit_profile(robot, traces, notes)
     logs = sum(1 for tr in traces if not tr.meta.get("commands", True))
     runs = f"{len(traces) - logs} trace(s)" + (f" and {logs} run log(s)" if logs else "")
     print(f"fitted {len(fitted)} values of {escape_controls(robot.name)} to {runs}")
@@ -54,6 +55,8 @@ def run(args: argparse.Namespace) -> int:
         old = "-" if f.old is None else f"{f.old:.4g}"
         se = "-" if f.stderr != f.stderr else f"{f.stderr:.2g}"  # one sample: no spread
         print(f"  {f.name:<26} {old:>9} {f.value:>10.4g} {se:>10} {f.residual:>10.2g} {f.rows:>6}  {f.unit}")
+    for note in notes:
+        print(f"  {note}")
     for names, why in not_fitted(robot, traces, fitted):
         print(f"  not fitted: {names}: {why}")
     if args.output:

@@ -253,7 +253,9 @@ def _frontend_factory(recorder: Any, log: Any, confirm: Any, device: Any,
 
 
 class _RecordingFrontEnd:
-    """Records one trace row per tick from what the runtime computed (odometry pose).
+    """Records one trace row per tick from what the runtime computed (odometry pose),
+    with the tick's reading and the powers that answer it, and the wheels' encoder
+    angles as read (extra columns ``enc_left_deg``/``enc_right_deg``).
 
     The odometry starts at (0, 0) heading along +x, turning + = right with y to the
     right; the trace is in the course frame (y up, heading counter-clockwise), placed
@@ -281,8 +283,13 @@ class _RecordingFrontEnd:
         ahead, leftward = odo.x_mm, -odo.y_mm
         x = self._x0 + ahead * self._cos - leftward * self._sin
         y = self._y0 + ahead * self._sin + leftward * self._cos
-        self.recorder.row(tick.t_s, x, y, self._h0 - odo.heading_deg, tick.light_raw, tick.sonar_cm,
-                          left, right, tick.steer_deg, odo.speed_mm_s)
+        rec = self.recorder
+        rec.row(tick.t_s, x, y, self._h0 - odo.heading_deg, tick.light_raw, tick.sonar_cm,
+                left, right, tick.steer_deg, odo.speed_mm_s)
+        # the wheels' angles as read (speed_mm_s is the odometry's filtered speed):
+        # what fit-robot fits the motor to
+        rec.extra("enc_left_deg", tick.enc_left_deg)
+        rec.extra("enc_right_deg", tick.enc_right_deg)
         return left, right, steer
 
 
