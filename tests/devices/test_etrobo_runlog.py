@@ -1,9 +1,11 @@
 """``fit-robot`` on etrobo-python run logs, recorded through the real library.
 
-One run: ``etrobo-dsl run --device etrobo-python --etrobo-log`` against ``sim-server``
-with a hidden, perturbed hackev (30 s standing in front of an obstacle, then 500 mm of
-line). The library's log carries the readings but no command, so the light, gyro and
-sonar noise are fitted back and the drive is named as not fitted. The course's right
+One run: ``etrobo-dsl run --device etrobo-python --etrobo-log --trace`` against
+``sim-server`` with a hidden, perturbed hackev (30 s standing in front of an obstacle,
+then 500 mm of line). The library's log carries the readings but no command, so the
+light, gyro and sonar noise are fitted back and the drive is named as not fitted; the
+run's trace carries the commands and the encoder angles, and the motor is fitted back
+from it. The course's right
 side (UDP 54003/54004) keeps these runs off the ports test_etrobo_python.py uses (left,
 54001/54002).
 """
@@ -25,32 +27,69 @@ from tests.devices.etrobo_support import ROOT, cli, start_cli, wait_listening  #
 
 #: the hidden profile: hackev with these values moved (the noise 3-4x the shipped)
 HIDDEN = {("light", "noise_raw"): 1.5, ("sim", "gyro_noise_dps"): 1.2, ("sim", "sonar_noise_cm"): 1.5,
-          ("motor", "no_load_rpm"): 150.0}
+          ("motor", "no_load_rpm"): 150.0, ("motor", "time_constant_s"): 0.075}
 
 STRATEGY = "examples/etrobo_python/stand_then_trace.etr"  # 30 s standing, then 500 mm of line
 
 
 @pytest.fixture(scope="module")
-def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The library's run log of one run against sim-server with the hidden profile."""
+def recorded_run(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """One run against sim-server with the hidden profile: the library's run log, the
+    run's trace and the world's trace (sim-server's)."""
     tmp = tmp_path_factory.mktemp("runlog")
     data = yaml.safe_load((ROOT / "etrobo_dsl/data/robots/hackev.yaml").read_text(encoding="utf-8"))
     for (section, key), value in HIDDEN.items():
         data[section][key] = value
     (tmp / "hidden.yaml").write_text(yaml.safe_dump(data), encoding="utf-8")
-    log = tmp / "run.log"
+    files = {"log": tmp / "run.log", "trace": tmp / "run.npz", "world": tmp / "world.npz"}
     server = start_cli("sim-server", "--course", "grid", "--start", "200mm,900mm,2deg",  # faces an obstacle
-                       "--robot", str(tmp / "hidden.yaml"),
+                       "--robot", str(tmp / "hidden.yaml"), "--trace", str(files["world"]),
                        "--side", "right", "--once", "--idle", "1", "--http-port", "0")
     try:
         wait_listening(54003)
-        run = cli("run", STRATEGY, "--device", "etrobo-python", "--side", "right",
-                  "--yes", "--etrobo-log", str(log), "--peer-timeout", "3")
+        run = cli("run", STRATEGY, "--device", "etrobo-python", "--side", "right", "--yes",
+                  "--etrobo-log", str(files["log"]), "--trace", str(files["trace"]), "--peer-timeout", "3")
         server.communicate(timeout=60)
     finally:
         server.kill()
     assert run.returncode == 0, run.stderr
-    return log
+    return files
+
+
+@pytest.fixture(scope="module")
+def recorded(recorded_run: dict[str, Path]) -> Path:
+    """The library's run log of that run."""
+    return recorded_run["log"]
+
+
+def test_a_device_trace_fits_the_motor_back(recorded_run: dict[str, Path], tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    """The run's trace (commands, encoder angles) gives the hidden no-load speed and time
+    constant within 5 %, and the fit finds the commands act one period after the reading."""
+    out = tmp_path / "fitted.yaml"
+    got = run_cli(["fit-robot", str(recorded_run["trace"]), "--robot", "hackev", "-o", str(out)], capsys)
+    assert got.code == 0, got.text
+    fitted = yaml.safe_load(out.read_text(encoding="utf-8"))
+    for key in (("motor", "no_load_rpm"), ("motor", "time_constant_s")):
+        assert fitted[key[0]][key[1]] == pytest.approx(HIDDEN[key], rel=0.05), (key, got.out)
+    assert "the commands drive the wheels 1 period(s) after the reading they answer" in got.out
+
+
+def test_a_rows_commands_drive_the_worlds_next_period(recorded_run: dict[str, Path]) -> None:
+    """The chain the fit's delay stands for, read off the world's own trace: the powers
+    of the run's row k (as the library sends them, whole numbers) are those sim-server
+    stepped its world with from row k's reading to row k + 1's."""
+    import numpy as np
+
+    from etrobo_dsl.tracefile import load_trace
+
+    run, world = load_trace(recorded_run["trace"]), load_trace(recorded_run["world"])
+    n = len(run)
+    assert n > 3000 and len(world) >= n
+    assert np.count_nonzero(run["left_pct"]) > 100
+    for side in ("left_pct", "right_pct"):
+        assert (world[side][:n] == np.round(run[side])).all(), side
+    assert np.allclose(world["t_s"][:n], run["t_s"])  # world row k: the world after that period
 
 
 def test_a_run_log_fits_the_noise_back_and_names_what_it_cannot(
