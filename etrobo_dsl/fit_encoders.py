@@ -72,8 +72,9 @@ def _runs(setup: "_Setup", traces: list[Trace]) -> list[_Run]:
     for tr in traces:
         t = tr["t_s"]
         el, er = tr["enc_left_deg"], tr["enc_right_deg"]
-        if len(t) < 4 or not (np.isfinite(el).all() and np.isfinite(er).all() and np.isfinite(t).all()):
-            continue
+        if len(t) < 4 or not all(np.isfinite(tr[c]).all() for c in (*ENCODERS, "t_s", "left_pct",
+                                                                    "right_pct", "steer_deg")):
+            continue  # a damaged trace gives no drive (too few usable rows, if none does)
         vb = setup.vb(tr)
         active = np.flatnonzero((tr["left_pct"] != 0) | (tr["right_pct"] != 0)
                                 | (np.diff(el, prepend=el[0]) != 0) | (np.diff(er, prepend=er[0]) != 0))

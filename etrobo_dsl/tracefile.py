@@ -184,11 +184,11 @@ def load_trace(path: str | Path) -> Trace:
 
 
 def _check_columns(p: Path, cols: dict[str, np.ndarray]) -> None:
-    """Every column one-dimensional, numeric and as long as ``t_s``; labels finite
+    """Every column (the extra ones too) one-dimensional, numeric and as long as ``t_s``; labels finite
     whole numbers. A hand-made or damaged trace is refused here with the column's name,
     not deep inside the plotting code (a ragged column, a 2-D one, one of strings)."""
     rows = None
-    for name in COLUMNS:
+    for name in (*COLUMNS, *(c for c in cols if c not in COLUMNS)):  # extra columns too
         a = cols[name]
         why = None
         if a.ndim != 1:

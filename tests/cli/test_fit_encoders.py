@@ -104,3 +104,25 @@ def test_a_blocked_robot_is_left_out() -> None:
     fitted, _notes = _fit(trace)
     for key, value in HIDDEN.items():
         assert fitted[key] == pytest.approx(value, rel=0.05), (key, fitted)
+
+
+def test_a_damaged_device_trace_is_a_usage_error(tmp_path: "Path", capsys: pytest.CaptureFixture[str]) -> None:  # noqa: F821
+    """An encoder column of the wrong length is refused when read, with its name; a
+    power that is not a number leaves the trace nothing to fit the drive from."""
+    import json
+
+    import numpy as np
+
+    from tests.cli.conftest import run_cli
+
+    trace = _device_run()
+    meta = {"format": "etrobo-dsl-trace", "version": 1, "meta": trace.meta, "labels": trace.labels, "events": []}
+    cut = {**trace.columns, "enc_left_deg": trace["enc_left_deg"][:-5]}
+    nan = {**trace.columns, "left_pct": np.where(np.arange(len(trace)) == 50, np.nan, trace["left_pct"])}
+    for name, cols, message in (("cut.npz", cut, "damaged trace file: column enc_left_deg has 245 rows, but t_s has 250"),
+                                ("nan.npz", nan, "too few usable rows to fit the drive")):
+        path = tmp_path / name
+        np.savez(path, meta_json=np.array(json.dumps(meta)), **cols)
+        got = run_cli(["fit-robot", str(path), "--robot", "hackev", "-o", str(tmp_path / "f.yaml")], capsys)
+        assert got.code == 2 and message in got.err and "Traceback" not in got.text, got.text
+        assert not (tmp_path / "f.yaml").exists()

@@ -136,6 +136,9 @@ def test_a_device_trace_pairs_each_reading_with_the_commands_before(tmp_path: Pa
     fitted = {f.key: f.value for f in fit_profile(load_robot("nxtrike"), [device])}
     assert fitted["no_load_rpm"] == pytest.approx(150.0, rel=0.01)
     assert fitted["time_constant_s"] == pytest.approx(0.07, rel=0.01)
+    notes: list[str] = []
+    fit_profile(load_robot("nxtrike"), [device], notes)  # a device trace of before the encoder columns
+    assert any("without encoder angles" in n and "record the run again" in n for n in notes), notes
     wrong = Trace(cols, [], list(sim.labels), {"battery_v": 9.0})
     misread = {f.key: f.value for f in fit_profile(load_robot("nxtrike"), [wrong])}
     assert misread["time_constant_s"] != pytest.approx(0.07, rel=0.05)
