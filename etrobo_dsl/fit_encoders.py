@@ -13,7 +13,9 @@ as a slower motor. So the drive is fitted on the angles themselves:
   would bias the time constant. The predicted angle change per wheel over each
   window of :data:`WINDOW_S` is compared with the counted one, as a mean speed
   (mm/s): a whole-degree count is off by less than a degree at each window's ends,
-  and the windows do not overlap, so the residuals are independent.
+  and the windows do not overlap (neighbours share only the count between them), so
+  the counting error does not add up along the run, and the model's state is never
+  reset to a reading.
 - **The delay.** ``delay`` periods between a row's commands and the angle change they
   drive: the change from row ``k`` to ``k + 1`` follows the commands of row
   ``k + 1 - delay``. On the etrobo-python simulator backend it is 1 (the handler hands
