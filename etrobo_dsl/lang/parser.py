@@ -31,7 +31,7 @@ from etrobo_dsl.lang.items import ExprTooDeep
 from etrobo_dsl.lang.transformer import IRBuilder
 from etrobo_dsl.units import UNITS, number_problem
 
-START_SYMBOLS = ("start", "expr_start", "action_start")
+START_SYMBOLS = ("start", "expr_start", "action_start", "items_start")
 
 
 def grammar_text() -> str:
@@ -201,6 +201,16 @@ def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,
                                "'not' and '-'", err.span, "split it into named params or simpler conditions"))
             node = None
         return (None if errors else node), errors + builder.diagnostics
+
+
+def build_strategy(items: list[Any], path: str) -> tuple[ir.Strategy, list[Diagnostic]]:
+    """The strategy from a whole file's top-level statements (the ``start`` callback),
+    with the findings that look across statements (a second ``plan``, ``robot`` ...)."""
+    with _lock:
+        builder = _get_tables().builder
+        builder.reset(path)
+        strategy = builder.start(items)
+        return strategy, builder.diagnostics
 
 
 def _drive(t: _Runtime, text: str, start: str, errors: list[Diagnostic], context: str) -> Any:

@@ -172,6 +172,11 @@ class IRBuilder:
     def action_start(self, c: list[Any]) -> ir.ActionRef:
         return c[0]
 
+    def items_start(self, c: list[Any]) -> list[Any]:
+        """Top-level statements, not yet a strategy (:mod:`etrobo_dsl.lang.incremental`
+        hands them all to :meth:`start`)."""
+        return c
+
     # ------------------------------------------------------------------ small pieces
     def action_ref(self, c: list[Any]) -> ir.ActionRef:
         head = c[0]

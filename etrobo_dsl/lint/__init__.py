@@ -31,6 +31,9 @@ from etrobo_dsl.lint.output import FORMATS, format_diagnostics
 from etrobo_dsl.requirements import Requirements, is_requirements_file, load_requirements
 
 if TYPE_CHECKING:
+    from typing import Callable
+
+    from etrobo_dsl.lang import LoadResult
     from etrobo_dsl.lint.context import LintContext
 
 __all__ = ["FORMATS", "LintConfig", "LintReport", "all_rules", "check_strategy",
@@ -211,13 +214,15 @@ def lint_file(path: str, *, overrides: Sequence[str] | Mapping[str, Expr] = (),
 def lint_text(text: str, path: str = "strategy.etr", *,
               overrides: Sequence[str] | Mapping[str, Expr] = (),
               config: LintConfig | None = None, robot: str | None = None,
-              course: str | None = None) -> LintReport:
+              course: str | None = None,
+              loader: "Callable[[str, str], LoadResult] | None" = None) -> LintReport:
     """Lint strategy text (syntax from the path's suffix); ``robot``/``course`` as for
-    :func:`lint_paths`."""
+    :func:`lint_paths`. ``loader(text, path)`` replaces ``load_text`` (the language
+    server's :class:`~etrobo_dsl.lang.incremental.IncrementalLoader`, same answer)."""
     from etrobo_dsl.lang import load_text
 
     run = _Run(overrides, config if config is not None else LintConfig(), robot, course)
-    run.add(load_text(text, path), path)
+    run.add((loader or load_text)(text, path), path)
     return run.done()[0]
 
 

@@ -19,6 +19,7 @@ from etrobo_dsl import ir
 from etrobo_dsl.catalog import Kind, Primitive, default_catalog
 from etrobo_dsl.catalog.spec import ParamSpec, RobotLimit
 from etrobo_dsl.diagnostics import Diagnostic, Severity
+from etrobo_dsl.lang.incremental import IncrementalLoader
 from etrobo_dsl.lsp.index import Index, Occurrence, Symbol
 
 #: the keywords of the text syntax (grammar/etr.lark), for completion
@@ -47,6 +48,8 @@ class Analysis:
     stale: bool = False  # the index is of an earlier version
     lines: list[str] = field(default_factory=list)
     previous: Index | None = None  # the index of the last version that loaded
+    #: keeps this document's parsed statements for the next version's load
+    loader: IncrementalLoader = field(default_factory=IncrementalLoader, repr=False)
     _index: Index | None = None
 
     @property
@@ -82,9 +85,10 @@ def analyse(path: str, text: str, previous: Analysis | None = None) -> Analysis:
     except EtroboError as exc:  # an unreadable pyproject.toml: say so, lint with defaults
         config = LintConfig()
         config_problem.append(Diagnostic("E902", "bad-config", Severity.ERROR, str(exc), None))
-    report = lint_text(text, lint_path, config=config)
+    loader = previous.loader if previous is not None else IncrementalLoader()
+    report = lint_text(text, lint_path, config=config, loader=loader.load)
     out = Analysis(path, text, syntax, tuple(config_problem) + report.diagnostics,
-                   report.strategy, lines=text.splitlines())
+                   report.strategy, lines=text.splitlines(), loader=loader)
     if report.strategy is None and previous is not None and previous.index is not None:
         out.previous, out.stale = previous.index, True
     return out

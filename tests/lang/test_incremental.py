@@ -1,0 +1,169 @@
+"""The language server's incremental .etr loading gives exactly load_text's answer."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+
+from etrobo_dsl.lang import load_text
+from etrobo_dsl.lang.incremental import IncrementalLoader, chunk_starts
+
+ROOT = Path(__file__).resolve().parents[2]
+PATH = "/work/doc.etr"
+
+
+def _machine(k: int, states: int = 4) -> str:
+    lines = [f"machine m{k}(back = 15 mm) {{", "  initial s0", "  on wheel_stall(for=2 s) -> finish"]
+    for i in range(states):
+        nxt = f"s{i + 1}" if i + 1 < states else "finish"
+        lines.append(f"  state s{i} {{ do turn(angle=55 deg, speed=40 %) on done or elapsed >= 3 s -> {nxt} }}")
+    return "\n".join(lines + ["  final finish", "}"])
+
+
+BASE = "\n".join([
+    "# a comment: machine plan param",
+    "strategy inc",
+    "robot nxtrike",
+    "target 100 s",
+    'param back_up = 15 mm range 0 mm .. 30 mm "back-up {" req REQ01',
+    "calibration {", "  black = sample", "  white = sample", "  threshold = 50 %", "}",
+    "profile curve = pid(kp=0.8, ki=0, kd=0.05, speed=25 %)",
+    "plan {",
+    "  section start { do line_trace(edge=left, profile=curve) until course_distance >= 3900 mm budget 20 s }",
+    "  run m0(back=back_up) budget 1 s",
+    "  run m1 budget 1 s",
+    "  run m2 budget 1 s",
+    "}",
+    _machine(0), _machine(1), "req REQ02", _machine(2),
+]) + "\n"
+
+
+def same(loader: IncrementalLoader, text: str, path: str = PATH) -> int:
+    """Load ``text`` both ways, check the answers are equal; the chunks re-parsed."""
+    assert loader.load(text, path) == load_text(text, path)
+    return loader.reparsed
+
+
+def test_chunks_start_at_top_level_statements_only() -> None:
+    starts = chunk_starts(BASE)
+    heads = [BASE[s:].split(None, 2)[:2] for s in starts]
+    # not inside the comment, the string's "{", a block, and not at `req`
+    assert [h[0] for h in heads] == ["#", "robot", "target", "param", "calibration", "profile",
+                                     "plan", "machine", "machine", "machine"]
+    # a word in column 1 inside a block is not a statement of the file
+    text = "strategy t\ncalibration {\nrobot = 3\n}\nmachine m {\nparam = 1\n}\n"
+    assert [text[s:].split(None, 1)[0] for s in chunk_starts(text)] == ["strategy", "calibration",
+                                                                        "machine"]
+
+
+def test_unchanged_and_one_machine_edited() -> None:
+    loader = IncrementalLoader()
+    assert same(loader, BASE) == len(chunk_starts(BASE))
+    assert same(loader, BASE) == 0
+    edited = BASE.replace("machine m1(back = 15 mm)", "machine m1(back = 20 mm)")
+    assert same(loader, edited) == 1
+    # an edit inside one machine that the loader itself reports (a second `do`)
+    bad = edited.replace("state s1 { do", "state s1 { do stop do", 1)
+    assert same(loader, bad) == 1
+    assert [d.code for d in loader.load(bad, PATH).diagnostics] == ["E011"]
+
+
+def test_edits_across_machines_and_lines_moved() -> None:
+    loader = IncrementalLoader()
+    same(loader, BASE)
+    both = BASE.replace("-> s2 }", "-> s3 }")  # in every machine
+    assert same(loader, both) == 3
+    # a line added at the top moves every chunk below it: each is parsed at its new line
+    moved = "# new first line\n" + both
+    assert same(loader, moved) == len(chunk_starts(moved))
+    assert loader.load(moved, PATH).strategy.machines[2].span.line == \
+        load_text(both, PATH).strategy.machines[2].span.line + 1
+
+
+def test_findings_that_look_across_statements() -> None:
+    loader = IncrementalLoader()
+    same(loader, BASE)
+    second_plan = BASE + "plan {\n  run m0 budget 1 s\n}\n"  # E011 from the whole-file callback
+    same(loader, second_plan)
+    assert "E011" in [d.code for d in loader.load(second_plan, PATH).diagnostics]
+    # the `strategy` line gone, or a second one: the whole parse reports it
+    for text in (BASE.replace("strategy inc\n", ""), BASE + "strategy again\n",
+                 BASE.replace("robot nxtrike", "robot nxtrike\nrobot nxtrike")):
+        same(loader, text)
+
+
+def test_breaking_the_parse_and_mending_it() -> None:
+    loader = IncrementalLoader()
+    same(loader, BASE)
+    steps = [
+        BASE.replace("  initial s0\n", "  initial s0\n  state broken {\n", 1),  # unclosed block
+        BASE.replace("-> s1 }", "-> }", 1),  # a missing target
+        BASE.replace("machine m2", "machin m2"),  # a misspelt keyword: one chunk less
+        BASE.replace('"back-up {"', '"back-up {'),  # an unterminated string
+        BASE.replace("plan {", "plan {{"),
+        BASE[: len(BASE) // 2],  # cut in the middle
+        BASE,  # mended
+    ]
+    for text in steps:
+        same(loader, text)
+    assert load_text(BASE, PATH).diagnostics == ()
+    assert loader.reparsed == len(chunk_starts(BASE))  # the broken version kept nothing
+
+
+@pytest.mark.parametrize("name", ["r_course.etr", "l_course.etr"])
+def test_shipped_strategies(name: str) -> None:
+    text = (ROOT / "strategies" / name).read_text(encoding="utf-8")
+    loader = IncrementalLoader()
+    assert same(loader, text, str(ROOT / "strategies" / name)) > 1
+    assert same(loader, text, str(ROOT / "strategies" / name)) == 0
+
+
+def test_random_edits_give_the_whole_parse() -> None:
+    """Typing, deleting and pasting the characters that matter for the cutting."""
+    rng = random.Random(14)
+    loader = IncrementalLoader()
+    text = BASE
+    pieces = ["{", "}", '"', "#", "\n", "machine ", "\nplan ", "\nparam x = 1 mm\n", " ", "x",
+              "\nstrategy s\n", "req R1 ", "(", ")"]
+    for _ in range(150):
+        pos = rng.randrange(len(text) + 1)
+        if rng.random() < 0.4 and text:
+            text = text[:pos] + text[pos + rng.randint(1, 3):]
+        else:
+            text = text[:pos] + rng.choice(pieces) + text[pos:]
+        if rng.random() < 0.1:
+            text = BASE  # back to a clean file now and then
+        same(loader, text)
+
+
+def test_random_line_edits_most_of_them_incremental() -> None:
+    """Edits that mostly keep the file valid, so that the chunk path answers them."""
+    rng = random.Random(41)
+    loader = IncrementalLoader()
+    lines = BASE.splitlines()
+    incremental = 0
+    for _ in range(120):
+        n = rng.randrange(len(lines))
+        kind = rng.randrange(5)
+        if kind == 0:
+            lines.insert(n, "# a comment line")
+        elif kind == 1:
+            lines.insert(n, "")
+        elif kind == 2:
+            lines[n] = lines[n].replace("3 s", f"{rng.randint(1, 9)} s")
+        elif kind == 3 and lines[n].startswith(("param ", "profile ", "robot ", "target ")):
+            lines.insert(n, lines[n])  # a statement twice
+        elif kind == 4 and lines[n].startswith("  state "):
+            del lines[n]
+        text = "\n".join(lines) + "\n"
+        same(loader, text)
+        incremental += loader.reparsed < len(chunk_starts(text))
+    assert incremental > 60  # the comparisons above were mostly of the incremental path
+
+
+def test_yaml_and_other_paths_load_whole() -> None:
+    loader = IncrementalLoader()
+    assert loader.load("strategy: t\n", "/w/t.yaml") == load_text("strategy: t\n", "/w/t.yaml")
+    assert loader.reparsed == 0
