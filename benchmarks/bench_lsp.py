@@ -5,10 +5,19 @@
 Starts ``etrobo-dsl lsp`` as an editor would, opens a generated 2,000-state strategy
 (the one ``bench_lint.py`` lints) and the seed strategies, then sends whole-document
 changes one at a time and measures the wall time from sending each ``didChange`` to
-receiving its ``publishDiagnostics`` (the server's 30 ms debounce included). Prints
-the median and the worst of each. Targets (issue 14): 2,000 states within 300 ms,
-the seed strategies within 50 ms. Needs the ``[lsp]`` and ``[test]`` extras
-(pytest-lsp's client).
+receiving its ``publishDiagnostics`` (the server's 30 ms debounce included), and the
+CPU time the server process spent on it (from /proc, Linux only: on a loaded machine
+the wall time also counts waiting for a core). Prints the median and the worst of
+each. The changes:
+
+* ``edit in a machine``: each change edits one more state's ``timeout`` (in turn in
+  every machine) — typing inside a statement;
+* ``line added on top``: each change adds a comment line at the top, which moves every
+  statement below it (the server re-parses them all: the worst case);
+* the seed strategies: each change rewrites a comment line at the end.
+
+Targets (issue 14): 2,000 states within 300 ms, the seed strategies within 50 ms.
+Needs the ``[lsp]`` and ``[test]`` extras (pytest-lsp's client).
 """
 
 from __future__ import annotations
@@ -21,6 +30,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Callable
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -28,7 +38,12 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from bench_lint import generate_etr  # noqa: E402
 
 
-async def measure(path: Path, text: str, changes: int) -> list[float]:
+Edits = Callable[[int], str]
+
+
+async def measure(path: Path, text: str, edits: Edits, changes: int
+                  ) -> tuple[list[float], list[float]]:
+    """Wall and server CPU seconds of each change ``edits(k)``, k = 0 .. changes-1."""
     from lsprotocol import types
     from pytest_lsp import client_capabilities, make_test_lsp_client
 
@@ -36,25 +51,59 @@ async def measure(path: Path, text: str, changes: int) -> list[float]:
     await client.start_io(sys.executable, "-m", "etrobo_dsl", "lsp")
     await client.initialize_session(types.InitializeParams(
         capabilities=client_capabilities("visual-studio-code")))
+    pid = client._server.pid  # pygls's handle on the server process
     uri = path.resolve().as_uri()
     try:
         client.text_document_did_open(types.DidOpenTextDocumentParams(
             types.TextDocumentItem(uri=uri, language_id="etr", version=1, text=text)))
         await _published(client, uri)
-        times = []
+        times, cpu = [], []
         for k in range(changes):
-            # a real edit each time: a comment line whose text changes
-            new = text + f"\n# edit {k}\n"
+            new = edits(k)
             client.diagnostics.pop(uri, None)
-            t0 = time.perf_counter()
+            c0, t0 = _cpu(pid), time.perf_counter()
             client.text_document_did_change(types.DidChangeTextDocumentParams(
                 text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=k + 2),
                 content_changes=[types.TextDocumentContentChangeWholeDocument(text=new)]))
             await _published(client, uri)
             times.append(time.perf_counter() - t0)
-        return times
+            cpu.append(_cpu(pid) - c0)
+            if client.diagnostics[uri]:
+                raise SystemExit(f"{path.name}: the edit made findings; the benchmark's edits "
+                                 "must keep the file clean")
+        return times, cpu
     finally:
         await client.shutdown_session()
+
+
+def _cpu(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` so far (NaN without /proc)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def in_machines(text: str) -> Edits:
+    """Change ``k`` edits one more state's timeout, going round the machines."""
+    lines = text.split("\n")
+    where = [i for i, line in enumerate(lines) if "timeout 8 s" in line]
+    by_machine: dict[int, list[int]] = {}
+    machine = 0
+    for i, line in enumerate(lines):
+        if line.startswith("machine "):
+            machine += 1
+        if i in where:
+            by_machine.setdefault(machine, []).append(i)
+    order = [rows[j] for j in range(max(map(len, by_machine.values())))
+             for rows in by_machine.values() if j < len(rows)]
+
+    def edit(k: int) -> str:
+        n = order[k % len(order)]
+        lines[n] = lines[n].replace("timeout 8 s", "timeout 9 s")
+        return "\n".join(lines)
+    return edit
 
 
 async def _published(client, uri: str) -> None:  # type: ignore[no-untyped-def]
@@ -71,21 +120,28 @@ def main() -> int:
     ap.add_argument("--changes", type=int, default=10)
     args = ap.parse_args()
     print(f"etrobo-dsl lsp, change -> diagnostics, {args.changes} changes each "
-          f"({os.cpu_count()} cores)")
-    rows = []
+          f"({os.cpu_count()} cores, load {os.getloadavg()[0]:.1f})")
     with tempfile.TemporaryDirectory() as tmp:
         big = Path(tmp) / "big.etr"
-        big.write_text(generate_etr(args.states))
-        cases = [(f"{args.states} states", big, 0.300)]
+        text = generate_etr(args.states)
+        big.write_text(text)
+        label = f"{args.states} states"
+        cases: list[tuple[str, Path, str, Edits, float]] = [
+            (f"{label}, edit in a machine", big, text, in_machines(text), 0.300),
+            (f"{label}, line added on top", big, text,
+             lambda k: "".join(f"# line {j}\n" for j in range(k + 1)) + text, 0.300)]
         for name in ("r_course.etr", "l_course.etr"):
-            cases.append((name, ROOT / "strategies" / name, 0.050))
-        for label, path, target in cases:
-            times = asyncio.run(measure(path, path.read_text(), args.changes))
+            seed = (ROOT / "strategies" / name).read_text()
+            cases.append((name, ROOT / "strategies" / name, seed,
+                          lambda k, seed=seed: seed + f"\n# edit {k}\n", 0.050))
+        for label, path, start, edits, target in cases:
+            times, cpu = asyncio.run(measure(path, start, edits, args.changes))
             med, worst = statistics.median(times), max(times)
             verdict = "met" if med <= target else "NOT met"
-            rows.append(f"  {label:<14} median {med * 1000:7.1f} ms  worst {worst * 1000:7.1f} ms"
-                        f"   target <= {target * 1000:.0f} ms: {verdict}")
-            print(rows[-1], flush=True)
+            print(f"  {label:<32} median {med * 1000:6.1f} ms  worst {worst * 1000:6.1f} ms"
+                  f"  (server CPU median {statistics.median(cpu) * 1000:5.0f} ms)"
+                  f"  target <= {target * 1000:.0f} ms: {verdict}", flush=True)
+    print(f"load at the end {os.getloadavg()[0]:.1f}")
     return 0
 
 

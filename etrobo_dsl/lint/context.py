@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING, Iterable, Iterator, Mapping, Protocol, TypeVar
 
 from etrobo_dsl.catalog import Catalog, Kind, ParamSpec, Primitive, RobotLimit, default_catalog
 from etrobo_dsl.errors import EtroboError
-from etrobo_dsl.ir import (ActionRef, Call, Expr, Machine, Param, Profile, Section, Span, State,
-                           Strategy, Transition)
+from etrobo_dsl.ir import (ActionRef, Binary, Call, Expr, Machine, Name, Param, Profile, Section,
+                           Span, State, Strategy, Transition, Unary)
 from etrobo_dsl.locate import course_file_time_limit, is_path, strategy_course, strategy_robot
 from etrobo_dsl.robot import RobotProfile, load_robot
 
@@ -352,6 +352,49 @@ class LintContext:
             for s in m.states:
                 if s.timeout is not None:
                     yield s.timeout.after, m
+
+    @cached_property
+    def expr_nodes(self) -> list[tuple[Expr, Machine | None]]:
+        """Every node of every expression of :meth:`all_exprs`, each expression depth
+        first (as :func:`~etrobo_dsl.lint.util.walk_expr`), with its machine: walked
+        once for all the rules that look at every node."""
+        out: list[tuple[Expr, Machine | None]] = []
+        append = out.append
+        for expr, machine in self.all_exprs():
+            if expr is None:
+                continue
+            stack: list[Expr] = [expr]
+            pop, push = stack.pop, stack.append
+            while stack:
+                node = pop()
+                append((node, machine))
+                if isinstance(node, Binary):
+                    push(node.right)
+                    push(node.left)
+                elif isinstance(node, Unary):
+                    push(node.operand)
+                elif isinstance(node, Call) and node.args:
+                    stack.extend([a.value for a in reversed(node.args)])
+        return out
+
+    @cached_property
+    def primitive_nodes(self) -> list[tuple[Expr, Primitive, Machine | None]]:
+        """Each use of a catalog primitive in :attr:`expr_nodes`: a call of any
+        primitive, or a bare name of a condition (``done``, ``sonar``)."""
+        get = self.catalog.get
+        out: list[tuple[Expr, Primitive, Machine | None]] = []
+        for node, machine in self.expr_nodes:
+            if isinstance(node, Call):
+                prim = get(node.func)
+            elif isinstance(node, Name):
+                prim = get(node.id)
+                if prim is not None and prim.kind is not Kind.CONDITION:
+                    prim = None
+            else:
+                continue
+            if prim is not None:
+                out.append((node, prim, machine))
+        return out
 
 
 class _Named(Protocol):

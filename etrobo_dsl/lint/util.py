@@ -6,9 +6,9 @@ import difflib
 from contextlib import contextmanager
 from contextvars import ContextVar
 from itertools import islice
-from typing import Any, Collection, Iterable, Iterator, TypeVar
+from typing import Any, Collection, Iterable, Iterator
 
-from etrobo_dsl.catalog import Kind, Primitive
+from etrobo_dsl.catalog import Primitive
 from etrobo_dsl.diagnostics import Fix
 from etrobo_dsl.ir import Binary, Call, Expr, Name, Span, Unary
 
@@ -117,23 +117,3 @@ def given_args(prim: Primitive, call: Call) -> list[str]:
         elif i < len(prim.params):
             out.append(prim.params[i].name)
     return out
-
-
-_M = TypeVar("_M")
-
-
-def primitive_uses(exprs: Iterable[tuple[Expr, _M]], catalog: Any) -> Iterator[tuple[Expr, Primitive, _M]]:
-    """Each use of a catalog primitive in ``exprs`` (expression, scope pairs): a call of
-    any primitive, or a bare name of a condition (``done``, ``sonar``), with its scope."""
-    for expr, scope in exprs:
-        for node in walk_expr(expr):
-            if isinstance(node, Call):
-                prim = catalog.get(node.func)
-            elif isinstance(node, Name):
-                prim = catalog.get(node.id)
-                if prim is not None and prim.kind is not Kind.CONDITION:
-                    prim = None
-            else:
-                continue
-            if prim is not None:
-                yield node, prim, scope

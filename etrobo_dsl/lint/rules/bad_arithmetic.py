@@ -64,26 +64,25 @@ SEVERITY = Severity.ERROR
 
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     typer = ctx.analysis.typer
-    exprs: list[tuple[Expr, Machine | None]] = list(ctx.all_exprs())
-    exprs += [(e, None) for e in ctx.overrides.values()]
-    for top, machine in exprs:
-        for node in walk_expr(top):
-            if not isinstance(node, Binary) or node.op not in ARITHMETIC:
-                continue
-            a, b = typer.const(node.left, machine), typer.const(node.right, machine)
-            if node.op == "/" and _self_minus(node.right):  # a constant 0 divisor is E305
-                yield _diag(f"division by zero: the divisor '{expr_text(node.right)}' is a value minus "
-                            "itself, always 0", node.right.span, "divide by a value that cannot be 0")
-                continue
-            if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)) or (node.op == "/" and b == 0):
-                continue  # unknown before the run, or reported where it became infinite
-            value = _apply(node.op, a, b)
-            if not math.isfinite(value):
-                yield _diag(f"'{expr_text(node)}' is too large (it overflows to infinity)", node.span,
-                            "write it with another unit or values nearer 1")
-            elif value == 0 and a != 0 and b != 0 and node.op in ("*", "/"):
-                yield _diag(f"'{expr_text(node)}' is too small (it rounds to 0)", node.span,
-                            "write it with another unit or values nearer 1")
+    nodes: list[tuple[Expr, Machine | None]] = list(ctx.expr_nodes)
+    nodes += [(n, None) for e in ctx.overrides.values() for n in walk_expr(e)]
+    for node, machine in nodes:
+        if not isinstance(node, Binary) or node.op not in ARITHMETIC:
+            continue
+        a, b = typer.const(node.left, machine), typer.const(node.right, machine)
+        if node.op == "/" and _self_minus(node.right):  # a constant 0 divisor is E305
+            yield _diag(f"division by zero: the divisor '{expr_text(node.right)}' is a value minus "
+                        "itself, always 0", node.right.span, "divide by a value that cannot be 0")
+            continue
+        if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)) or (node.op == "/" and b == 0):
+            continue  # unknown before the run, or reported where it became infinite
+        value = _apply(node.op, a, b)
+        if not math.isfinite(value):
+            yield _diag(f"'{expr_text(node)}' is too large (it overflows to infinity)", node.span,
+                        "write it with another unit or values nearer 1")
+        elif value == 0 and a != 0 and b != 0 and node.op in ("*", "/"):
+            yield _diag(f"'{expr_text(node)}' is too small (it rounds to 0)", node.span,
+                        "write it with another unit or values nearer 1")
 
 
 def _apply(op: str, a: float, b: float) -> float:

@@ -25,7 +25,6 @@ from typing import Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import primitive_uses
 
 CODE = "E108"
 NAME = "missing-sensor"
@@ -37,7 +36,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     if robot is None:
         return
     have = set(robot.sensors)
-    for node, prim, _machine in primitive_uses(ctx.all_exprs(), ctx.catalog):
+    for node, prim, _machine in ctx.primitive_nodes:
         if robot.drive not in prim.drives:
             continue  # a primitive of another drive: wrong-drive reports it
         missing = [s for s in prim.sensors if s not in have]

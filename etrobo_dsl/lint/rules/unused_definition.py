@@ -48,7 +48,6 @@ from typing import Iterator
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Call, Name
 from etrobo_dsl.lint.context import LintContext
-from etrobo_dsl.lint.util import walk_expr
 
 CODE = "W110"
 NAME = "unused-definition"
@@ -60,12 +59,11 @@ _MISSPELT = ("unknown-name", "unknown-profile", "unknown-primitive", "plan-undef
 def check(ctx: LintContext) -> Iterator[Diagnostic]:
     names: set[str] = set()
     called: set[str] = set()
-    for expr, _machine in ctx.all_exprs():
-        for node in walk_expr(expr):
-            if isinstance(node, Name):
-                names.add(node.id)
-            elif isinstance(node, Call):
-                called.add(node.func)
+    for node, _machine in ctx.expr_nodes:
+        if isinstance(node, Name):
+            names.add(node.id)
+        elif isinstance(node, Call):
+            called.add(node.func)
     # a misspelt use is meant for the definition its "did you mean" names: that finding
     # (unknown name, profile, primitive, machine) is the one report of the mistake
     meant = {f.replacement for kind in _MISSPELT for p in ctx.analysis.problems(kind)

@@ -53,7 +53,6 @@ from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Arg, Call, Machine, Span
 from etrobo_dsl.lint.context import LintContext
 from etrobo_dsl.lint.types import name_span
-from etrobo_dsl.lint.util import primitive_uses
 from etrobo_dsl.robot import RobotProfile
 
 CODE = "E109"
@@ -67,7 +66,7 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     robot = ctx.robot
     if robot is None:
         return
-    for node, prim, machine in primitive_uses(ctx.all_exprs(), ctx.catalog):
+    for node, prim, machine in ctx.primitive_nodes:
         if robot.drive not in prim.drives:
             yield Diagnostic(CODE, NAME, SEVERITY,
                              f"{prim.name} is for {_KIND.get(prim.drives[0], prim.drives[0])}; robot "
