@@ -119,6 +119,8 @@ class _Run:
                 source = _read(file)
                 self.reports.append(LintReport(file, source,
                                                tuple(finish(diags, config, ""))))
+            for ctx in contexts:
+                ctx.release()
         return self.reports
 
 
@@ -239,4 +241,5 @@ def check_strategy(strategy: Strategy, *, overrides: Mapping[str, Expr] | None =
     ctx = make_context(strategy, overrides=dict(overrides or {}), source=source, path=path,
                        requirements=reqs, robot=robot, course=course)
     diags = run_rules(ctx, cfg) + run_project_rules([ctx], cfg)
+    ctx.release()
     return tuple(finish(diags, cfg, source))

@@ -302,6 +302,14 @@ class LintContext:
             return None
         return course_time_limit(ref)
 
+    def release(self) -> None:
+        """Drop what the rules computed. The typing pass and the flow refer back to this
+        context; without this only the cyclic collector frees them (tens of thousands
+        of objects for a big file, a pause of its own after every lint)."""
+        for name, attr in vars(LintContext).items():
+            if isinstance(attr, cached_property):
+                self.__dict__.pop(name, None)
+
     # ------------------------------------------------------------------ analysis
     @cached_property
     def analysis(self) -> Analysis:
