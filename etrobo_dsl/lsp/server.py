@@ -75,15 +75,19 @@ class StrategyServer(LanguageServer):
         doc = self.workspace.get_text_document(uri)
         path = to_fs_path(uri) or uri
         t0 = time.perf_counter()
-        gc.disable()  # a lint builds many short-lived objects: no collections in between
+        # a lint builds many short-lived objects: no collections in between, and the
+        # one they are due is left until the diagnostics are on their way
+        previous = self.analyses.get(uri)  # freed after the publishing, too
+        gc.disable()
         try:
-            result = an.analyse(path, doc.source, self.analyses.get(uri))
+            result = an.analyse(path, doc.source, previous)
+            self.analyses[uri] = result
+            self.text_document_publish_diagnostics(t.PublishDiagnosticsParams(
+                uri=uri, version=doc.version, diagnostics=[to_lsp(d) for d in result.diagnostics]))
         finally:
             gc.enable()
+        del previous
         log.debug("linted %s in %.0f ms", uri.rsplit("/", 1)[-1], (time.perf_counter() - t0) * 1000)
-        self.analyses[uri] = result
-        self.text_document_publish_diagnostics(t.PublishDiagnosticsParams(
-            uri=uri, version=doc.version, diagnostics=[to_lsp(d) for d in result.diagnostics]))
         return result
 
     def schedule(self, uri: str) -> None:
