@@ -51,9 +51,17 @@ class Interval:
 
 
 def _bound(op: str, value: float) -> Interval | None:
-    return {"<": Interval(high=value), "<=": Interval(high=value, high_open=False),
-            ">": Interval(low=value), ">=": Interval(low=value, low_open=False),
-            "==": Interval(value, value, False, False)}.get(op)
+    if op == "<":
+        return Interval(high=value)
+    if op == "<=":
+        return Interval(high=value, high_open=False)
+    if op == ">":
+        return Interval(low=value)
+    if op == ">=":
+        return Interval(low=value, low_open=False)
+    if op == "==":
+        return Interval(value, value, False, False)
+    return None
 
 
 Alternative = dict[str, Interval]  # reading text -> the values the comparisons leave it

@@ -43,6 +43,8 @@ class Ty:
 UNKNOWN = Ty("unknown")
 BOOL = Ty("bool")
 BARE = Ty("quantity", Dim.NUMBER, bare=True)
+#: the type of a number written with each unit (one shared value each: Ty is frozen)
+_UNIT_TY = {unit: Ty("quantity", dim) for unit, (dim, _factor) in UNITS.items()}
 
 
 def dim_text(dim: Dim | None) -> str:
@@ -141,7 +143,7 @@ class Typer:
                 hint, best = did_you_mean(expr.unit, UNITS)
                 self.report("wrong-dimension", f"unknown unit '{expr.unit}'", expr.span, hint)
                 return UNKNOWN
-            return Ty("quantity", UNITS[expr.unit][0])
+            return _UNIT_TY[expr.unit]
         if isinstance(expr, String):
             return Ty("string")
         if isinstance(expr, Name):

@@ -85,8 +85,7 @@ class Analysis(Typer):
     def _check_call_site(self, call: Call, role: str, machine: Machine | None,
                          site_role: str = "") -> None:
         sig = self.ctx.signature(call.func)
-        want = {"action": ("action", "machine"), "controller": ("controller",),
-                "run": ("machine",)}[role]
+        want = _WANT[role]
         if sig is None or sig.kind not in want:
             kind = "plan-undefined-machine" if role == "run" else "unknown-primitive"
             noun = {"action": "action or machine", "controller": "controller",
@@ -347,6 +346,10 @@ class Analysis(Typer):
         self.report("wrong-type", f"{where} expects a value produced by an action, got "
                     f"{ty.describe() if isinstance(ty, Ty) else expr_text(expr)}", expr.span,
                     "bind it where it is made: `read_barcode() -> layout`")
+
+
+#: the kinds of signature a call in each role may name
+_WANT = {"action": ("action", "machine"), "controller": ("controller",), "run": ("machine",)}
 
 
 def _a(noun: str) -> str:
