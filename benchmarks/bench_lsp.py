@@ -114,6 +114,35 @@ async def _published(client, uri: str) -> None:  # type: ignore[no-untyped-def]
             client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS), 60)
 
 
+def in_process(text: str, path: str, changes: int) -> None:
+    """The same edits linted in this process, whole and through the server's
+    incremental loader, alternately (CPU time: the ratio is the figure)."""
+    import gc
+
+    from etrobo_dsl.lang.incremental import IncrementalLoader
+    from etrobo_dsl.lint import lint_text
+
+    edits, loader = in_machines(text), IncrementalLoader()
+    loader.load(text, path)
+    whole, incremental = [], []
+    for k in range(changes):
+        new = edits(k)
+        gc.disable()
+        t0 = time.process_time()
+        a = lint_text(new, path)
+        t1 = time.process_time()
+        b = lint_text(new, path, loader=loader.load)
+        t2 = time.process_time()
+        gc.enable()
+        if a.diagnostics != b.diagnostics or a.strategy != b.strategy:
+            raise SystemExit("the incremental lint differs from the whole one")
+        whole.append(t1 - t0)
+        incremental.append(t2 - t1)
+    w, i = statistics.median(whole), statistics.median(incremental)
+    print(f"  in-process lint CPU per edit in a machine: whole {w * 1000:.0f} ms, incremental "
+          f"{i * 1000:.0f} ms ({i / w:.2f} of the whole; same findings)", flush=True)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--states", type=int, default=2000)
@@ -125,6 +154,7 @@ def main() -> int:
         big = Path(tmp) / "big.etr"
         text = generate_etr(args.states)
         big.write_text(text)
+        in_process(text, str(big), args.changes)
         label = f"{args.states} states"
         cases: list[tuple[str, Path, str, Edits, float]] = [
             (f"{label}, edit in a machine", big, text, in_machines(text), 0.300),
