@@ -306,6 +306,9 @@ class LintContext:
         """Drop what the rules computed. The typing pass and the flow refer back to this
         context; without this only the cyclic collector frees them (tens of thousands
         of objects for a big file, a pause of its own after every lint)."""
+        analysis = self.__dict__.get("analysis")
+        if analysis is not None:
+            analysis.__dict__.pop("typer", None)  # the typing pass is its own typer
         for name, attr in vars(LintContext).items():
             if isinstance(attr, cached_property):
                 self.__dict__.pop(name, None)
