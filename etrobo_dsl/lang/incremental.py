@@ -63,7 +63,7 @@ class IncrementalLoader:
     """Loads successive versions of one ``.etr`` document (one loader per document)."""
 
     def __init__(self) -> None:
-        #: (path, first line, chunk text) -> its parse, for the last version loaded
+        #: (path, first line, chunk text) -> its parse, for the last version that loaded
         self._chunks: dict[tuple[str, int, str], Chunk] = {}
         self.reparsed = 0  # chunks parsed by the last load (the tests watch it)
 
@@ -75,11 +75,11 @@ class IncrementalLoader:
         if paused:
             gc.disable()  # as load_text: many small objects, no cycles
         try:
-            strategy = self._load(text, path)
+            result = self._load(text, path)
         finally:
             if paused:
                 gc.enable()
-        return strategy if strategy is not None else load_text(text, path)
+        return result if result is not None else load_text(text, path)
 
     def _load(self, text: str, path: str) -> LoadResult | None:
         from etrobo_dsl.lang.parser import build_strategy, parse_full
@@ -99,8 +99,10 @@ class IncrementalLoader:
             if chunk is None:
                 node, found = parse_full(piece, "items_start", path, line, 1)
                 if node is None:
-                    self._chunks = {}
-                    return None  # a syntax error: the whole parse reports it
+                    # a syntax error: the whole parse reports it; the chunks of the last
+                    # version that loaded are kept for the version that mends it
+                    self._chunks = old
+                    return None
                 chunk = (node, tuple(found))
                 self.reparsed += 1
             new[key] = chunk
@@ -109,7 +111,7 @@ class IncrementalLoader:
             line += piece.count("\n")
         heads = [i for i, x in enumerate(items) if isinstance(x, Item) and x.kind == "strategy"]
         if heads != [0]:
-            self._chunks = {}
+            self._chunks = old
             return None  # no `strategy` first, or a second one: the whole parse says so
         strategy, more = build_strategy(items, path)
         return LoadResult(strategy, tuple(diags) + tuple(more), text, path, "etr")

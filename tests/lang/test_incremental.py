@@ -109,7 +109,14 @@ def test_breaking_the_parse_and_mending_it() -> None:
     for text in steps:
         same(loader, text)
     assert load_text(BASE, PATH).diagnostics == ()
-    assert loader.reparsed == len(chunk_starts(BASE))  # the broken version kept nothing
+    # the broken versions went through the whole parse and left the chunks of the last
+    # version that loaded: mending the file parses nothing again
+    assert loader.reparsed == 0
+    # a clean version between broken ones is the one kept
+    edited = BASE.replace("angle=55 deg", "angle=56 deg", 1)
+    for text in (edited, steps[0], edited.replace("-> s1 }", "-> }", 1), edited):
+        same(loader, text)
+    assert loader.reparsed == 0
 
 
 @pytest.mark.parametrize("name", ["r_course.etr", "l_course.etr"])
