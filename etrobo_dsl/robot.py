@@ -10,11 +10,12 @@ driven wheels and a free caster; it turns by wheel speeds and can spin on the sp
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import yaml
 
@@ -127,3 +128,23 @@ def _check_drive(where: str, data: dict[str, Any]) -> None:
     if geo["caster_mm"] == 0:
         raise CourseError(f"robot profile {where!r}: geometry.caster_mm must not be 0 "
                           "(the caster sits ahead of (+) or behind (-) the wheel axle)")
+
+
+def with_values(profile: RobotProfile, values: Mapping[str, float]) -> RobotProfile:
+    """``profile`` with the numbers at the dotted keys of ``values`` replaced
+    (``{"motor.time_constant_s": 0.08}``); the profile itself is not changed. A key that
+    is not a number of the profile is a :class:`CourseError` naming it."""
+    if not values:
+        return profile
+    data = copy.deepcopy(profile.data)
+    for dotted, value in values.items():
+        *parents, last = dotted.split(".")
+        node: Any = data
+        for key in parents:
+            node = node.get(key) if isinstance(node, dict) else None
+        old = node.get(last) if isinstance(node, dict) else None
+        if isinstance(old, bool) or not isinstance(old, (int, float)):
+            raise CourseError(f"robot profile {profile.name!r}: {dotted} is not a number of the profile",
+                              hint="name a numeric key with dots, e.g. motor.time_constant_s")
+        node[last] = float(value)
+    return RobotProfile(profile.name, data)

@@ -28,7 +28,7 @@ from etrobo_dsl.errors import StrategyError, UsageError
 from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.locate import strategy_course, strategy_robot
 from etrobo_dsl.reasons import End, SimEvent, Timeline, run_reason, section_reasons
-from etrobo_dsl.robot import load_robot
+from etrobo_dsl.robot import load_robot, with_values
 from etrobo_dsl.startpoint import parse_start, plan_from
 
 if TYPE_CHECKING:
@@ -70,14 +70,17 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
              overrides: Sequence[str] = (), randomize: Sequence[str] | str = (),
              trace_path: str | None = None, robot: str | None = None,
              events: bool = False, start: str | None = None,
-             from_item: str | None = None) -> dict[str, Any]:
+             from_item: str | None = None,
+             robot_values: Mapping[str, float] | None = None) -> dict[str, Any]:
     """Simulate one run of ``strategy``; the ``sim --json`` object.
 
     ``course`` defaults to the strategy's ``course``; ``robot`` to its ``robot``.
     ``events=True`` puts the event log itself (not its length) in the object.
     ``start`` (``"s=14250mm"`` or ``"1200mm,800mm,90deg"``) starts the robot there
     instead of at the course's start; ``from_item`` starts the plan at that item
-    (:mod:`etrobo_dsl.startpoint`).
+    (:mod:`etrobo_dsl.startpoint`). ``robot_values`` moves numbers of the simulated
+    robot's profile (``{"motor.time_constant_s": 0.08}``): the robot on the mat differs
+    from the profile the program was written with, which the program keeps.
     Raises :class:`StrategyError` for lint errors, :class:`UsageError`/``CourseError``
     for an unknown course or robot.
     """
@@ -115,7 +118,7 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     course0 = time.perf_counter()
     from etrobo_dsl.sim.geometry import Pose
 
-    sim = Simulator(course=course_name, robot=profile, seed=seed, randomize=rand,
+    sim = Simulator(course=course_name, robot=with_values(profile, robot_values or {}), seed=seed, randomize=rand,
                     start=Pose(*start_at) if isinstance(start_at, tuple) else start_at)
     course_s = time.perf_counter() - course0
     log = EventLog()

@@ -11,11 +11,12 @@ from pathlib import Path
 from typing import Any
 
 from etrobo_dsl.errors import StrategyError, UsageError
+from etrobo_dsl.textsafe import escape_controls
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from etrobo_dsl.cli.cmd_sim import add_color, seed_value
-    from etrobo_dsl.trials.executor import MAX_WORKERS
+    from etrobo_dsl.cli.cmd_trials import add_engine_arguments
 
     parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr; YAML: params only)")
     parser.add_argument("-n", "--trials", type=int, default=10, metavar="N",
@@ -24,8 +25,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a value passes when the run completes and every difficult section "
                              "clears in at least this share of the trials (default 0.9)")
     parser.add_argument("--items", nargs="+", default=[], metavar="ITEM",
-                        help="only these: param names or literal locations LINE:COL or FILE:LINE:COL")
-    parser.add_argument("--no-literals", action="store_true", help="params only")
+                        help="only these: param names, literal locations LINE:COL or FILE:LINE:COL, "
+                             "robot values robot:SECTION.KEY (robot:motor.time_constant_s)")
+    parser.add_argument("--no-literals", action="store_true",
+                        help="leave out the numeric literals (params and robot values only)")
+    parser.add_argument("--no-robot", action="store_true",
+                        help="leave out the robot profile's assumptions (robot:KEY items)")
+    parser.add_argument("--robot-span", type=float, default=0.5, metavar="SHARE",
+                        help="how far a robot value is searched on each side, as a share of "
+                             "its value (default 0.5: ±50 %%)")
     parser.add_argument("--knife-edge", action="append", default=[], metavar="DIM=VALUE",
                         help="knife-edge margins: distance=10 (mm), angle=3 (deg), relative=0.1 "
                              "(of the value: times, powers, the rest); these are the defaults")
@@ -37,14 +45,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="comma-separated randomization keys, all (default) or none")
     parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                         help="override a param for every probe (repeatable)")
-    parser.add_argument("--workers", type=int, metavar="N",
-                        help=f"parallel trials, 1 to {MAX_WORKERS} (default: all cores)")
+    add_engine_arguments(parser)
     parser.add_argument("--out", metavar="FILE", help="stream every trial's record to this JSONL file")
     parser.add_argument("--resume", action="store_true", help="reuse the trials already in --out")
     parser.add_argument("--format", choices=("text", "json"), default="text", help="output format")
     add_color(parser)
-    # the common trials checks expect these
-    parser.set_defaults(scheduler=None, engine="local")
 
 
 def parse_knife(specs: list[str]) -> dict[str, float]:
@@ -67,7 +72,12 @@ def parse_knife(specs: list[str]) -> dict[str, float]:
 
 
 class Prober:
-    """Runs the trials of one probe (one item at one value) and judges them."""
+    """Runs the trials of one probe (one item at one value) and judges them.
+
+    A probe is remembered by what it runs (the strategy's text, the overrides, the
+    robot values): every item's probe at its current value is the one nominal run, and
+    no setting runs twice. A probe's trials stop as soon as its first trials decide
+    the verdict (:func:`etrobo_dsl.trials.robustness.verdict`)."""
 
     def __init__(self, args: argparse.Namespace, path: Path, sets: list[tuple[str, str]],
                  randomize: tuple[str, ...], engine: Any, tmp: Path) -> None:
@@ -75,56 +85,86 @@ class Prober:
         self.engine, self.tmp = engine, tmp
         self.source = path.read_text(encoding="utf-8")
         self.resume = bool(args.resume)
-        self.seen: dict[tuple[str, float], Any] = {}
+        self.seen: dict[tuple[Any, ...], Any] = {}
+        self.trials_run = 0
 
     def __call__(self, item: Any, value: float) -> Any:
         from etrobo_dsl.trials.robustness import Probe, format_value
 
-        key = (item.name, value)
+        setting = self._setting(item, value)
+        key = (setting[0], tuple(setting[1]), setting[2])
         if key not in self.seen:
-            self.seen[key] = self._run(item, value)
+            self.seen[key] = self._run(item, value, *setting)
             p = self.seen[key]
-            print(f"etrobo-dsl: {item.name} = {format_value(value, item.unit)}: "
-                  f"{'pass' if p.passed else 'fail'} ({p.rate:.0%})", file=sys.stderr)
+            print(f"etrobo-dsl: {escape_controls(item.name)} = {format_value(value, item.unit)}: "
+                  f"{'pass' if p.passed else 'fail'} ({p.rate:.0%} of {p.trials})", file=sys.stderr)
         p = self.seen[key]
-        return Probe(value, p.passed, p.rate, p.reason)
+        return Probe(value, p.passed, p.rate, p.reason, p.trials)
 
-    def _run(self, item: Any, value: float) -> Any:
-        from etrobo_dsl.trials.robustness import Probe, check_rewrite, format_value, judge, rewrite_literal
+    def _setting(self, item: Any, value: float) -> tuple[str, list[tuple[str, str]], tuple[Any, ...]]:
+        """(the strategy text, the overrides, the robot values) of ``item`` at ``value``."""
+        from etrobo_dsl.trials.robustness import format_value, rewrite_literal
+
+        text = format_value(value, item.unit)
+        source, sets, robot = self.source, list(self.sets), ()
+        if value == item.value:
+            return source, sets, robot  # the nominal run, whatever the item
+        if item.kind == "param":
+            sets = [*[s for s in sets if s[0] != item.name], (item.name, text.replace(" ", ""))]
+        elif item.kind == "robot":
+            robot = ((item.name.split(":", 1)[1], value),)
+        else:
+            source = rewrite_literal(self.source, item.span, text)
+        return source, sets, robot
+
+    def _run(self, item: Any, value: float, source: str, sets: list[tuple[str, str]],
+             robot: tuple[Any, ...]) -> Any:
+        from etrobo_dsl.trials.robustness import Probe, check_rewrite, decisive, judge, verdict
         from etrobo_dsl.trials.runner import check_strategy, run_trials
         from etrobo_dsl.trials.spec import make_trials
 
-        text = format_value(value, item.unit)
-        sets, strategy = list(self.sets), self.path
-        if item.kind == "param":
-            sets = [*[s for s in sets if s[0] != item.name], (item.name, text.replace(" ", ""))]
-        elif value != item.value:
-            new = rewrite_literal(self.source, item.span, text)
-            strategy = self.tmp / self.path.name
-            problem = check_rewrite(new, str(self.path), item, value)
+        strategy = self.path
+        if source != self.source:
+            problem = check_rewrite(source, str(self.path), item, value)
             if problem is not None:
                 return Probe(value, False, 0.0, f"not a valid strategy: {problem}")
-            strategy.write_text(new, encoding="utf-8")
+            strategy = self.tmp / self.path.name
+            strategy.write_text(source, encoding="utf-8")
         try:
             check_strategy(strategy, [f"{k}={v}" for k, v in sets])
         except StrategyError as exc:
             return Probe(value, False, 0.0, "lint: " + exc.message.splitlines()[0])
-        trials = make_trials(strategy, self.args.trials, base_seed=self.args.seed,
-                             course=self.args.course, overrides=sets, randomize=self.randomize)
-        report = run_trials(trials, executor=self.engine, out=self.args.out, resume=self.resume)
+        n, target = self.args.trials, self.args.target
+        trials = make_trials(strategy, n, base_seed=self.args.seed, course=self.args.course,
+                             overrides=sets, randomize=self.randomize, robot_values=robot)
+        report = run_trials(trials, executor=self.engine, out=self.args.out, resume=self.resume,
+                            until=lambda first: verdict(first, n, target) is not None)
         self.resume = True  # later probes append to the same --out
-        passed, worst, reason = judge(report.records, self.args.target)
-        return Probe(value, passed, worst, reason)
+        self.trials_run += report.ran
+        have = {r["key"]: r for r in report.records}
+        first = []
+        for t in trials:
+            if t.key not in have:
+                break
+            first.append(have[t.key])
+        k = decisive(first, n, target)
+        passed, worst, reason = judge(first[:k], target)
+        decided = verdict(first[:k], n, target)
+        return Probe(value, passed if decided is None else decided, worst, reason, k)
 
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.cli.cmd_trials import check_course, lint_or_report, prepare
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
+    from etrobo_dsl.trials.robot_items import robot_items
     from etrobo_dsl.trials.robustness import collect_items, find_window, format_report, select, window_json
 
     if not 0 < args.target <= 1:
         raise UsageError(f"--target {args.target}: expected a rate above 0 and at most 1")
+    if not 0 < args.robot_span < 1:
+        raise UsageError(f"--robot-span {args.robot_span}: expected a share above 0 and below 1",
+                         hint="e.g. --robot-span 0.5: robot values are searched within ±50 %")
     knife = parse_knife(args.knife_edge)
     path, sets, randomize = prepare(args)
     lint = lint_or_report(path, sets)
@@ -133,7 +173,9 @@ def run(args: argparse.Namespace) -> int:
     check_course(path, lint, args.course)
     items = collect_items(lint.strategy, str(path))
     if args.no_literals:
-        items = [it for it in items if it.kind == "param"]
+        items = [it for it in items if it.kind != "literal"]
+    if not args.no_robot:
+        items += robot_items(lint.strategy, str(path), span=args.robot_span)
     items = select(items, args.items)
     if not items:
         raise UsageError(f"{path}: no param or numeric literal to probe",
@@ -142,10 +184,12 @@ def run(args: argparse.Namespace) -> int:
     rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:
-            with make_executor("local", workers=args.workers) as engine:
+            with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
                 prober = Prober(args, path, sets, randomize, engine, Path(tmp))
                 for item in items:
                     rows.append(window_json(find_window(item, prober, knife), knife))
+                print(f"etrobo-dsl: {len(items)} items, {len(prober.seen)} settings probed, "
+                      f"{prober.trials_run} trials run", file=sys.stderr)
         except KeyboardInterrupt:
             if args.out:
                 print(f"etrobo-dsl: the finished trials are in {args.out}; "

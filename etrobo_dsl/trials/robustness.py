@@ -42,6 +42,7 @@ class Item:
     high: float | None = None
     span: Span | None = None
     index: int = -1  # the literal's position in walk order (rewrites are checked by it)
+    range_is_limit: bool = False  # low..high is how far the search goes, not a declared range
 
 
 @dataclass
@@ -50,6 +51,7 @@ class Probe:
     passed: bool
     rate: float  # the worst of completion and every difficult section
     reason: str  # why the trials that failed failed (most frequent), "" when all passed
+    trials: int = 0  # the trials it was judged on (fewer than -n when they decided early)
 
 
 @dataclass
@@ -136,7 +138,8 @@ def select(items: Sequence[Item], wanted: Sequence[str]) -> list[Item]:
         hits = [it for it in items if it.name == w or (it.kind == "literal" and it.name.endswith(":" + w))]
         if not hits:
             raise UsageError(f"--items: no param or literal '{w}'",
-                             hint="a param name, or a literal's LINE:COL (see the full report)")
+                             hint="a param name, a literal's LINE:COL or a robot value robot:SECTION.KEY "
+                                  "(see the full report)")
         chosen.extend(h for h in hits if h not in chosen)
     return chosen
 
@@ -202,6 +205,40 @@ def judge(records: Sequence[Mapping[str, Any]], target: float) -> tuple[bool, fl
     return worst >= target - 1e-12, worst, reason
 
 
+def verdict(records: Sequence[Mapping[str, Any]], n: int, target: float) -> bool | None:
+    """The probe's verdict when ``records`` are its first trials of ``n``, if they
+    already decide it whatever the other trials do: False when a criterion (completion,
+    a difficult section) cannot reach ``target`` even if every other trial clears it,
+    True when every criterion reaches it even if every other trial fails; else None.
+    (With -n 10 and 90 %, two failures decide a failure.)"""
+    from etrobo_dsl.trials.summary import summarize
+
+    left = n - len(records)
+    if left <= 0:
+        return judge(records, target)[0]
+    s = summarize(records)
+    if s["n"] == 0:
+        return None
+    counts = [s["completion"]["successes"], *(sec["successes"] for sec in s["sections"])]
+    total = s["n"] + left
+    if any((c + left) / total < target - 1e-12 for c in counts):
+        return False
+    if all(c / total >= target - 1e-12 for c in counts):
+        return True
+    return None
+
+
+def decisive(records: Sequence[Mapping[str, Any]], n: int, target: float) -> int:
+    """How many of the first ``records`` (of ``n``, in trial order) the probe is judged
+    on: the fewest that decide its verdict, else all of them. The same for any engine,
+    worker count or resumed file, so the report does not depend on which trial came
+    back first."""
+    for k in range(1, len(records) + 1):
+        if verdict(records[:k], n, target) is not None:
+            return k
+    return len(records)
+
+
 ProbeFn = Callable[[Item, float], Probe]
 
 
@@ -222,7 +259,8 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
             break
         good = value
         if bound is not None and value == bound:
-            return good, "", True
+            limit = f"still clears at {format_value(good, item.unit)} (search limit)"
+            return good, limit if item.range_is_limit else "", True
     if bad is None:  # never failed within the expansion: the window is at least this wide
         return good, f"still clears at {format_value(good, item.unit)} (search limit)", True
     while abs(bad - good) > resolution:
@@ -269,12 +307,14 @@ def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> dict
         "item": it.name, "kind": it.kind, "value": it.value, "unit": it.unit,
         "passes_now": bool(window.current and window.current.passed),
         "rate_now": window.current.rate if window.current else None,
+        "trials_now": window.current.trials if window.current else 0,
         "reason_now": window.current.reason if window.current else "",
         "low": window.low, "high": window.high, "margin": window.margin,
         "low_is_range_end": window.low_bound, "high_is_range_end": window.high_bound,
         "beyond_low": window.low_reason, "beyond_high": window.high_reason,
         "threshold": threshold(it, knife), "knife_edge": knife_edge(window, knife),
-        "probes": [{"value": p.value, "passed": p.passed, "rate": p.rate} for p in window.probes],
+        "probes": [{"value": p.value, "passed": p.passed, "rate": p.rate, "trials": p.trials}
+                   for p in window.probes],
     }
 
 

@@ -28,6 +28,8 @@ class RunReport:
     records: list[dict[str, Any]] = field(default_factory=list)
     ran: int = 0
     skipped: int = 0
+    #: the run stopped before its last trial because ``until`` said the records decide it
+    stopped: bool = False
     bad_lines: list[BadLine] = field(default_factory=list)
 
 
@@ -79,6 +81,7 @@ def run_trials(
     resume: bool = False,
     progress: ProgressFn | None = None,
     on_record: Callable[[dict[str, Any]], None] | None = None,
+    until: Callable[[list[dict[str, Any]]], bool] | None = None,
 ) -> RunReport:
     """Run the trials not yet in ``out`` and return every planned trial's record.
 
@@ -86,6 +89,11 @@ def run_trials(
     the run (a second run on it is refused). On Ctrl-C the exception propagates after
     the file is closed; every finished record is in it. A full disk raises
     :class:`~etrobo_dsl.trials.store.ResultsWriteError` the same way.
+
+    ``until(prefix)`` is called with the records of the first planned trials (in trial
+    order, as far as every one of them has finished); when it returns True the run
+    stops: trials not started are not run and running ones are given up (a results
+    file holds only finished trials), and ``stopped`` is set.
     """
     planned = list(trials)
     report = RunReport()
@@ -104,12 +112,27 @@ def run_trials(
     todo = [t for t in planned if t.key not in have]
     report.skipped = len(planned) - len(todo)
     fresh: dict[str, dict[str, Any]] = {}
+    prefix: list[dict[str, Any]] = []
+
+    def decided() -> bool:
+        while len(prefix) < len(planned):
+            key = planned[len(prefix)].key
+            record = fresh.get(key) or have.get(key)
+            if record is None:
+                break
+            prefix.append(record)
+        return until is not None and until(list(prefix))
+
     own = executor is None
     engine = executor if executor is not None else LocalExecutor()
+    stream = None
     try:
         if progress is not None:
             progress(0, len(todo))
-        for record in engine.run(fn, todo):
+        if todo and until is not None and decided():
+            todo, report.stopped = [], True
+        stream = engine.run(fn, todo)
+        for record in stream:
             if store is not None:
                 store.append(record)
             fresh[record["key"]] = record
@@ -118,7 +141,13 @@ def run_trials(
                 on_record(record)
             if progress is not None:
                 progress(report.ran, len(todo))
+            if until is not None and report.ran < len(todo) and decided():
+                report.stopped = True
+                break
     finally:
+        close = getattr(stream, "close", None)
+        if close is not None:
+            close()  # an engine's generator ends its workers when it is closed
         if store is not None:
             store.close()
         if own:

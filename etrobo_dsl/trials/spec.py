@@ -104,6 +104,9 @@ class Trial:
     overrides: tuple[tuple[str, str], ...] = ()
     randomize: tuple[str, ...] = ()
     strategy_sha: str = ""
+    #: values of the simulated robot's profile moved for this trial (dotted keys,
+    #: ``("motor.time_constant_s", 0.08)``); the program keeps the profile as written
+    robot_values: tuple[tuple[str, float], ...] = ()
     #: extra keyword arguments for the trial function (kept out of the key)
     options: tuple[tuple[str, Any], ...] = field(default=(), compare=False)
     #: the strategy text, for workers on other machines where the path does not exist
@@ -114,6 +117,8 @@ class Trial:
         """Identity of the trial in a results file (what ``--resume`` matches on)."""
         ident = [self.strategy_sha or Path(self.strategy).name, self.course, self.base_seed,
                  self.index, [list(o) for o in self.overrides], sorted(self.randomize)]
+        if self.robot_values:  # only then: the keys of every other trial stay as they were
+            ident.append([list(v) for v in self.robot_values])
         text = json.dumps(ident, separators=(",", ":"), sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -131,6 +136,7 @@ def make_trials(
     overrides: Sequence[tuple[str, str]] = (),
     randomize: Iterable[str] = (),
     first_index: int = 0,
+    robot_values: Sequence[tuple[str, float]] = (),
 ) -> list[Trial]:
     """The ``n`` trials of one setting. Every setting of a sweep uses the same seeds
     (common random numbers), so settings are compared on the same disturbances.
@@ -145,9 +151,11 @@ def make_trials(
     source = data.decode("utf-8", errors="replace")
     rand = resolve_randomize(randomize)
     ovr = tuple((str(k), str(v)) for k, v in overrides)
+    moved = tuple((str(k), float(v)) for k, v in robot_values)
     return [
         Trial(strategy=path, index=i, base_seed=base_seed, seed=trial_seed(base_seed, i),
-              course=course, overrides=ovr, randomize=rand, strategy_sha=sha, source=source)
+              course=course, overrides=ovr, randomize=rand, strategy_sha=sha, source=source,
+              robot_values=moved)
         for i in range(first_index, first_index + n)
     ]
 
@@ -182,6 +190,8 @@ def _header(trial: Trial) -> dict[str, Any]:
     }
     if trial.course is not None:
         header["course"] = trial.course
+    if trial.robot_values:
+        header["robot_values"] = dict(trial.robot_values)
     return header
 
 
@@ -243,6 +253,9 @@ def simulate_trial(trial: Trial) -> dict[str, Any]:
     """The default trial function: one run of the simulator (``etrobo-dsl sim --json``)."""
     from etrobo_dsl.simulate import simulate  # lazy: workers import the simulator once
 
+    options = dict(trial.options)
+    if trial.robot_values:
+        options["robot_values"] = dict(trial.robot_values)
     return dict(
         simulate(
             local_strategy_path(trial),
@@ -250,7 +263,7 @@ def simulate_trial(trial: Trial) -> dict[str, Any]:
             seed=trial.seed,
             overrides=tuple(trial.override_strings()),
             randomize=trial.randomize,
-            **dict(trial.options),
+            **options,
         )
     )
 

@@ -99,7 +99,8 @@ def test_the_command_finds_the_goal_gate_edge_and_resumes(tmp_path: Path,
     assert 5600 <= row["low"] <= 5800 and "goal gate" in row["beyond_low"]
     assert row["high"] == 6150 and row["high_is_range_end"] and not row["knife_edge"]
     lines = out.read_text().splitlines()
-    assert len(lines) == 2 * (len(row["probes"]) + 1)
+    judged = row["trials_now"] + sum(p["trials"] for p in row["probes"])
+    assert judged <= len(lines) <= 2 * (len(row["probes"]) + 1)
     assert main(["robustness", *argv, "--resume"]) == 0
     assert json.loads(capsys.readouterr().out)["items"][0] == row
     assert out.read_text().splitlines() == lines  # nothing ran again
