@@ -18,7 +18,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from etrobo_dsl.cli.cmd_sim import add_color, seed_value
     from etrobo_dsl.cli.cmd_trials import add_engine_arguments
 
-    parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr; YAML: params only)")
+    parser.add_argument("strategy", metavar="STRATEGY", help="strategy file (.etr or YAML)")
     parser.add_argument("-n", "--trials", type=int, default=10, metavar="N",
                         help="randomized trials per probed value (default 10)")
     parser.add_argument("--target", type=float, default=0.9, metavar="RATE",
@@ -178,9 +178,8 @@ def run(args: argparse.Namespace) -> int:
         items += robot_items(lint.strategy, str(path), span=args.robot_span)
     items = select(items, args.items)
     if not items:
-        raise UsageError(f"{path}: no param or numeric literal to probe",
-                         hint="literals are probed in .etr files; convert a YAML strategy with "
-                              "'etrobo-dsl convert' to probe its literals")
+        raise UsageError(f"{path}: no param, numeric literal or robot value to probe",
+                         hint="drop --no-literals or --no-robot")
     rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:

@@ -1,10 +1,11 @@
-"""Robustness windows: how far each param or numeric literal may move before the
-strategy stops clearing its sections.
+"""Robustness windows: how far each param, numeric literal or robot-profile
+assumption may move before the strategy stops clearing its sections.
 
 An *item* is a declared ``param`` (moved with a ``--set`` override, inside its
-declared range) or a numeric literal of the plan or a machine (moved by rewriting
-its text at its source span in a temporary copy of the file; every other byte
-stays the same). A *probe* runs N randomized trials at one value and passes when
+declared range), a numeric literal of the plan or a machine, in ``.etr`` or YAML
+(moved by rewriting its text at its source span in a temporary copy of the file;
+every other byte stays the same), or a number the robot profile marks as an
+assumption (:mod:`etrobo_dsl.trials.robot_items`). A *probe* runs N randomized trials at one value and passes when
 the run completes and every difficult section clears in at least ``target`` of
 them. Each edge of the window is found by expanding steps from the current value
 (step, 2 step, 4 step, ...) until a probe fails, then by bisection down to half
@@ -16,7 +17,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from etrobo_dsl.errors import UsageError
@@ -121,11 +121,11 @@ def collect_items(strategy: Strategy, path: str) -> list[Item]:
             low = p.low.value if isinstance(p.low, Number) else None
             high = p.high.value if isinstance(p.high, Number) else None
             items.append(Item(p.name, "param", p.default.value, p.default.unit, low, high, p.span))
-    if Path(path).suffix == ".etr":  # YAML scalars are not rewritten by span (yet)
-        for i, n in enumerate(literals(strategy)):
-            assert n.span is not None
-            items.append(Item(f"{path}:{n.span.line}:{n.span.column}", "literal", n.value, n.unit,
-                              span=n.span, index=i))
+    # .etr and YAML alike: a YAML literal's span is its text inside the scalar
+    for i, n in enumerate(literals(strategy)):
+        assert n.span is not None
+        items.append(Item(f"{path}:{n.span.line}:{n.span.column}", "literal", n.value, n.unit,
+                          span=n.span, index=i))
     return items
 
 
@@ -148,9 +148,9 @@ def select(items: Sequence[Item], wanted: Sequence[str]) -> list[Item]:
 
 
 def format_value(value: float, unit: str | None) -> str:
-    text = f"{value:.6g}"
+    text = f"{value:.12g}"
     if "e" in text:
-        text = f"{value:.6f}".rstrip("0").rstrip(".")
+        text = f"{value:.12f}".rstrip("0").rstrip(".")
     return f"{text} {unit}" if unit else text
 
 
