@@ -37,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--knife-edge", action="append", default=[], metavar="DIM=VALUE",
                         help="knife-edge margins: distance=10 (mm), angle=3 (deg), relative=0.1 "
                              "(of the value: times, powers, the rest); these are the defaults")
+    parser.add_argument("--search-limit", type=float, default=16.0, metavar="K",
+                        help="move an item at most K knife-edge thresholds from its current value "
+                             "(steps 1, 2, 4 ... K; default 16: 160 mm, 48 deg, 160 %%)")
     parser.add_argument("--strict", action="store_true", help="exit 1 when an item is knife-edge")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
@@ -49,6 +52,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="FILE", help="stream every trial's record to this JSONL file")
     parser.add_argument("--resume", action="store_true", help="reuse the trials already in --out")
     parser.add_argument("--format", choices=("text", "json"), default="text", help="output format")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="also draw each item's window to FILE (.png, .svg or .pdf)")
     add_color(parser)
 
 
@@ -69,6 +74,17 @@ def parse_knife(specs: list[str]) -> dict[str, float]:
             raise UsageError(f"--knife-edge '{spec}': must be a positive number")
         knife[name] = value
     return knife
+
+
+def check_plot_path(plot: str) -> None:
+    """Refuse a ``--plot`` file that cannot be written before any trial runs."""
+    from etrobo_dsl.fileio import check_output_path
+    from etrobo_dsl.trials.robustness_plot import FORMATS
+
+    if Path(plot).suffix.lower() not in FORMATS:
+        raise UsageError(f"--plot {escape_controls(plot)}: expected a {', '.join(FORMATS)} file",
+                         hint="e.g. --plot windows.png")
+    check_output_path(plot, "plot")
 
 
 class Prober:
@@ -162,10 +178,15 @@ def run(args: argparse.Namespace) -> int:
 
     if not 0 < args.target <= 1:
         raise UsageError(f"--target {args.target}: expected a rate above 0 and at most 1")
+    if not 0 < args.search_limit <= 1024:
+        raise UsageError(f"--search-limit {args.search_limit}: expected a number of thresholds "
+                         "above 0 and at most 1024", hint="e.g. --search-limit 16")
     if not 0 < args.robot_span < 1:
         raise UsageError(f"--robot-span {args.robot_span}: expected a share above 0 and below 1",
                          hint="e.g. --robot-span 0.5: robot values are searched within ±50 %")
     knife = parse_knife(args.knife_edge)
+    if args.plot:
+        check_plot_path(args.plot)
     path, sets, randomize = prepare(args)
     lint = lint_or_report(path, sets)
     if lint is None:
@@ -186,7 +207,7 @@ def run(args: argparse.Namespace) -> int:
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
                 prober = Prober(args, path, sets, randomize, engine, Path(tmp))
                 for item in items:
-                    rows.append(window_json(find_window(item, prober, knife), knife))
+                    rows.append(window_json(find_window(item, prober, knife, args.search_limit), knife))
                 print(f"etrobo-dsl: {len(items)} items, {len(prober.seen)} settings probed, "
                       f"{prober.trials_run} trials run", file=sys.stderr)
         except KeyboardInterrupt:
@@ -194,10 +215,14 @@ def run(args: argparse.Namespace) -> int:
                 print(f"etrobo-dsl: the finished trials are in {args.out}; "
                       "run again with --resume to reuse them", file=sys.stderr)
             raise
+    title = f"robustness of {path} ({args.trials} trials a probe, target {args.target:.0%}, seed {args.seed})"
+    if args.plot:
+        from etrobo_dsl.trials.robustness_plot import plot_windows
+
+        plot_windows(args.plot, rows, title)
     if args.format == "json":
         print(json.dumps({"strategy": str(path), "trials": args.trials, "target": args.target,
                           "knife_edge": knife, "items": rows}, indent=2))
     else:
-        print(format_report(rows, f"robustness of {path} ({args.trials} trials a probe, "
-                                  f"target {args.target:.0%}, seed {args.seed})"))
+        print(format_report(rows, title))
     return 1 if args.strict and any(r["knife_edge"] for r in rows) else 0

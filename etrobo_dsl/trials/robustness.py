@@ -27,7 +27,20 @@ DISTANCE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 ANGLE = {"deg": 1.0, "rad": 180.0 / math.pi}
 #: default knife-edge thresholds: 10 mm, 3 deg, 10 % of the value (times, powers, the rest)
 KNIFE_EDGE = {"distance": 10.0, "angle": 3.0, "relative": 0.10}
-MAX_EXPAND = 7  # steps 1, 2, 4 ... 64 times the threshold from the current value
+#: the farthest a search moves an item from its current value, in knife-edge thresholds
+#: (steps 1, 2, 4, 8, 16 times the threshold); ``robustness --search-limit`` changes it
+SEARCH_LIMIT = 16.0
+
+
+def moves(limit: float = SEARCH_LIMIT) -> list[float]:
+    """The expanding steps of a search, in thresholds: doubling from 1, the last one
+    ``limit`` itself (``[1, 2, 4, 8, 10]`` for 10)."""
+    out: list[float] = []
+    k = 1.0
+    while k < limit:
+        out.append(k)
+        k *= 2
+    return [*out, limit]
 
 
 @dataclass(frozen=True)
@@ -243,13 +256,14 @@ ProbeFn = Callable[[Item, float], Probe]
 
 
 def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolution: float,
-                bound: float | None, window: Window) -> tuple[float, str, bool]:
+                bound: float | None, window: Window,
+                limit: float = SEARCH_LIMIT) -> tuple[float, str, bool]:
     """(the last passing value, the reason beyond it, whether it is the range's end)."""
     good = item.value
     bad: float | None = None
     reason = ""
-    for k in range(MAX_EXPAND):
-        value = item.value + direction * step * (2 ** k)
+    for k in moves(limit):
+        value = item.value + direction * step * k
         if bound is not None and (value - bound) * direction >= 0:
             value = bound
         p = probe(item, value)
@@ -274,7 +288,8 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
     return good, reason, False
 
 
-def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE) -> Window:
+def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE,
+                limit: float = SEARCH_LIMIT) -> Window:
     window = Window(item)
     window.current = probe(item, item.value)
     if not window.current.passed:
@@ -282,7 +297,7 @@ def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_E
     step = threshold(item, knife)
     for direction in (-1, 1):
         bound = item.low if direction < 0 else item.high
-        edge, reason, at_bound = search_edge(item, probe, direction, step, step / 2, bound, window)
+        edge, reason, at_bound = search_edge(item, probe, direction, step, step / 2, bound, window, limit)
         if direction < 0:
             window.low, window.low_reason, window.low_bound = edge, reason, at_bound
         else:

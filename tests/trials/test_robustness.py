@@ -92,7 +92,7 @@ def test_the_command_finds_the_goal_gate_edge_and_resumes(tmp_path: Path,
     path = _write(tmp_path, "50")
     out = tmp_path / "r.jsonl"
     argv = [str(path), "-n", "2", "--workers", "2", "--items", "lap_end", "--format", "json",
-            "--out", str(out)]
+            "--out", str(out), "--search-limit", "64"]
     assert main(["robustness", *argv]) == 0
     row = json.loads(capsys.readouterr().out)["items"][0]
     # below ~5700 mm odometry the lap ends before the goal gate (s = 6000 mm)
