@@ -56,8 +56,9 @@ def plot_windows(path: str | Path, rows: Sequence[Mapping[str, Any]], title: str
     ax.set_yticks(range(len(rows)), labels, fontsize="small")
     ax.invert_yaxis()
     ax.set_ylim(len(rows) - 0.5, -0.5)
-    ax.set_xlabel("move from the current value, in knife-edge thresholds "
-                  "(| fails beyond, > < range end or search limit)")
+    ax.set_xlabel("move from the current value, in knife-edge thresholds\n"
+                  "bar: the window;  |: fails beyond;  < >: range end or search limit;  red: knife-edge",
+                  fontsize="small")
     ax.axvline(0, color="black", linewidth=0.8)
     ax.grid(True, axis="x", alpha=0.3)
     ax.legend(loc="lower right", fontsize="small")
