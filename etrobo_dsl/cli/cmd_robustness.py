@@ -4,6 +4,7 @@ the strategy still clears its sections (see :mod:`etrobo_dsl.trials.robustness`)
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import sys
 import tempfile
@@ -108,7 +109,7 @@ class Prober:
         from etrobo_dsl.trials.robustness import Probe, format_value
 
         setting = self._setting(item, value)
-        key = (setting[0], tuple(setting[1]), setting[2])
+        key = (hashlib.sha256(setting[0].encode()).hexdigest(), tuple(setting[1]), setting[2])
         if key not in self.seen:
             self.seen[key] = self._run(item, value, *setting)
             p = self.seen[key]
@@ -123,7 +124,7 @@ class Prober:
 
         text = format_value(value, item.unit)
         source, sets, robot = self.source, list(self.sets), ()
-        if value == item.value:
+        if value == item.value and not any(name == item.name for name, _ in sets):
             return source, sets, robot  # the nominal run, whatever the item
         if item.kind == "param":
             sets = [*[s for s in sets if s[0] != item.name], (item.name, text.replace(" ", ""))]
