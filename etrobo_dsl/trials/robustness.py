@@ -5,11 +5,12 @@ An *item* is a declared ``param`` (moved with a ``--set`` override, inside its
 declared range), a numeric literal of the plan or a machine, in ``.etr`` or YAML
 (moved by rewriting its text at its source span in a temporary copy of the file;
 every other byte stays the same), or a number the robot profile marks as an
-assumption (:mod:`etrobo_dsl.trials.robot_items`). A *probe* runs N randomized trials at one value and passes when
-the run completes and every difficult section clears in at least ``target`` of
-them. Each edge of the window is found by expanding steps from the current value
-(step, 2 step, 4 step, ...) until a probe fails, then by bisection down to half
-the knife-edge threshold.
+assumption (:mod:`etrobo_dsl.trials.robot_items`). A *probe* runs N randomized
+trials at one value and passes when the run completes and every difficult section
+clears in at least ``target`` of them (its trials stop once the first ones decide
+that: :func:`verdict`). Each edge of the window is found by expanding steps from the
+current value (step, 2 step, 4 step, ... up to the search limit) until a probe
+fails, then by bisection down to half the knife-edge threshold.
 """
 
 from __future__ import annotations
@@ -273,8 +274,8 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
             break
         good = value
         if bound is not None and value == bound:
-            limit = f"still clears at {format_value(good, item.unit)} (search limit)"
-            return good, limit if item.range_is_limit else "", True
+            note = f"still clears at {format_value(good, item.unit)} (search limit)"
+            return good, note if item.range_is_limit else "", True
     if bad is None:  # never failed within the expansion: the window is at least this wide
         return good, f"still clears at {format_value(good, item.unit)} (search limit)", True
     while abs(bad - good) > resolution:
