@@ -242,3 +242,20 @@ def test_bad_plot_and_span_are_usage_errors(tmp_path: Path, capsys: pytest.Captu
     assert "expected a .png" in capsys.readouterr().err
     assert main(["robustness", str(path), "--robot-span", "1.5"]) == 2
     assert not (tmp_path / "w.txt").exists()
+
+
+def test_every_item_at_its_value_is_the_nominal_run_but_a_set_param(tmp_path: Path) -> None:
+    import argparse
+
+    from etrobo_dsl.cli.cmd_robustness import Prober
+    from etrobo_dsl.trials.robustness import Item
+
+    path = _oval(tmp_path)
+    prober = Prober(argparse.Namespace(resume=False), path, [("lap_end", "6000mm")], (), None, tmp_path)
+    nominal = (path.read_text(), [("lap_end", "6000mm")], ())
+    assert prober._setting(Item("x.etr:18:40", "literal", 50.0, "mm"), 50.0) == nominal
+    assert prober._setting(Item("robot:motor.time_constant_s", "robot", 0.06, None), 0.06) == nominal
+    # the user's --set of the probed param is replaced by the value probed, its default too
+    assert prober._setting(Item("lap_end", "param", 6050.0, "mm"), 6050.0)[1] == [("lap_end", "6050mm")]
+    assert prober._setting(Item("robot:motor.time_constant_s", "robot", 0.06, None), 0.07)[2] == (
+        ("motor.time_constant_s", 0.07),)
