@@ -39,7 +39,7 @@ def plot_windows(path: str | Path, rows: Sequence[Mapping[str, Any]], title: str
 
     fmt = Path(path).suffix.lower()
     fig, ax = plt.subplots(figsize=(9, 0.28 * len(rows) + 1.4))
-    ax.axvspan(-1, 1, color="0.9", zorder=0, label="knife-edge zone (±1 threshold)")
+    ax.axvspan(-1, 1, color="0.9", zorder=0)
     labels = []
     for y, r in enumerate(rows):
         t = r["threshold"] or 1.0
@@ -57,11 +57,11 @@ def plot_windows(path: str | Path, rows: Sequence[Mapping[str, Any]], title: str
     ax.invert_yaxis()
     ax.set_ylim(len(rows) - 0.5, -0.5)
     ax.set_xlabel("move from the current value, in knife-edge thresholds\n"
-                  "bar: the window;  |: fails beyond;  < >: range end or search limit;  red: knife-edge",
+                  "bar: the window;  |: fails beyond;  < >: range end or search limit;  "
+                  "grey: the knife-edge zone;  red: knife-edge",
                   fontsize="small")
     ax.axvline(0, color="black", linewidth=0.8)
     ax.grid(True, axis="x", alpha=0.3)
-    ax.legend(loc="lower right", fontsize="small")
     flagged = sum(1 for r in rows if r["knife_edge"])
     ax.set_title((escape_controls(title) + "\n" if title else "")
                  + f"{len(rows)} items, {flagged} knife-edge (red)", fontsize="medium")
