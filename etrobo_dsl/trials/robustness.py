@@ -1,14 +1,16 @@
-"""Robustness windows: how far each param or numeric literal may move before the
-strategy stops clearing its sections.
+"""Robustness windows: how far each param, numeric literal or robot-profile
+assumption may move before the strategy stops clearing its sections.
 
 An *item* is a declared ``param`` (moved with a ``--set`` override, inside its
-declared range) or a numeric literal of the plan or a machine (moved by rewriting
-its text at its source span in a temporary copy of the file; every other byte
-stays the same). A *probe* runs N randomized trials at one value and passes when
-the run completes and every difficult section clears in at least ``target`` of
-them. Each edge of the window is found by expanding steps from the current value
-(step, 2 step, 4 step, ...) until a probe fails, then by bisection down to half
-the knife-edge threshold.
+declared range), a numeric literal of the plan or a machine, in ``.etr`` or YAML
+(moved by rewriting its text at its source span in a temporary copy of the file;
+every other byte stays the same), or a number the robot profile marks as an
+assumption (:mod:`etrobo_dsl.trials.robot_items`). A *probe* runs N randomized
+trials at one value and passes when the run completes and every difficult section
+clears in at least ``target`` of them (its trials stop once the first ones decide
+that: :func:`verdict`). Each edge of the window is found by expanding steps from the
+current value (step, 2 step, 4 step, ... up to the search limit) until a probe
+fails, then by bisection down to half the knife-edge threshold.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from etrobo_dsl.errors import UsageError
@@ -27,7 +28,20 @@ DISTANCE = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
 ANGLE = {"deg": 1.0, "rad": 180.0 / math.pi}
 #: default knife-edge thresholds: 10 mm, 3 deg, 10 % of the value (times, powers, the rest)
 KNIFE_EDGE = {"distance": 10.0, "angle": 3.0, "relative": 0.10}
-MAX_EXPAND = 7  # steps 1, 2, 4 ... 64 times the threshold from the current value
+#: the farthest a search moves an item from its current value, in knife-edge thresholds
+#: (steps 1, 2, 4, 8, 16 times the threshold); ``robustness --search-limit`` changes it
+SEARCH_LIMIT = 16.0
+
+
+def moves(limit: float = SEARCH_LIMIT) -> list[float]:
+    """The expanding steps of a search, in thresholds: doubling from 1, the last one
+    ``limit`` itself (``[1, 2, 4, 8, 10]`` for 10)."""
+    out: list[float] = []
+    k = 1.0
+    while k < limit:
+        out.append(k)
+        k *= 2
+    return [*out, limit]
 
 
 @dataclass(frozen=True)
@@ -42,6 +56,7 @@ class Item:
     high: float | None = None
     span: Span | None = None
     index: int = -1  # the literal's position in walk order (rewrites are checked by it)
+    range_is_limit: bool = False  # low..high is how far the search goes, not a declared range
 
 
 @dataclass
@@ -50,6 +65,7 @@ class Probe:
     passed: bool
     rate: float  # the worst of completion and every difficult section
     reason: str  # why the trials that failed failed (most frequent), "" when all passed
+    trials: int = 0  # the trials it was judged on (fewer than -n when they decided early)
 
 
 @dataclass
@@ -119,11 +135,11 @@ def collect_items(strategy: Strategy, path: str) -> list[Item]:
             low = p.low.value if isinstance(p.low, Number) else None
             high = p.high.value if isinstance(p.high, Number) else None
             items.append(Item(p.name, "param", p.default.value, p.default.unit, low, high, p.span))
-    if Path(path).suffix == ".etr":  # YAML scalars are not rewritten by span (yet)
-        for i, n in enumerate(literals(strategy)):
-            assert n.span is not None
-            items.append(Item(f"{path}:{n.span.line}:{n.span.column}", "literal", n.value, n.unit,
-                              span=n.span, index=i))
+    # .etr and YAML alike: a YAML literal's span is its text inside the scalar
+    for i, n in enumerate(literals(strategy)):
+        assert n.span is not None
+        items.append(Item(f"{path}:{n.span.line}:{n.span.column}", "literal", n.value, n.unit,
+                          span=n.span, index=i))
     return items
 
 
@@ -136,7 +152,8 @@ def select(items: Sequence[Item], wanted: Sequence[str]) -> list[Item]:
         hits = [it for it in items if it.name == w or (it.kind == "literal" and it.name.endswith(":" + w))]
         if not hits:
             raise UsageError(f"--items: no param or literal '{w}'",
-                             hint="a param name, or a literal's LINE:COL (see the full report)")
+                             hint="a param name, a literal's LINE:COL or a robot value robot:SECTION.KEY "
+                                  "(see the full report)")
         chosen.extend(h for h in hits if h not in chosen)
     return chosen
 
@@ -145,9 +162,9 @@ def select(items: Sequence[Item], wanted: Sequence[str]) -> list[Item]:
 
 
 def format_value(value: float, unit: str | None) -> str:
-    text = f"{value:.6g}"
+    text = f"{value:.12g}"
     if "e" in text:
-        text = f"{value:.6f}".rstrip("0").rstrip(".")
+        text = f"{value:.12f}".rstrip("0").rstrip(".")
     return f"{text} {unit}" if unit else text
 
 
@@ -202,17 +219,52 @@ def judge(records: Sequence[Mapping[str, Any]], target: float) -> tuple[bool, fl
     return worst >= target - 1e-12, worst, reason
 
 
+def verdict(records: Sequence[Mapping[str, Any]], n: int, target: float) -> bool | None:
+    """The probe's verdict when ``records`` are its first trials of ``n``, if they
+    already decide it whatever the other trials do: False when a criterion (completion,
+    a difficult section) cannot reach ``target`` even if every other trial clears it,
+    True when every criterion reaches it even if every other trial fails; else None.
+    (With -n 10 and 90 %, two failures decide a failure.)"""
+    from etrobo_dsl.trials.summary import summarize
+
+    left = n - len(records)
+    if left <= 0:
+        return judge(records, target)[0]
+    s = summarize(records)
+    if s["n"] == 0:
+        return None
+    counts = [s["completion"]["successes"], *(sec["successes"] for sec in s["sections"])]
+    total = s["n"] + left
+    if any((c + left) / total < target - 1e-12 for c in counts):
+        return False
+    if all(c / total >= target - 1e-12 for c in counts):
+        return True
+    return None
+
+
+def decisive(records: Sequence[Mapping[str, Any]], n: int, target: float) -> int:
+    """How many of the first ``records`` (of ``n``, in trial order) the probe is judged
+    on: the fewest that decide its verdict, else all of them. The same for any engine,
+    worker count or resumed file, so the report does not depend on which trial came
+    back first."""
+    for k in range(1, len(records) + 1):
+        if verdict(records[:k], n, target) is not None:
+            return k
+    return len(records)
+
+
 ProbeFn = Callable[[Item, float], Probe]
 
 
 def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolution: float,
-                bound: float | None, window: Window) -> tuple[float, str, bool]:
+                bound: float | None, window: Window,
+                limit: float = SEARCH_LIMIT) -> tuple[float, str, bool]:
     """(the last passing value, the reason beyond it, whether it is the range's end)."""
     good = item.value
     bad: float | None = None
     reason = ""
-    for k in range(MAX_EXPAND):
-        value = item.value + direction * step * (2 ** k)
+    for k in moves(limit):
+        value = item.value + direction * step * k
         if bound is not None and (value - bound) * direction >= 0:
             value = bound
         p = probe(item, value)
@@ -222,7 +274,8 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
             break
         good = value
         if bound is not None and value == bound:
-            return good, "", True
+            note = f"still clears at {format_value(good, item.unit)} (search limit)"
+            return good, note if item.range_is_limit else "", True
     if bad is None:  # never failed within the expansion: the window is at least this wide
         return good, f"still clears at {format_value(good, item.unit)} (search limit)", True
     while abs(bad - good) > resolution:
@@ -236,7 +289,8 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
     return good, reason, False
 
 
-def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE) -> Window:
+def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE,
+                limit: float = SEARCH_LIMIT) -> Window:
     window = Window(item)
     window.current = probe(item, item.value)
     if not window.current.passed:
@@ -244,7 +298,7 @@ def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_E
     step = threshold(item, knife)
     for direction in (-1, 1):
         bound = item.low if direction < 0 else item.high
-        edge, reason, at_bound = search_edge(item, probe, direction, step, step / 2, bound, window)
+        edge, reason, at_bound = search_edge(item, probe, direction, step, step / 2, bound, window, limit)
         if direction < 0:
             window.low, window.low_reason, window.low_bound = edge, reason, at_bound
         else:
@@ -269,12 +323,14 @@ def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> dict
         "item": it.name, "kind": it.kind, "value": it.value, "unit": it.unit,
         "passes_now": bool(window.current and window.current.passed),
         "rate_now": window.current.rate if window.current else None,
+        "trials_now": window.current.trials if window.current else 0,
         "reason_now": window.current.reason if window.current else "",
         "low": window.low, "high": window.high, "margin": window.margin,
         "low_is_range_end": window.low_bound, "high_is_range_end": window.high_bound,
         "beyond_low": window.low_reason, "beyond_high": window.high_reason,
         "threshold": threshold(it, knife), "knife_edge": knife_edge(window, knife),
-        "probes": [{"value": p.value, "passed": p.passed, "rate": p.rate} for p in window.probes],
+        "probes": [{"value": p.value, "passed": p.passed, "rate": p.rate, "trials": p.trials}
+                   for p in window.probes],
     }
 
 
