@@ -64,10 +64,12 @@ plan:
   # the robot starts with the sensor on the line's middle, up to 5 mm and 2 deg off
   # (sim pose randomization): at full speed the weak straight profile let the sensor
   # drift across the line's right edge before it reacted (1/20); pick the left edge
-  # up slowly first
-  - section: start_edge
-    do: line_trace(edge=left, profile=gentle)
-    until: course_distance >= 250 mm
+  # up slowly first. The start pose can also put the sensor just off the line's right
+  # edge (the rear axle 5 mm and the heading 2 deg off put it 11 mm off the middle:
+  # 3/30 at seed 1000, simulated), where the left-edge trace turns away and circles:
+  # `pickup` notices the turn and swings back onto the line (its comment)
+  - run: pickup(length=250 mm, turn=30 deg)
+    as: start_edge
     req: [REQ02-06, REQ02-09]
   - section: start_straight
     do: line_trace(edge=left, profile=straight)
@@ -96,10 +98,13 @@ plan:
     req: [REQ02-07, REQ01-05, REQ01-06, REQ01-07, REQ01-08]
   # after area II the line return leaves the sensor on the exit line, near the left
   # curve r 400 (s 8924..9552), but crossing it at up to ~30 deg: pick it up slowly
-  # (a faster trace overshoots and loses it)
-  - section: rejoin
-    do: line_trace(edge=left, profile=gentle)
-    until: distance >= 500 mm
+  # (a faster trace overshoots and loses it); even slowly the sensor crossed the line
+  # onto its right side and the trace circled there until the time limit (1/30 at seed
+  # 1000, and with the motor time constant at 0.08 s, simulated): `pickup` finds it
+  # again (a right turn of 45 deg: the robot may cross the line 30 deg off and turn
+  # right to follow it, the exit line itself bends left)
+  - run: pickup(length=500 mm, turn=45 deg)
+    as: rejoin
     req: [REQ02-08, REQ02-09]
   # the goal gate at s 10300
   - section: to_goal
@@ -112,6 +117,37 @@ plan:
     as: right_angle_parking
     req: [REQ01-20, REQ01-21]
 machines:
+  # Picking the line up slowly, with a retry: the slow left-edge trace runs until it has
+  # followed the line for `length`. A left-edge trace whose sensor is on the white right
+  # of the line turns right, away from it, and circles; the light does not say so (white
+  # on either side looks the same, and the noise keeps the reading off full white, so
+  # `line_lost` did not fire in 1/30 such starts, simulated), the heading does: a right
+  # turn of `turn` since the trace began means the line is on the left, and the
+  # line-return swing, left first, brings the sensor back across it from its right side,
+  # onto the black and heading for the left edge again.
+  pickup:
+    params:
+      length: 250 mm
+      turn: 30 deg
+    req: [REQ02-09]
+    initial: trace
+    states:
+      trace:
+        do: line_trace(edge=left, profile=gentle)
+        transitions:
+          - when: distance >= length
+            goto: finish
+          - when: heading >= turn
+            goto: search
+      search:
+        do: search_line(swing=80 deg, first=left)
+        transitions:
+          - when: done
+            goto: trace
+        timeout:  # not found within one back-and-forth: trace on
+          after: 6 s
+          goto: trace
+      finish: final
   # Line return, the reusable sub-machine (used after the bridge and after area II):
   # swing left and right until the line is seen.
   line_return:
@@ -215,6 +251,21 @@ machines:
         transitions:
           - when: course_distance >= 6450 mm
             goto: approach
+          # the curve turns the robot 90 deg; a sensor that slips off onto the curve's inner
+          # (left) side makes the right-edge trace circle left there (1/30 at seed 0,
+          # simulated): well past the curve's 90 deg, swing back onto the line, right first
+          # (at -120 deg the swing did not find the line in that run)
+          - when: heading <= -150 deg
+            goto: refind
+        req: [REQ01-05]
+      refind:
+        do: search_line(swing=60 deg, first=right)
+        transitions:
+          - when: done
+            goto: approach
+        timeout:
+          after: 6 s
+          goto: approach
         req: [REQ01-05]
       approach:
         do: line_trace(edge=right, profile=board)
@@ -315,18 +366,28 @@ machines:
     initial: approach
     states:
       # REQ01-20: know the running position. The left curve r 300 before the space
-      # (s 10952..11423) turns the robot 90 deg; the trace turns a little ahead of the
-      # line (the sensor leads by 230 mm), so the odometry heading reads -85 deg with the
-      # rear axle at s ~11690 (simulated): re-anchor self-position there
+      # (s 10952..11423) turns the robot 90 deg: re-anchor self-position in the middle of
+      # it, where the heading changes fastest (5 mm of travel a degree, simulated), with the
+      # rear axle at s ~11250 when the odometry heading reads -45 deg. (The seed strategy
+      # waited for -85 deg, at the curve's end, where the trace settles onto the straight
+      # slowly, 18 mm a degree: a 3 deg heading error moved the turn by ~150 mm and the
+      # robot out of the space when the motor time constant was 0.04 s instead of 0.06 s.)
       approach:
         # the slow, damped board profile: `slow` lost the curve's inner edge in some runs,
         # and `tight` (30 %) let the sensor cut across the line at the curve's exit, onto
         # the white on its far side, in 2/20 randomized runs (simulated)
         do: line_trace(edge=left, profile=board)
         transitions:
-          - when: heading <= -85 deg
+          - when: heading <= -45 deg
+            goto: exit_curve
+            effect: [reanchor(course_distance=11250 mm)]
+        req: [REQ01-20]
+      # the board profile to the curve's end (as before the hardening)
+      exit_curve:
+        do: line_trace(edge=left, profile=board)
+        transitions:
+          - when: course_distance >= 11690 mm
             goto: to_space
-            effect: [reanchor(course_distance=11690 mm)]
         req: [REQ01-20]
       # the turn should start with the rear axle at s ~11955 (simulated): with the turn
       # below the body then stands square in the middle of the space

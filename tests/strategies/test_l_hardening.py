@@ -1,0 +1,63 @@
+"""The hardened L strategy (issue 16 item 4): the places it used to fail, one run each.
+
+- a start pose that puts the light sensor just right of the line: the left-edge trace
+  turned away and circled off the mat; ``pickup`` notices the turn and swings back;
+- the right-angle parking with the motor time constant at 0.04 s and 0.08 s instead of
+  the profile's 0.06 s: the re-anchor at the curve's end (heading -85 deg) moved the turn
+  by ~150 mm; the re-anchor now sits mid-curve.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip("pymunk")
+
+from etrobo_dsl.simulate import simulate  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+L = ROOT / "strategies" / "l_course.etr"
+NXTRIKE = ROOT / "etrobo_dsl" / "data" / "robots" / "nxtrike.yaml"
+
+
+def _section(result: dict[str, Any], name: str) -> dict[str, Any]:
+    return next(s for s in result["sections"] if s["name"] == name and s["kind"] == "difficult")
+
+
+def test_a_start_with_the_sensor_right_of_the_line_is_picked_up() -> None:
+    # the rear axle 5 mm right of the line and 2 deg to the right (the edge of the
+    # simulator's pose randomization): the sensor, 230 mm ahead, is 13 mm right of the
+    # line's middle, on the white beyond its right edge
+    r = simulate(L, start="400mm,295mm,-2deg", events=True)
+    moves = [e["name"] for e in r["events"] if e["kind"] == "transition"]
+    assert "start_edge/trace -> search" in moves, moves[:5]
+    assert r["failure"] is None, r["failure"]
+    assert _section(r, "double_bridge")["cleared"]
+
+
+@pytest.mark.parametrize("time_constant", ["0.04", "0.08"])
+def test_parking_survives_a_faster_or_slower_motor(tmp_path: Path, time_constant: str) -> None:
+    """Trials 0-4 of base seed 0, every randomization, from the end of the goal section:
+    before the hardening 1 of 5 (0.04 s) and 4 of 5 (0.08 s) of these parked."""
+    from etrobo_dsl.trials.spec import trial_seed
+
+    text = NXTRIKE.read_text(encoding="utf-8")
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(re.sub(r"time_constant_s: 0\.06", f"time_constant_s: {time_constant}", text),
+                     encoding="utf-8")
+    assert robot.read_text(encoding="utf-8") != text
+    strategy = tmp_path / "l.etr"
+    strategy.write_text(re.sub(r"(?m)^robot nxtrike$", f'robot "{robot}"',
+                               L.read_text(encoding="utf-8")), encoding="utf-8")
+    missed = []
+    for i in range(5):
+        r = simulate(strategy, seed=trial_seed(0, i), randomize="all", start="s=10350mm",
+                     from_item="right_angle_parking")
+        parking = _section(r, "right_angle_parking")
+        if not parking["cleared"]:
+            missed.append((i, parking.get("why")))
+    assert not missed, missed
