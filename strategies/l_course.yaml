@@ -254,8 +254,11 @@ machines:
           # the curve turns the robot 90 deg; a sensor that slips off onto the curve's inner
           # (left) side makes the right-edge trace circle left there (1/30 at seed 0,
           # simulated): well past the curve's 90 deg, swing back onto the line, right first
-          # (at -120 deg the swing did not find the line in that run)
+          # (at -120 deg the swing did not find the line in that run). Only in the curve
+          # (s 6041 on): a robot still struggling off the bridge's end (a shorter bridge
+          # trace) was sent swinging and dropped a wheel off the bridge's side
           - when: heading <= -150 deg
+            if: course_distance >= 6000 mm
             goto: refind
         req: [REQ01-05]
       refind:
@@ -293,10 +296,14 @@ machines:
           - when: done
             goto: read
         req: [REQ01-05]
-      # once the rear wheels are up the sensor is ~20 mm before the start bit (simulated;
-      # L.yaml puts the start bit 280 mm after the climb edge)
+      # once the rear wheels are up the sensor is ~15 mm before the start bit (simulated;
+      # L.yaml puts the start bit 280 mm after the climb edge). The decoder re-aligns its
+      # bit grid on the crossings it sees, so any lead within half a bit (15 mm) of the
+      # true one reads right and the window can be no wider than one bit, 30 mm: the
+      # robustness report found it at 5 .. 25 mm (seed 4, 3 trials a probe), so the lead
+      # sits in its middle (20 mm left 5 mm)
       read:
-        do: read_barcode(lead=20 mm) -> layout
+        do: read_barcode(lead=15 mm) -> layout
         transitions:
           - when: done
             goto: plan
