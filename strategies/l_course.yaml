@@ -118,13 +118,13 @@ plan:
     req: [REQ01-20, REQ01-21]
 machines:
   # Picking the line up slowly, with a retry: the slow left-edge trace runs until it has
-  # followed the line for `length`. A left-edge trace whose sensor is on the white right
-  # of the line turns right, away from it, and circles; the light does not say so (white
-  # on either side looks the same, and the noise keeps the reading off full white, so
-  # `line_lost` did not fire in 1/30 such starts, simulated), the heading does: a right
-  # turn of `turn` since the trace began means the line is on the left, and the
+  # followed the line for `length`. A left-edge trace with its sensor on the white right of
+  # the line turns away from it and circles; the light cannot tell the whites apart (and
+  # the noise kept `line_lost` from firing in 1/30 such starts, simulated), the heading
+  # can: a right turn of `turn` since the trace began means the line is on the left; the
   # line-return swing, left first, brings the sensor back across it from its right side,
-  # onto the black and heading for the left edge again.
+  # onto the black and heading for the left edge again: 80 deg, the steering limit (with
+  # the motor time constant at 0.08 s, 60 deg missed the line in 8/30 runs, 80 in 2/30).
   pickup:
     params:
       length: 250 mm
@@ -373,12 +373,12 @@ machines:
     initial: approach
     states:
       # REQ01-20: know the running position. The left curve r 300 before the space
-      # (s 10952..11423) turns the robot 90 deg: re-anchor self-position in the middle of
-      # it, where the heading changes fastest (5 mm of travel a degree, simulated), with the
-      # rear axle at s ~11250 when the odometry heading reads -45 deg. (The seed strategy
-      # waited for -85 deg, at the curve's end, where the trace settles onto the straight
-      # slowly, 18 mm a degree: a 3 deg heading error moved the turn by ~150 mm and the
-      # robot out of the space when the motor time constant was 0.04 s instead of 0.06 s.)
+      # (s 10952..11423) turns the robot 90 deg: re-anchor in its middle, at odometry heading
+      # -45 deg (rear axle at s ~11250), where the heading changes a degree every 5 mm (the
+      # seed's -85 deg, at the curve's end, is 18 mm a degree: with the motor time constant
+      # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). The robustness
+      # windows of -45 deg (-60 .. -43.5) and of bridge_trace (595 .. 725 mm) end where this
+      # trace loses the curve's line in 2 of 10 runs (simulated), not at their own limits
       approach:
         # the slow, damped board profile: `slow` lost the curve's inner edge in some runs,
         # and `tight` (30 %) let the sensor cut across the line at the curve's exit, onto
