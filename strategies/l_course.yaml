@@ -375,7 +375,7 @@ machines:
       # REQ01-20: know the running position. The left curve r 300 before the space
       # (s 10952..11423) turns the robot 90 deg: re-anchor in its middle, at odometry heading
       # -45 deg (rear axle at s ~11250), where the heading changes a degree every 5 mm (the
-      # seed's -85 deg, at the curve's end, is 18 mm a degree: with the motor time constant
+      # seed's -85 deg, at the curve's end, is ~20 mm a degree: with the motor time constant
       # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). The robustness
       # windows of -45 deg (-60 .. -43.5) and of bridge_trace (595 .. 725 mm) end where this
       # trace loses the curve's line in 2 of 10 runs (simulated), not at their own limits
