@@ -64,10 +64,12 @@ plan:
   # the robot starts with the sensor on the line's middle, up to 5 mm and 2 deg off
   # (sim pose randomization): at full speed the weak straight profile let the sensor
   # drift across the line's right edge before it reacted (1/20); pick the left edge
-  # up slowly first
-  - section: start_edge
-    do: line_trace(edge=left, profile=gentle)
-    until: course_distance >= 250 mm
+  # up slowly first. The start pose can also put the sensor just off the line's right
+  # edge (the rear axle 5 mm and the heading 2 deg off put it 11 mm off the middle:
+  # 3/30 at seed 1000, simulated), where the left-edge trace turns away and circles:
+  # `pickup` notices the turn and swings back onto the line (its comment)
+  - run: pickup(length=250 mm, turn=30 deg)
+    as: start_edge
     req: [REQ02-06, REQ02-09]
   - section: start_straight
     do: line_trace(edge=left, profile=straight)
@@ -96,10 +98,13 @@ plan:
     req: [REQ02-07, REQ01-05, REQ01-06, REQ01-07, REQ01-08]
   # after area II the line return leaves the sensor on the exit line, near the left
   # curve r 400 (s 8924..9552), but crossing it at up to ~30 deg: pick it up slowly
-  # (a faster trace overshoots and loses it)
-  - section: rejoin
-    do: line_trace(edge=left, profile=gentle)
-    until: distance >= 500 mm
+  # (a faster trace overshoots and loses it); even slowly the sensor crossed the line
+  # onto its right side and the trace circled there until the time limit (1/30 at seed
+  # 1000, and with the motor time constant at 0.08 s, simulated): `pickup` finds it
+  # again (a right turn of 45 deg: the robot may cross the line 30 deg off and turn
+  # right to follow it, the exit line itself bends left)
+  - run: pickup(length=500 mm, turn=45 deg)
+    as: rejoin
     req: [REQ02-08, REQ02-09]
   # the goal gate at s 10300
   - section: to_goal
@@ -112,6 +117,37 @@ plan:
     as: right_angle_parking
     req: [REQ01-20, REQ01-21]
 machines:
+  # Picking the line up slowly, with a retry: the slow left-edge trace runs until it has
+  # followed the line for `length`. A left-edge trace with its sensor on the white right of
+  # the line turns away from it and circles; the light cannot tell the whites apart (and
+  # the noise kept `line_lost` from firing in 1/30 such starts, simulated), the heading
+  # can: a right turn of `turn` since the trace began means the line is on the left; the
+  # line-return swing, left first, brings the sensor back across it from its right side,
+  # onto the black and heading for the left edge again: 80 deg, the steering limit (with
+  # the motor time constant at 0.08 s, 60 deg missed the line in 8/30 runs, 80 in 2/30).
+  pickup:
+    params:
+      length: 250 mm
+      turn: 30 deg
+    req: [REQ02-09]
+    initial: trace
+    states:
+      trace:
+        do: line_trace(edge=left, profile=gentle)
+        transitions:
+          - when: distance >= length
+            goto: finish
+          - when: heading >= turn
+            goto: search
+      search:
+        do: search_line(swing=80 deg, first=left)
+        transitions:
+          - when: done
+            goto: trace
+        timeout:  # not found within one back-and-forth: trace on
+          after: 6 s
+          goto: trace
+      finish: final
   # Line return, the reusable sub-machine (used after the bridge and after area II):
   # swing left and right until the line is seen.
   line_return:
@@ -215,6 +251,24 @@ machines:
         transitions:
           - when: course_distance >= 6450 mm
             goto: approach
+          # the curve turns the robot 90 deg; a sensor that slips off onto the curve's inner
+          # (left) side makes the right-edge trace circle left there (1/30 at seed 0,
+          # simulated): well past the curve's 90 deg, swing back onto the line, right first
+          # (at -120 deg the swing did not find the line in that run). Only in the curve
+          # (s 6041 on): a robot still struggling off the bridge's end (a shorter bridge
+          # trace) was sent swinging and dropped a wheel off the bridge's side
+          - when: heading <= -150 deg
+            if: course_distance >= 6000 mm
+            goto: refind
+        req: [REQ01-05]
+      refind:
+        do: search_line(swing=60 deg, first=right)
+        transitions:
+          - when: done
+            goto: approach
+        timeout:
+          after: 6 s
+          goto: approach
         req: [REQ01-05]
       approach:
         do: line_trace(edge=right, profile=board)
@@ -242,10 +296,14 @@ machines:
           - when: done
             goto: read
         req: [REQ01-05]
-      # once the rear wheels are up the sensor is ~20 mm before the start bit (simulated;
-      # L.yaml puts the start bit 280 mm after the climb edge)
+      # once the rear wheels are up the sensor is ~15 mm before the start bit (simulated;
+      # L.yaml puts the start bit 280 mm after the climb edge). The decoder re-aligns its
+      # bit grid on the crossings it sees, so any lead within half a bit (15 mm) of the
+      # true one reads right and the window can be no wider than one bit, 30 mm: the
+      # robustness report found it at 5 .. 25 mm (seed 4, 3 trials a probe), so the lead
+      # sits in its middle (20 mm left 5 mm)
       read:
-        do: read_barcode(lead=20 mm) -> layout
+        do: read_barcode(lead=15 mm) -> layout
         transitions:
           - when: done
             goto: plan
@@ -315,18 +373,28 @@ machines:
     initial: approach
     states:
       # REQ01-20: know the running position. The left curve r 300 before the space
-      # (s 10952..11423) turns the robot 90 deg; the trace turns a little ahead of the
-      # line (the sensor leads by 230 mm), so the odometry heading reads -85 deg with the
-      # rear axle at s ~11690 (simulated): re-anchor self-position there
+      # (s 10952..11423) turns the robot 90 deg: re-anchor in its middle, at odometry heading
+      # -45 deg (rear axle at s ~11250), where the heading changes a degree every 5 mm (the
+      # seed's -85 deg, at the curve's end, is ~20 mm a degree: with the motor time constant
+      # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). The robustness
+      # windows of -45 deg (-60 .. -43.5) and of bridge_trace (595 .. 725 mm) end where this
+      # trace loses the curve's line in 2 of 10 runs (simulated), not at their own limits
       approach:
         # the slow, damped board profile: `slow` lost the curve's inner edge in some runs,
         # and `tight` (30 %) let the sensor cut across the line at the curve's exit, onto
         # the white on its far side, in 2/20 randomized runs (simulated)
         do: line_trace(edge=left, profile=board)
         transitions:
-          - when: heading <= -85 deg
+          - when: heading <= -45 deg
+            goto: exit_curve
+            effect: [reanchor(course_distance=11250 mm)]
+        req: [REQ01-20]
+      # the board profile to the curve's end (as before the hardening)
+      exit_curve:
+        do: line_trace(edge=left, profile=board)
+        transitions:
+          - when: course_distance >= 11690 mm
             goto: to_space
-            effect: [reanchor(course_distance=11690 mm)]
         req: [REQ01-20]
       # the turn should start with the rear axle at s ~11955 (simulated): with the turn
       # below the body then stands square in the middle of the space
