@@ -113,10 +113,12 @@ class Prober:
         if key not in self.seen:
             self.seen[key] = self._run(item, value, *setting)
             p = self.seen[key]
+            verdict = "out of the argument's range" if p.out_of_range else (
+                f"{'pass' if p.passed else 'fail'} ({p.rate:.0%} of {p.trials})")
             print(f"etrobo-dsl: {escape_controls(item.name)} = {format_value(value, item.unit)}: "
-                  f"{'pass' if p.passed else 'fail'} ({p.rate:.0%} of {p.trials})", file=sys.stderr)
+                  f"{verdict}", file=sys.stderr)
         p = self.seen[key]
-        return Probe(value, p.passed, p.rate, p.reason, p.trials)
+        return Probe(value, p.passed, p.rate, p.reason, p.trials, p.out_of_range)
 
     def _setting(self, item: Any, value: float) -> tuple[str, list[tuple[str, str]], tuple[Any, ...]]:
         """(the strategy text, the overrides, the robot values) of ``item`` at ``value``."""
@@ -150,6 +152,14 @@ class Prober:
         try:
             check_strategy(strategy, [f"{k}={v}" for k, v in sets])
         except StrategyError as exc:
+            from etrobo_dsl.diagnostics import Diagnostic
+
+            errors = [d for d in exc.diagnostics if isinstance(d, Diagnostic) and d.is_error]
+            if item.kind == "literal" and errors and all(d.code == "E305" for d in errors):
+                # the catalog's range for this argument ends here: the edge of what may be
+                # written, like a param's declared range, not a failure of the strategy
+                return Probe(value, False, 0.0, "lint: " + exc.message.splitlines()[0],
+                             out_of_range=True)
             return Probe(value, False, 0.0, "lint: " + exc.message.splitlines()[0])
         n, target = self.args.trials, self.args.target
         trials = make_trials(strategy, n, base_seed=self.args.seed, course=self.args.course,

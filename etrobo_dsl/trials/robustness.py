@@ -66,6 +66,7 @@ class Probe:
     rate: float  # the worst of completion and every difficult section
     reason: str  # why the trials that failed failed (most frequent), "" when all passed
     trials: int = 0  # the trials it was judged on (fewer than -n when they decided early)
+    out_of_range: bool = False  # the value is outside what the catalog allows (E305): a range end
 
 
 @dataclass
@@ -263,6 +264,7 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
     good = item.value
     bad: float | None = None
     reason = ""
+    bad_is_end = False
     for k in moves(limit):
         value = item.value + direction * step * k
         if bound is not None and (value - bound) * direction >= 0:
@@ -270,7 +272,7 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
         p = probe(item, value)
         window.probes.append(p)
         if not p.passed:
-            bad, reason = value, p.reason
+            bad, reason, bad_is_end = value, p.reason, p.out_of_range
             break
         good = value
         if bound is not None and value == bound:
@@ -285,7 +287,9 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
         if p.passed:
             good = mid
         else:
-            bad, reason = mid, p.reason
+            bad, reason, bad_is_end = mid, p.reason, p.out_of_range
+    if bad_is_end:  # the argument's allowed range ends between good and bad: not a failure
+        return good, "", True
     return good, reason, False
 
 

@@ -125,3 +125,30 @@ def test_unknown_item_is_a_usage_error(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["robustness", str(path), "--items", "nope"]) == 2
     assert "no param or literal 'nope'" in capsys.readouterr().err
     assert main(["robustness", str(path), "--knife-edge", "speed=3"]) == 2
+
+
+def test_the_end_of_an_arguments_allowed_range_is_a_range_end_not_a_failure(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A literal moved past what the catalog allows (E305: a negative wait) ends the
+    window like a param's declared range does: not a failure, not a knife-edge."""
+    path = _write(tmp_path, "50")
+    text = path.read_text().replace("  }\n}\n", "  }\n  section halt {\n    do wait(time=0.02 s)\n  }\n}\n")
+    path.write_text(text)
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if "wait(time=0.02 s)" in ln)
+    where = f"{line}:{text.splitlines()[line - 1].index('0.02 s') + 1}"
+    argv = ["robustness", str(path), "-n", "1", "--workers", "1", "--items", where, "--format", "json"]
+    assert main(argv) == 0
+    row = json.loads(capsys.readouterr().out)["items"][0]
+    assert row["passes_now"]
+    assert row["low_is_range_end"] and 0 <= row["low"] < 0.002 and row["beyond_low"] == ""
+    assert not row["knife_edge"]
+
+
+def test_an_out_of_range_probe_ends_the_search_as_a_range_end() -> None:
+    def probe(item: Item, value: float) -> Probe:
+        if value > 104.0:
+            return Probe(value, False, 0.0, "lint: E305", out_of_range=True)
+        return Probe(value, True, 1.0, "")
+    w = find_window(Item("x", "literal", 100.0, "mm"), probe)
+    assert 104.0 - 5.0 < w.high <= 104.0 and w.high_bound and w.high_reason == ""
+    assert not knife_edge(w)
