@@ -85,7 +85,7 @@ def on(engine_factory: Callable[[], Executor], trials: list[Trial],
        fn: Callable[[Trial], Any] = simulate_trial) -> Callable[[], list[dict[str, Any]]]:
     def go() -> list[dict[str, Any]]:
         with engine_factory() as engine:
-            return run_trials(trials, fn=fn, executor=engine).records
+            return run_trials(trials, fn=fn, executor=engine, keep_records=True).records
     return go
 
 

@@ -111,7 +111,8 @@ class Prober:
             return Probe(value, False, 0.0, "lint: " + exc.message.splitlines()[0])
         trials = make_trials(strategy, self.args.trials, base_seed=self.args.seed,
                              course=self.args.course, overrides=sets, randomize=self.randomize)
-        report = run_trials(trials, executor=self.engine, out=self.args.out, resume=self.resume)
+        report = run_trials(trials, executor=self.engine, out=self.args.out, resume=self.resume,
+                            keep_records=True)
         self.resume = True  # later probes append to the same --out
         passed, worst, reason = judge(report.records, self.args.target)
         return Probe(value, passed, worst, reason)

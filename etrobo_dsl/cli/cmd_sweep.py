@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
               with_options(make_trials(path, args.trials, base_seed=args.seed, course=args.course,
                                        overrides=[*sets, *point], randomize=randomize),
                            start_options(args))]
-    report = execute_all(args, trials, f"sweep {path.name} ({len(points)} settings)")
+    report = execute_all(args, trials, f"sweep {path.name} ({len(points)} settings)", keep_records=True)
     rows = sweep_rows(points, report.records)
     names = shown_sections(rows, args.section)
     if args.plot:

@@ -176,17 +176,19 @@ def check_course(path: Path, report: Any, course: str | None) -> None:
 
 def exit_status(report: Any) -> int:
     """0 when at least one trial ran; 1 when every trial raised (nothing was measured)."""
-    records = report.records
-    if records and all(r.get("status") == "error" for r in records):
-        first = records[0].get("error") or {}
+    tally = report.tally
+    if tally.total and tally.errors == tally.total:
+        first = tally.first_error[1] if tally.first_error else {}
         print(f"etrobo-dsl: error: every trial raised an error; nothing was measured "
               f"(first: {first.get('type', '?')}: {first.get('message', '')})", file=sys.stderr)
         return 1
     return 0
 
 
-def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
-    """Run the trials with the chosen engine, progress bar and results file."""
+def execute_all(args: argparse.Namespace, trials: list[Any], label: str, *,
+                keep_records: bool = False) -> Any:
+    """Run the trials with the chosen engine, progress bar and results file; the
+    report keeps the records only with ``keep_records`` (its tally summarizes them)."""
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.progress import progress_bar
@@ -199,7 +201,8 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
                 with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
                     report = run_trials(trials, fn=fn, executor=engine, out=args.out,
-                                        resume=args.resume, progress=progress)
+                                        resume=args.resume, progress=progress,
+                                        keep_records=keep_records)
         except KeyboardInterrupt:
             if args.out:
                 print(f"etrobo-dsl: the finished trials are in {args.out}; "
@@ -207,7 +210,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
             raise
     for bad in report.bad_lines:
         print(f"etrobo-dsl: warning: {bad}", file=sys.stderr)
-    errored = sum(1 for r in report.records if r.get("status") == "error")
+    errored = report.tally.errors
     if errored:
         print(f"etrobo-dsl: warning: {errored} trials raised an error (recorded with their "
               "cause; left out of the rates)", file=sys.stderr)
@@ -219,7 +222,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.spec import make_trials, with_traces
-    from etrobo_dsl.trials.summary import format_summary, summarize
+    from etrobo_dsl.trials.summary import format_summary
 
     if args.rerun is not None:
         return rerun(args)
@@ -235,7 +238,7 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.textsafe import escape_controls
 
     report = execute_all(args, trials, f"trials {escape_controls(path.name)}")
-    summary = summarize(report.records)
+    summary = report.summary()
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

@@ -144,7 +144,7 @@ def _search(optuna: Any, study: Any, args: argparse.Namespace, path: Path, lint:
     from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.runner import run_trials
     from etrobo_dsl.trials.spec import make_trials
-    from etrobo_dsl.trials.summary import summarize, wilson_interval
+    from etrobo_dsl.trials.summary import wilson_interval
     from etrobo_dsl.trials.tune import HOLDOUT_FIRST, score, value_text
 
     fn = load_trial_fn(None)
@@ -154,7 +154,7 @@ def _search(optuna: Any, study: Any, args: argparse.Namespace, path: Path, lint:
         trials = make_trials(path, n, base_seed=args.seed, course=args.course,
                              overrides=[*sets, *point], randomize=randomize, first_index=first)
         seeds[first == HOLDOUT_FIRST].update(t.seed for t in trials)
-        return summarize(run_trials(trials, fn=fn, executor=engine).records)
+        return run_trials(trials, fn=fn, executor=engine).summary()
 
     def point_of(params: dict[str, float]) -> list[tuple[str, str]]:
         return [(s.name, value_text(params[s.name], s.unit)) for s in spaces]

@@ -7,7 +7,7 @@ Public API (also what ``etrobo-dsl trials`` and ``sweep`` use)::
     trials = make_trials("strategies/r_course.etr", 30, randomize=["all"])
     with make_executor("local", workers=2) as engine:
         report = run_trials(trials, executor=engine, out="results.jsonl")
-    print(summarize(report.records)["sections"])
+    print(report.summary()["sections"])   # run_trials(..., keep_records=True).records: each record
 """
 
 from etrobo_dsl.trials.executor import DaskExecutor, Executor, LocalExecutor, make_executor

@@ -14,21 +14,43 @@ from typing import Any, Callable, Iterable, Sequence
 from etrobo_dsl.errors import StrategyError, UsageError
 from etrobo_dsl.trials.executor import Executor, LocalExecutor
 from etrobo_dsl.trials.spec import Trial, TrialFn, simulate_trial
-from etrobo_dsl.trials.store import BadLine, ResultStore, load_results
+from etrobo_dsl.trials.store import BadLine, ResultStore, iter_results
+from etrobo_dsl.trials.tally import Tally
 
 #: called after each finished trial with (finished so far, total to run)
 ProgressFn = Callable[[int, int], None]
 
 
+class RecordsNotKept(RuntimeError):
+    """``report.records`` of a run that kept only its summary."""
+
+
 @dataclass
 class RunReport:
-    """What a call of :func:`run_trials` did."""
+    """What a call of :func:`run_trials` did.
 
-    #: the planned trials' records in trial order (from the file and from this run)
-    records: list[dict[str, Any]] = field(default_factory=list)
+    ``tally`` summarizes every planned trial that has a record (from the file and from
+    this run): :meth:`summary`. The records themselves are kept only when the caller
+    asked for them (``keep_records=True``); otherwise each went to the results file and
+    to the tally as it arrived, so a long run's memory does not grow with its trials."""
+
     ran: int = 0
     skipped: int = 0
     bad_lines: list[BadLine] = field(default_factory=list)
+    tally: Tally = field(default_factory=Tally)
+    kept: list[dict[str, Any]] | None = None
+
+    @property
+    def records(self) -> list[dict[str, Any]]:
+        """The planned trials' records in trial order (``keep_records=True`` only)."""
+        if self.kept is None:
+            raise RecordsNotKept("this run kept only its summary (report.summary()); "
+                                 "pass keep_records=True to run_trials for the records")
+        return self.kept
+
+    def summary(self) -> dict[str, Any]:
+        """:func:`etrobo_dsl.trials.summary.summarize` of the planned trials' records."""
+        return self.tally.summary()
 
 
 def check_strategy(path: str | Path, overrides: Sequence[str] = ()) -> Any:
@@ -79,31 +101,35 @@ def run_trials(
     resume: bool = False,
     progress: ProgressFn | None = None,
     on_record: Callable[[dict[str, Any]], None] | None = None,
+    keep_records: bool = False,
 ) -> RunReport:
-    """Run the trials not yet in ``out`` and return every planned trial's record.
+    """Run the trials not yet in ``out``; the report summarizes every planned trial.
 
-    Each record is appended to ``out`` the moment it arrives; ``out`` is locked for
-    the run (a second run on it is refused). On Ctrl-C the exception propagates after
-    the file is closed; every finished record is in it. A full disk raises
+    Each record is appended to ``out`` the moment it arrives and counted in the
+    report's tally; with ``keep_records`` the report also keeps the records (in trial
+    order: ``report.records``). ``out`` is locked for the run (a second run on it is
+    refused). With ``resume`` the trials ``out`` already holds are skipped and counted
+    from the file, read line by line. On Ctrl-C the exception propagates after the
+    file is closed; every finished record is in it. A full disk raises
     :class:`~etrobo_dsl.trials.store.ResultsWriteError` the same way.
     """
     planned = list(trials)
+    position: dict[str, int] = {}
+    for index, trial in enumerate(planned):
+        position.setdefault(trial.key, index)
     report = RunReport()
     have: dict[str, dict[str, Any]] = {}
     # opened (and locked: another run on the same file is refused) before it is read
     store = ResultStore(out, resume=resume) if out is not None else None
+    done: set[str] = set()
     if out is not None and resume:
         try:
-            loaded = load_results(out)
+            done = _resume_from(out, position, report, have if keep_records else None)
         except BaseException:
             store.close()  # type: ignore[union-attr]
             raise
-        report.bad_lines = loaded.bad_lines
-        done = loaded.done()
-        have = {k: r for k, r in loaded.records.items() if k in done}
-    todo = [t for t in planned if t.key not in have]
+    todo = [t for t in planned if t.key not in done]
     report.skipped = len(planned) - len(todo)
-    fresh: dict[str, dict[str, Any]] = {}
     own = executor is None
     engine = executor if executor is not None else LocalExecutor()
     try:
@@ -112,7 +138,9 @@ def run_trials(
         for record in engine.run(fn, todo):
             if store is not None:
                 store.append(record)
-            fresh[record["key"]] = record
+            report.tally.add(record, position.get(record["key"], len(planned)))
+            if keep_records:
+                have[record["key"]] = record
             report.ran += 1
             if on_record is not None:
                 on_record(record)
@@ -123,6 +151,28 @@ def run_trials(
             store.close()
         if own:
             engine.close()
-    have.update(fresh)
-    report.records = [have[t.key] for t in planned if t.key in have]
+    if keep_records:
+        report.kept = [have[t.key] for t in planned if t.key in have]
     return report
+
+
+def _resume_from(out: str | Path, position: dict[str, int], report: RunReport,
+                 keep: dict[str, dict[str, Any]] | None) -> set[str]:
+    """The planned trials ``out`` holds a finished record of (the last record of a key
+    wins; error records are run again), counted in ``report.tally`` (and kept in
+    ``keep``). Two passes over the file, one line at a time: the first finds each key's
+    last line, the second counts those records; neither holds the file's records."""
+    last: dict[str, tuple[int, bool]] = {}
+    for number, item in iter_results(out):
+        if isinstance(item, BadLine):
+            report.bad_lines.append(item)
+        else:
+            last[item["key"]] = (number, item.get("status") == "ok")
+    done = {k for k, (_n, ok) in last.items() if ok and k in position}
+    if done:
+        for number, item in iter_results(out):
+            if isinstance(item, dict) and item["key"] in done and last[item["key"]][0] == number:
+                report.tally.add(item, position[item["key"]])
+                if keep is not None:
+                    keep[item["key"]] = item
+    return done

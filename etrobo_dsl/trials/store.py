@@ -13,7 +13,7 @@ import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any, Callable, Iterable, Mapping
+from typing import IO, Any, Callable, Iterable, Iterator, Mapping
 
 from etrobo_dsl.errors import UsageError
 
@@ -115,29 +115,47 @@ def record_problem(record: Any) -> str | None:
     return None if problem is None else f"not a trial record: {problem}"
 
 
+def iter_results(path: str | Path) -> Iterator[tuple[int, dict[str, Any] | BadLine]]:
+    """Each line of a results file, read one at a time: ``(line number, record)``, or
+    ``(line number, BadLine)`` for a line that is not a record; nothing for a missing
+    file."""
+    p = Path(path)
+    if not p.exists():
+        return
+    try:
+        fh = open(p, encoding="utf-8", errors="replace", newline=None)
+    except OSError as exc:
+        raise UsageError(f"cannot read results file {p}: {exc.strerror}") from None
+    with fh:
+        number = 0
+        while True:
+            try:
+                line = fh.readline()
+            except OSError as exc:
+                raise UsageError(f"cannot read results file {p}: {exc.strerror}") from None
+            if not line:
+                return
+            number += 1
+            line = line.rstrip("\n")
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError as exc:
+                yield number, BadLine(str(p), number, _json_reason(exc))
+                continue
+            problem = record_problem(record)
+            yield number, (record if problem is None else BadLine(str(p), number, problem))
+
+
 def load_results(path: str | Path) -> LoadedResults:
     """Read a results file; a missing file is an empty result."""
     loaded = LoadedResults()
-    p = Path(path)
-    if not p.exists():
-        return loaded
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise UsageError(f"cannot read results file {p}: {exc.strerror}") from None
-    for number, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError as exc:
-            loaded.bad_lines.append(BadLine(str(p), number, _json_reason(exc)))
-            continue
-        problem = record_problem(record)
-        if problem is not None:
-            loaded.bad_lines.append(BadLine(str(p), number, problem))
-            continue
-        loaded.records[record["key"]] = record
+    for _number, item in iter_results(path):
+        if isinstance(item, BadLine):
+            loaded.bad_lines.append(item)
+        else:
+            loaded.records[item["key"]] = item
     return loaded
 
 

@@ -8,7 +8,6 @@ score interval, which stays inside 0..1 and behaves at 0/n and n/n.
 from __future__ import annotations
 
 import math
-from collections import Counter
 from typing import Any, Iterable, Mapping, Sequence
 
 #: two-sided 95 % normal quantile
@@ -76,109 +75,20 @@ def failure_place(failure: Mapping[str, Any]) -> str:
     return place or detail or "?"
 
 
-def _sections_in_order(records: Sequence[Mapping[str, Any]], kind: str) -> list[str]:
-    names: list[str] = []
-    for record in records:
-        for sec in record.get("sections") or ():
-            if sec.get("kind", "difficult") == kind and sec.get("name") not in names:
-                names.append(sec["name"])
-    return names
-
-
-def _section(record: Mapping[str, Any], name: str, kind: str) -> Mapping[str, Any] | None:
-    # a plan item and a difficult section often share a name (`run figure_l as figure_l`)
-    for sec in record.get("sections") or ():
-        if sec.get("name") == name and sec.get("kind", "difficult") == kind:
-            return sec
-    return None
-
-
-def _budget_met(section: Mapping[str, Any], budget: float | None) -> bool:
-    """The simulator's verdict (``budget_met``); else the checkpoint time (REQ02: time
-    since the previous budgeted item) or the item's own time against the budget."""
-    if budget is None:
-        return False
-    if section.get("budget_met") is not None:
-        return bool(section["budget_met"])
-    t = section.get("checkpoint_s", section.get("time_s"))
-    return t is not None and float(t) <= float(budget)
-
-
 def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
-    """The summary object of ``trials --json``.
+    """The summary object of ``trials --json``, of ``records`` in trial order.
 
     ``n`` counts the trials that ran; error records are counted apart (``errors``) and
     left out of the rates. A section a run never reached counts as not cleared.
+    (``run_trials`` builds the same object as the records arrive:
+    :class:`etrobo_dsl.trials.tally.Tally`.)
     """
-    all_records = list(records)
-    ok = [r for r in all_records if r.get("status", "ok") == "ok"]
-    errors = [r for r in all_records if r.get("status") == "error"]
-    n = len(ok)
-    completed = sum(1 for r in ok if r.get("completed"))
-    sections = []
-    for name in _sections_in_order(ok, "difficult"):
-        found = [_section(r, name, "difficult") for r in ok]
-        wins = sum(1 for s in found if s is not None and s.get("cleared"))
-        entry = {"name": name, **rate(wins, n)}
-        entry["time_s"] = distribution(s.get("time_s") for s in found if s and s.get("cleared"))
-        sections.append(entry)
-    plan = []
-    for name in _sections_in_order(ok, "plan"):
-        found = [s for s in (_section(r, name, "plan") for r in ok) if s is not None]
-        budget = next((s.get("budget_s") for s in found if s.get("budget_s") is not None), None)
-        within = sum(1 for s in found if _budget_met(s, budget))
-        plan.append({"name": name, "reached": sum(1 for s in found if s.get("cleared")),
-                     "n": n, "budget_s": budget,
-                     "within_budget": within if budget is not None else None,
-                     "time_s": distribution(s.get("time_s") for s in found),
-                     "checkpoint_s": distribution(s.get("checkpoint_s") for s in found)})
-    failures: dict[tuple[str, str], list[int]] = {}
-    for r in ok:
-        f = r.get("failure")
-        if f:
-            failures.setdefault((str(f.get("kind", "?")), failure_place(f)), []).append(r["trial"])
-    reasons = _grouped((r.get("reason_key"), r.get("reason"), r["trial"]) for r in ok
-                       if r.get("reason_key") not in (None, "ok"))
-    section_reasons = [
-        {"section": name, **g} for name in _sections_in_order(ok, "difficult")
-        for g in _grouped((s.get("why"), s.get("reason") or s.get("why"), r["trial"]) for r in ok
-                          for s in [_section(r, name, "difficult")]
-                          if s is not None and not s.get("cleared"))]
-    causes = Counter((e["error"]["type"], e["error"]["message"]) for e in errors)
-    return {
-        "n": n,
-        "completed": completed,
-        "completion": rate(completed, n),
-        "errors": len(errors),
-        "sections": sections,
-        "plan_sections": plan,
-        "result_time_s": distribution(r.get("result_time_s") for r in ok),
-        "run_time_s": distribution(r.get("run_time_s") for r in ok),
-        "failures": [{"kind": k, "where": w, "count": len(t), "trials": sorted(t)}
-                     for (k, w), t in sorted(failures.items(), key=lambda i: -len(i[1]))],
-        "reasons": reasons,
-        "section_reasons": section_reasons,
-        "error_causes": [
-            {"type": t, "message": m, "count": c,
-             "trials": sorted(e["trial"] for e in errors
-                              if (e["error"]["type"], e["error"]["message"]) == (t, m))}
-            for (t, m), c in causes.most_common()
-        ],
-    }
+    from etrobo_dsl.trials.tally import Tally
 
-
-def _grouped(items: Iterable[tuple[Any, Any, int]]) -> list[dict[str, Any]]:
-    """``(key, reason, trial)`` grouped by key, most frequent first; each group keeps
-    the reason of its first trial as an example."""
-    groups: dict[str, list[tuple[int, str]]] = {}
-    for key, reason, trial in items:
-        groups.setdefault(str(key), []).append((int(trial), str(reason)))
-    out = []
-    for key, members in sorted(groups.items(), key=lambda g: (-len(g[1]), min(g[1])[0])):
-        members.sort()
-        out.append({"key": key, "count": len(members), "trials": [t for t, _ in members],
-                    "example": {"trial": members[0][0], "reason": members[0][1]}})
-    return out
+    tally = Tally()
+    for position, record in enumerate(records):
+        tally.add(record, position)
+    return tally.summary()
 
 
 def _pct(x: float | None) -> str:

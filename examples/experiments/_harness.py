@@ -92,7 +92,7 @@ def _run(exp: Experiment, args: argparse.Namespace) -> int:
     with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
         with progress_bar(exp.name) as progress:
             report = run_trials(trials, fn=exp.trial_fn, executor=engine, out=out, resume=True,
-                                progress=progress)
+                                progress=progress, keep_records=True)
     wall = time.perf_counter() - start
     for bad in report.bad_lines:
         print(f"warning: {bad}", file=sys.stderr)

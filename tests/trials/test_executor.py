@@ -35,13 +35,13 @@ def test_trial_seeds_derive_from_base_seed_and_index_only() -> None:
 def reference() -> list[dict[str, Any]]:
     trials = make_trials(STRATEGY, 8, base_seed=11, overrides=[("back_up", "20 mm")],
                          randomize=["battery", "pose"])
-    return _normal(run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(1)).records)
+    return _normal(run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(1), keep_records=True).records)
 
 
 def test_two_local_workers_give_the_records_of_one(reference: list[dict[str, Any]]) -> None:
     trials = make_trials(STRATEGY, 8, base_seed=11, overrides=[("back_up", "20 mm")],
                          randomize=["battery", "pose"])
-    got = _normal(run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(2)).records)
+    got = _normal(run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(2), keep_records=True).records)
     assert got == reference
     assert any(r["status"] == "error" for r in got)  # error records are equal too
 
@@ -53,7 +53,7 @@ def test_a_dask_local_cluster_gives_the_records_of_one_worker(reference: list[di
     # a real scheduler and two workers talking TCP on loopback (threads: quick to start)
     with DaskExecutor(workers=2, processes=False) as engine:
         assert engine.workers == 2
-        got = _normal(run_trials(trials, fn=trial_fakes.flaky_sim, executor=engine).records)
+        got = _normal(run_trials(trials, fn=trial_fakes.flaky_sim, executor=engine, keep_records=True).records)
     assert got == reference
 
 

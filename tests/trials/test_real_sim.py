@@ -26,7 +26,7 @@ def _normal(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 @pytest.fixture(scope="module")
 def one_worker() -> list[dict[str, Any]]:
-    return _normal(run_trials(_trials(), executor=LocalExecutor(1)).records)
+    return _normal(run_trials(_trials(), executor=LocalExecutor(1), keep_records=True).records)
 
 
 def test_real_trials_ran_with_their_seeds(one_worker: list[dict[str, Any]]) -> None:
@@ -37,13 +37,13 @@ def test_real_trials_ran_with_their_seeds(one_worker: list[dict[str, Any]]) -> N
 
 
 def test_real_trials_are_identical_on_two_workers(one_worker: list[dict[str, Any]]) -> None:
-    assert _normal(run_trials(_trials(), executor=LocalExecutor(2)).records) == one_worker
+    assert _normal(run_trials(_trials(), executor=LocalExecutor(2), keep_records=True).records) == one_worker
 
 
 def test_real_trials_are_identical_on_a_dask_local_cluster(one_worker: list[dict[str, Any]]) -> None:
     pytest.importorskip("distributed")
     with DaskExecutor(workers=2, processes=False) as engine:
-        got = _normal(run_trials(_trials(), executor=engine).records)
+        got = _normal(run_trials(_trials(), executor=engine, keep_records=True).records)
     assert got == one_worker
 
 

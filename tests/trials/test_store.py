@@ -68,7 +68,8 @@ def test_a_half_written_last_line_does_not_swallow_the_next_record(tmp_path: Pat
 def test_error_trial_is_recorded_and_the_run_goes_on(tmp_path: Path) -> None:
     out = tmp_path / "r.jsonl"
     trials = make_trials(STRATEGY, 6, base_seed=3)
-    report = run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(1), out=out)
+    report = run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(1), out=out,
+                        keep_records=True)
     assert report.ran == 6
     status = {r["trial"]: r["status"] for r in report.records}
     assert status == {0: "ok", 1: "error", 2: "ok", 3: "ok", 4: "error", 5: "ok"}
@@ -87,7 +88,7 @@ def test_resume_skips_done_trials_and_reruns_errors(tmp_path: Path) -> None:
         f.write("this is not json\n")
     ran: list[int] = []
     report = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(1), out=out,
-                        resume=True, on_record=lambda r: ran.append(r["trial"]))
+                        resume=True, on_record=lambda r: ran.append(r["trial"]), keep_records=True)
     # 0, 2, 3 were done; 1 had errored and is tried again; 4 and 5 are new
     assert sorted(ran) == [1, 4, 5]
     assert report.skipped == 3
@@ -109,10 +110,12 @@ def test_editing_the_strategy_makes_its_trials_new(tmp_path: Path) -> None:
 def test_a_dead_worker_is_recorded_and_resume_reruns_what_it_took(tmp_path: Path) -> None:
     out = tmp_path / "r.jsonl"
     trials = make_trials(STRATEGY, 6)
-    report = run_trials(trials, fn=trial_fakes.crashing_sim, executor=LocalExecutor(2), out=out)
+    report = run_trials(trials, fn=trial_fakes.crashing_sim, executor=LocalExecutor(2), out=out,
+                        keep_records=True)
     assert len(report.records) == 6  # every trial has a record: nothing hangs, nothing lost
     dead = [r for r in report.records if r["status"] == "error"]
     assert any(r["trial"] == 2 for r in dead)
     assert all(r["error"]["type"] == "BrokenProcessPool" for r in dead)
-    again = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(2), out=out, resume=True)
+    again = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(2), out=out, resume=True,
+                       keep_records=True)
     assert again.ran == len(dead) and all(r["status"] == "ok" for r in again.records)

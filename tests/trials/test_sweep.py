@@ -77,7 +77,7 @@ def sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[list, list, list]:
     grids = [parse_grid("back_up=0mm..30mm:15mm")]
     points = grid_points(grids)
     trials = [t for p in points for t in make_trials(STRATEGY, 12, overrides=list(p))]
-    records = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(1)).records
+    records = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(1), keep_records=True).records
     return grids, points, sweep_rows(points, records)
 
 
@@ -111,6 +111,6 @@ def test_sweep_plot_of_two_grids_and_words(tmp_path: Path) -> None:
     grids = [parse_grid("edge=left,right"), parse_grid("back_up=10mm,20mm")]
     points = grid_points(grids)
     trials = [t for p in points for t in make_trials(STRATEGY, 3, overrides=list(p))]
-    rows = sweep_rows(points, run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(1)).records)
+    rows = sweep_rows(points, run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(1), keep_records=True).records)
     out = plot_sweep(tmp_path / "two.svg", grids, rows, ["figure_l"])
     assert b"<svg" in out.read_bytes()[:500]
