@@ -70,14 +70,16 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
              overrides: Sequence[str] = (), randomize: Sequence[str] | str = (),
              trace_path: str | None = None, robot: str | None = None,
              events: bool = False, start: str | None = None,
-             from_item: str | None = None) -> dict[str, Any]:
+             from_item: str | None = None, checked: LintReport | None = None) -> dict[str, Any]:
     """Simulate one run of ``strategy``; the ``sim --json`` object.
 
     ``course`` defaults to the strategy's ``course``; ``robot`` to its ``robot``.
     ``events=True`` puts the event log itself (not its length) in the object.
     ``start`` (``"s=14250mm"`` or ``"1200mm,800mm,90deg"``) starts the robot there
     instead of at the course's start; ``from_item`` starts the plan at that item
-    (:mod:`etrobo_dsl.startpoint`).
+    (:mod:`etrobo_dsl.startpoint`). ``checked`` is the strategy's lint report with
+    these overrides, robot and course (:func:`load_checked`'s), when the caller has it
+    already: a trials worker lints its strategy once for all its trials.
     Raises :class:`StrategyError` for lint errors, :class:`UsageError`/``CourseError``
     for an unknown course or robot.
     """
@@ -98,7 +100,7 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         from etrobo_dsl.sim import load_course
 
         load_course(course)
-    report = load_checked(path, overrides, robot=robot, course=course)
+    report = checked if checked is not None else load_checked(path, overrides, robot=robot, course=course)
     from etrobo_dsl.runtime import EventLog, bind
     from etrobo_dsl.sim import Simulator
 

@@ -32,8 +32,8 @@ WALL_CLOCK_FIELDS = ("wall_time_s", "worker",
                      "setup_s", "course_s", "run_wall_s", "raster")
 
 
-#: most trials one run may plan (``-n`` times the settings of a sweep): the summary
-#: keeps every record in memory, so this bounds the memory a run can take
+#: most trials one run may plan (``-n`` times the settings of a sweep): the planned
+#: trials (and a sweep's records) are held in memory, so this bounds what a run can take
 MAX_TRIALS = 50_000
 
 
@@ -239,17 +239,51 @@ def local_strategy_path(trial: Trial) -> str:
     return str(copy)
 
 
+#: lint reports of the strategies this process ran trials of (:func:`linted`)
+_LINTED: dict[tuple[str, str, tuple[tuple[str, str], ...], str | None], Any] = {}
+#: most reports kept (a sweep lints one per setting)
+_LINTED_MAX = 32
+
+
+def linted(path: str, trial: Trial) -> Any:
+    """The lint report of ``trial``'s strategy at ``path`` with its overrides and
+    course (:func:`etrobo_dsl.simulate.load_checked`), linted once per process: a
+    worker reuses it for every later trial of the same setting. Kept only when the
+    file's SHA-256 is the one the trial was planned with (``strategy_sha``), so a
+    report always describes the text the trial's key names; otherwise (a file edited
+    since, a trial made by hand) the strategy is linted for each trial as before."""
+    from etrobo_dsl.simulate import load_checked
+
+    key = (path, trial.strategy_sha, trial.overrides, trial.course)
+    report = _LINTED.get(key)
+    if report is not None:
+        return report
+    report = load_checked(path, trial.override_strings(), course=trial.course)
+    try:
+        same = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12] == trial.strategy_sha
+    except OSError:
+        same = False
+    if same and trial.strategy_sha:
+        if len(_LINTED) >= _LINTED_MAX:
+            _LINTED.pop(next(iter(_LINTED)))
+        _LINTED[key] = report
+    return report
+
+
 def simulate_trial(trial: Trial) -> dict[str, Any]:
-    """The default trial function: one run of the simulator (``etrobo-dsl sim --json``)."""
+    """The default trial function: one run of the simulator (``etrobo-dsl sim --json``),
+    with the strategy linted once per process (:func:`linted`)."""
     from etrobo_dsl.simulate import simulate  # lazy: workers import the simulator once
 
+    path = local_strategy_path(trial)
     return dict(
         simulate(
-            local_strategy_path(trial),
+            path,
             course=trial.course,
             seed=trial.seed,
             overrides=tuple(trial.override_strings()),
             randomize=trial.randomize,
+            checked=linted(path, trial),
             **dict(trial.options),
         )
     )
@@ -257,19 +291,19 @@ def simulate_trial(trial: Trial) -> dict[str, Any]:
 
 def prepare_simulation(trials: Sequence[Trial]) -> None:
     """Warm this process before it forks workers, so no worker pays the one-time costs
-    again: the imports, the parser tables (built by linting each strategy) and each
-    course's reflectance raster (built by a simulator for the course)."""
+    again: the imports, the parser tables and each trial setting's lint report (by
+    linting each strategy) and each course's reflectance raster (built by a simulator
+    for the course)."""
     from etrobo_dsl.locate import strategy_course, strategy_robot
     from etrobo_dsl.sim import Simulator
-    from etrobo_dsl.simulate import load_checked
 
     seen: set[tuple[str, str | None]] = set()
     for trial in trials:
+        local = local_strategy_path(trial)
+        report = linted(local, trial)  # the forked workers inherit the reports too
         if (trial.strategy, trial.course) in seen:
             continue
         seen.add((trial.strategy, trial.course))
-        local = local_strategy_path(trial)
-        report = load_checked(local, trial.override_strings())
         course = strategy_course(report.strategy, local, trial.course)
         if course:
             Simulator(course=course, robot=strategy_robot(report.strategy, local), seed=0).close()

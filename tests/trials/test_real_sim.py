@@ -52,3 +52,28 @@ def test_cli_trials_on_the_simulator(capsys: pytest.CaptureFixture[str]) -> None
     out = json.loads(capsys.readouterr().out)
     assert out["n"] == 3 and out["errors"] == 0
     assert [p["name"] for p in out["plan_sections"]] == ["lap", "back"]
+
+
+def test_a_worker_lints_its_strategy_once_and_again_when_the_file_changed(
+        tmp_path: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+    import etrobo_dsl.simulate as simulate_module
+    from etrobo_dsl.trials import spec
+
+    linted: list[str] = []
+    real = simulate_module.load_checked
+
+    def counting(path: Any, *args: Any, **kw: Any) -> Any:
+        linted.append(str(path))
+        return real(path, *args, **kw)
+
+    monkeypatch.setattr(simulate_module, "load_checked", counting)
+    monkeypatch.setattr(spec, "_LINTED", {})
+    strategy = tmp_path / "tiny.etr"
+    strategy.write_text(TINY.read_text(encoding="utf-8"), encoding="utf-8")
+    trials = make_trials(strategy, 3, base_seed=5, overrides=[("back_up", "25 mm")])
+    got = _normal(run_trials(trials, executor=LocalExecutor(1), keep_records=True).records)
+    assert len(linted) == 1 and all(r["status"] == "ok" for r in got)
+    later = make_trials(strategy, 3, base_seed=5, overrides=[("back_up", "20 mm")])
+    strategy.write_text(strategy.read_text(encoding="utf-8").replace("300 mm", "200 mm"), encoding="utf-8")
+    run_trials(later, executor=LocalExecutor(1))  # the file is not the text they were planned with
+    assert len(linted) == 4 and spec.linted(str(strategy), later[0]) is not spec.linted(str(strategy), later[0])
