@@ -94,7 +94,7 @@ def load_robot(name_or_path: str) -> RobotProfile:
             raise CourseError(f"unknown robot profile {name_or_path!r} (known: {known})")
         text = res.read_text(encoding="utf-8")
     try:
-        data = yaml.safe_load(text)
+        data = _load_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
@@ -105,6 +105,19 @@ def load_robot(name_or_path: str) -> RobotProfile:
                           hint="the shipped profiles in etrobo_dsl/data/robots/ show the format")
     _check_drive(name_or_path, data)
     return RobotProfile(str(data["name"]), data)
+
+
+def _load_yaml(text: str) -> Any:
+    """``yaml.safe_load`` through libyaml when PyYAML has it (a profile loads in a
+    fifth of the time); a text libyaml refuses is read again by the pure-Python loader,
+    whose error message (and position) is the one reported."""
+    fast = getattr(yaml, "CSafeLoader", None)
+    if fast is not None:
+        try:
+            return yaml.load(text, Loader=fast)  # noqa: S506 - libyaml's SafeLoader
+        except yaml.YAMLError:
+            pass
+    return yaml.safe_load(text)
 
 
 def _check_drive(where: str, data: dict[str, Any]) -> None:

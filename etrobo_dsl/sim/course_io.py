@@ -84,22 +84,35 @@ _UniqueKeyLoader.add_implicit_resolver(
 
 def _check_depth(text: str, source: str) -> None:
     """Refuse nesting deeper than :data:`MAX_COURSE_DEPTH` before anything is built
-    (PyYAML composes recursively: a 5,000-deep list would overflow the stack)."""
+    (PyYAML composes recursively: a 5,000-deep list would overflow the stack).
+
+    libyaml's event parser (when PyYAML has it) counts first: no recursion, and ten
+    times the speed of the pure-Python one, with the same marks. A text it refuses
+    (its own nesting limit, which its scanner may meet before the events reach ours,
+    or a syntax error) is counted again by the pure-Python parser, so the message is
+    always the one below or the load's own."""
+    fast = getattr(yaml, "CSafeLoader", None)
+    for loader in ((fast,) if fast is not None else ()) + (yaml.SafeLoader,):
+        try:
+            _count_depth(text, source, loader)
+            return
+        except yaml.YAMLError:
+            continue  # reported with its position by the load that follows
+
+
+def _count_depth(text: str, source: str, loader: Any) -> None:
     depth = 0
-    try:
-        for event in yaml.parse(text, Loader=yaml.SafeLoader):  # libyaml recurses: not the C one
-            if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
-                depth += 1
-                if depth > MAX_COURSE_DEPTH:
-                    mark = event.start_mark
-                    where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark is not None else source
-                    raise CourseError(f"{where}: nested more than "
-                                      f"{MAX_COURSE_DEPTH} lists or mappings deep",
-                                      hint="a course file needs only a few levels")
-            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
-                depth -= 1
-    except yaml.YAMLError:
-        return  # reported with its position by the load that follows
+    for event in yaml.parse(text, Loader=loader):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_COURSE_DEPTH:
+                mark = event.start_mark
+                where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark is not None else source
+                raise CourseError(f"{where}: nested more than "
+                                  f"{MAX_COURSE_DEPTH} lists or mappings deep",
+                                  hint="a course file needs only a few levels")
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
 
 
 def parse_yaml(text: str, source: str) -> dict[str, Any]:

@@ -49,7 +49,7 @@ class Raster:
 
 
 _CACHE: dict[tuple[int, tuple[tuple[int, ...], ...], float], tuple[object, Raster]] = {}
-_BASE: dict[tuple[int, float], tuple[object, np.ndarray, np.ndarray, str]] = {}
+_BASE: dict[tuple[int, float], tuple[object, "np.ndarray | None", np.ndarray, str]] = {}
 
 
 def raster_for(course: Course, spot_mm: float) -> Raster:
@@ -187,19 +187,33 @@ def draw_base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
 def _base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
     """Unblurred and blurred images of the lines and grey markers (cached)."""
     img, blurred, _origin = _base_origin(course, spot_mm)
+    assert img is not None  # asked for
     return img, blurred
 
 
-def _base_origin(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray, str]:
+def _pixels(image: np.ndarray) -> bytes:
+    """``image.tobytes()``, without the copy when ``image`` is a whole, C-ordered view
+    of a ``bytes`` object (an image read from the disk cache)."""
+    owner: object = image
+    while isinstance(owner, np.ndarray) and owner.base is not None:
+        owner = owner.base
+    if isinstance(owner, bytes) and len(owner) == image.nbytes and image.flags.c_contiguous:
+        return owner
+    return image.tobytes()
+
+
+def _base_origin(course: Course, spot_mm: float, need_img: bool = True
+                 ) -> tuple[np.ndarray | None, np.ndarray, str]:
     """Unblurred and blurred images of the lines and grey markers, and where they came
-    from (cached per course in memory, and on disk between processes)."""
+    from (cached per course in memory, and on disk between processes). Without
+    ``need_img`` the unblurred image may be ``None`` (not read from the disk cache)."""
     key = (id(course.line), round(spot_mm, 3))
     hit = _BASE.get(key)
-    if hit is not None:
+    if hit is not None and (hit[1] is not None or not need_img):
         return hit[1], hit[2], "memory"
     name = disk_key(course, spot_mm)
     shape = (int(math.ceil(course.mat_mm[1] / PIXEL_MM)), int(math.ceil(course.mat_mm[0] / PIXEL_MM)))
-    loaded = raster_cache.load(name, shape)
+    loaded: tuple[np.ndarray | None, np.ndarray] | None = raster_cache.load(name, shape, img=need_img)
     if loaded is not None:
         img, blurred = loaded
         origin = "disk cache"
@@ -218,9 +232,10 @@ def _kernel(spot_mm: float) -> int:
 
 def render(course: Course, spot_mm: float) -> Raster:
     """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot."""
-    base, blurred, origin = _base_origin(course, spot_mm)
+    base, blurred, origin = _base_origin(course, spot_mm, need_img=bool(course.barcodes))
     if not course.barcodes:
-        return Raster(blurred.tobytes(), base.shape[1], base.shape[0], PIXEL_MM, origin)
+        return Raster(_pixels(blurred), blurred.shape[1], blurred.shape[0], PIXEL_MM, origin)
+    assert base is not None  # asked for: the barcodes are painted on it
     img = base.copy()
     out = blurred.copy()
     k = _kernel(spot_mm)

@@ -110,13 +110,16 @@ def _member(z: zipfile.ZipFile, member: str, shape: tuple[int, ...]) -> np.ndarr
     return np.frombuffer(data, dtype=np.uint8).reshape(shape)  # read-only: callers copy to paint
 
 
-def load(name: str, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray] | None:
+def load(name: str, shape: tuple[int, int], *, img: bool = True
+         ) -> tuple[np.ndarray | None, np.ndarray] | None:
     """The cached (unblurred, blurred) images under key ``name``, or ``None`` (then they
     are drawn again) when there is none or it fails any check: a regular file of at most
     :data:`MAX_FILE_BYTES`, exactly the expected members, each ``uint8`` of ``shape``
     (read from its header before any pixel is decompressed, and never more bytes than
     that shape holds), and a record naming this key, renderer and shape with the CRC-32
-    of the very pixels read. A cache is never trusted."""
+    of the very pixels read. A cache is never trusted. With ``img=False`` the unblurred
+    image is not decompressed (``None`` in its place): a course without barcodes never
+    repaints it."""
     folder = cache_dir()
     if folder is None:
         return None
@@ -129,7 +132,7 @@ def load(name: str, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray] | N
                 return None
             if z.read("check.json") != _check(name, shape, z):
                 return None  # another key, renderer or shape, or not these pixels
-            return _member(z, "img.npy", shape), _member(z, "blurred.npy", shape)
+            return (_member(z, "img.npy", shape) if img else None), _member(z, "blurred.npy", shape)
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error,
             NotImplementedError, RuntimeError):
         return None  # damaged or foreign: draw it again

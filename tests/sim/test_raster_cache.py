@@ -197,6 +197,26 @@ def test_writers_racing_for_one_file_leave_a_good_one(cache: Path) -> None:
     assert [p.suffix for p in cache.iterdir()] == [".npz"]
 
 
+def test_a_course_without_barcodes_reads_only_the_blurred_image(cache: Path) -> None:
+    course = load_course("oval")  # no barcodes: the unblurred image is never repainted
+    assert not course.barcodes
+    drawn = R.raster_for(course, 8.0)
+    _new_process()
+    again = R.raster_for(course, 8.0)
+    assert again.origin == "disk cache" and again.data == drawn.data
+    assert R._BASE[next(iter(R._BASE))][1] is None  # not decompressed
+    img, blurred = R._base(course, 8.0)  # asked for: read then (and checked as ever)
+    assert np.array_equal(img, R.draw_base(course, 8.0)[0]) and blurred.tobytes() == drawn.data
+    name = R.disk_key(course, 8.0)
+    path = _files(cache)[0]
+    damaged = bytearray(path.read_bytes())
+    damaged[len(damaged) // 3] ^= 0xFF  # inside a member's compressed pixels
+    path.write_bytes(bytes(damaged))
+    # damaged pixels are refused, whichever image the byte lands in: never wrong ones
+    assert raster_cache.load(name, img.shape, img=False) is None or \
+        np.array_equal(raster_cache.load(name, img.shape, img=False)[1], blurred)
+
+
 # -- hostile cache files: nothing read back is trusted ------------------------------
 
 
