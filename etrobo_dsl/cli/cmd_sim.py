@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
@@ -65,9 +64,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "strategies named like --trace's files")
     parser.add_argument("--events", action="store_true",
                         help="list the event log (with --json: in the object)")
-    from etrobo_dsl.cli.cmd_trials import add_start_arguments
-
     add_start_arguments(parser)
+
+
+def add_start_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--start`` and ``--from-item`` (sim, trials, sweep)."""
+    parser.add_argument("--start", metavar="WHERE",
+                        help="start there instead of at the course's start: s=14250mm (the rear "
+                        "axle on the line at that course distance) or X,Y,HEADING (1200mm,800mm,90deg)")
+    parser.add_argument("--from-item", metavar="NAME",
+                        help="start the plan at this item, skipping the ones before it (with --start)")
 
 
 def per_run_path(path: str | None, index: int, count: int, name: str) -> str | None:
@@ -76,6 +82,17 @@ def per_run_path(path: str | None, index: int, count: int, name: str) -> str | N
         return path
     p = Path(path)
     return str(p.with_name(f"{p.stem}-{name}{p.suffix}"))
+
+
+def _scratch(needed: bool) -> Any:
+    """A temporary folder for the traces a plot needs (none, and no import, otherwise)."""
+    if not needed:
+        import contextlib
+
+        return contextlib.nullcontext("")
+    import tempfile
+
+    return tempfile.TemporaryDirectory(prefix="etrobo-dsl-")
 
 
 def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | None,
@@ -108,7 +125,7 @@ def simulate_all(args: argparse.Namespace, paths: Sequence[str], course: str | N
             if out:
                 seen[out] = path
     runs = []
-    with tempfile.TemporaryDirectory(prefix="etrobo-dsl-") as scratch:
+    with _scratch(bool(plot and not trace)) as scratch:
         for i, path in enumerate(paths):
             name = Path(path).stem
             trace_i = per_run_path(trace, i, len(paths), name)

@@ -35,7 +35,7 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"trials per setting (default 30, as the seed measured); at most "
                              f"{MAX_TRIALS} in one run, every setting together")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
-    from etrobo_dsl.cli.cmd_sim import add_color, seed_value
+    from etrobo_dsl.cli.cmd_sim import add_color, add_start_arguments, seed_value
 
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
                         help="base seed, 0 or more; trial seeds derive from it (default 0)")
@@ -62,15 +62,6 @@ def add_engine_arguments(parser: argparse.ArgumentParser) -> None:
                         help="local process pool (default) or a Dask distributed cluster")
     parser.add_argument("--scheduler", metavar="ADDR",
                         help="Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster)")
-
-
-def add_start_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--start`` and ``--from-item`` (sim, trials, sweep)."""
-    parser.add_argument("--start", metavar="WHERE",
-                        help="start there instead of at the course's start: s=14250mm (the rear "
-                        "axle on the line at that course distance) or X,Y,HEADING (1200mm,800mm,90deg)")
-    parser.add_argument("--from-item", metavar="NAME",
-                        help="start the plan at this item, skipping the ones before it (with --start)")
 
 
 def start_options(args: argparse.Namespace) -> tuple[tuple[str, str], ...]:
