@@ -79,12 +79,19 @@ class _Run:
         self.overrides, self.override_diags = _overrides(overrides)
         self.robot, self.course = robot, course
         self.config = config
+        self.configs: dict[str, LintConfig] = {}
         self.req_cache: dict[str, Requirements] = {}
         self.contexts: list[tuple[int, LintContext]] = []
         self.reports: list[LintReport] = []
 
     def config_for(self, path: str) -> LintConfig:
-        return self.config if self.config is not None else load_config(Path(path).parent)
+        """The configuration for ``path``: the run's, or the folder's (read once a run)."""
+        if self.config is not None:
+            return self.config
+        folder = str(Path(path).parent)
+        if folder not in self.configs:
+            self.configs[folder] = load_config(folder)
+        return self.configs[folder]
 
     def add(self, result: object, path: str) -> None:
         config = self.config_for(path)
