@@ -7,7 +7,8 @@ engine), on the local engine in-process, with a 1-process pool and with 2 worker
 and on a Dask LocalCluster with 1 and 2 workers; prints wall and CPU times, the
 1 → 2 worker scaling efficiency (target ≥ 85 %), each engine's per-trial overhead
 against the bare loop, the dispatch cost of a trial that does nothing, and whether
-every configuration gave the same records.  Targets (issue 17): all 60 trials (n = 30)
+every configuration gave the same records, and the set-up part of a trial in a warm
+worker (``setup_s`` of its record: lint, bind, course).  Targets (issue 17): all 60 trials (n = 30)
 in at most 5 s with 2 workers, and ≥ 85 % scaling from 1 to 2 workers.  The Dask rows
 need the ``[cluster]`` extra (``pip install -e '.[cluster]'``); without it the benchmark
 says so and runs the local engine only.
@@ -26,6 +27,7 @@ import multiprocessing
 import os
 import resource
 import shutil
+import statistics
 import sys
 import tempfile
 import time
@@ -135,6 +137,10 @@ def main() -> int:
 
     print(f"\nper trial (bare loop): {bare / n * 1000:.0f} ms wall, {bare_cpu / n * 1000:.0f} ms CPU; "
           f"errored trials: {errors}")
+    setups = sorted(r["setup_s"] for r in ref if isinstance(r.get("setup_s"), float))
+    if setups:  # simulate()'s own split: lint, bind, course before the closed loop
+        print(f"set-up per trial in a warm worker (simulate's setup_s, bare loop): median "
+              f"{statistics.median(setups) * 1000:.1f} ms wall, least {setups[0] * 1000:.1f} ms")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     eff = w1 / (2 * w2)
     print(f"scaling 1 -> 2 workers (local): speed-up {w1 / w2:.2f}x, efficiency {100 * eff:.0f} % "
