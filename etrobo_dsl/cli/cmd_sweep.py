@@ -27,8 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.spec import check_trial_count, make_trials
-    from etrobo_dsl.trials.sweep import (format_sweep, grid_points, parse_grid, shown_sections,
-                                         sweep_json, sweep_rows)
+    from etrobo_dsl.trials.sweep import (PointTallies, format_sweep, grid_points, parse_grid,
+                                         shown_sections, sweep_json)
 
     if not args.grid:
         raise UsageError("sweep needs at least one --grid", hint="e.g. --grid back_up=0mm..40mm:5mm")
@@ -53,8 +53,9 @@ def run(args: argparse.Namespace) -> int:
               with_options(make_trials(path, args.trials, base_seed=args.seed, course=args.course,
                                        overrides=[*sets, *point], randomize=randomize),
                            start_options(args))]
-    report = execute_all(args, trials, f"sweep {path.name} ({len(points)} settings)", keep_records=True)
-    rows = sweep_rows(points, report.records)
+    tallies = PointTallies(points)
+    report = execute_all(args, trials, f"sweep {path.name} ({len(points)} settings)", tally=tallies)
+    rows = tallies.rows()
     names = shown_sections(rows, args.section)
     if args.plot:
         from etrobo_dsl.trials.plot import plot_sweep

@@ -177,9 +177,9 @@ def exit_status(report: Any) -> int:
 
 
 def execute_all(args: argparse.Namespace, trials: list[Any], label: str, *,
-                keep_records: bool = False) -> Any:
+                tally: Any = None) -> Any:
     """Run the trials with the chosen engine, progress bar and results file; the
-    report keeps the records only with ``keep_records`` (its tally summarizes them)."""
+    report's tally (``tally``, or a new one) summarizes the records as they arrive."""
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.progress import progress_bar
@@ -192,8 +192,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str, *,
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
                 with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
                     report = run_trials(trials, fn=fn, executor=engine, out=args.out,
-                                        resume=args.resume, progress=progress,
-                                        keep_records=keep_records)
+                                        resume=args.resume, progress=progress, tally=tally)
         except KeyboardInterrupt:
             if args.out:
                 print(f"etrobo-dsl: the finished trials are in {args.out}; "

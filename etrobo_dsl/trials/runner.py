@@ -102,6 +102,7 @@ def run_trials(
     progress: ProgressFn | None = None,
     on_record: Callable[[dict[str, Any]], None] | None = None,
     keep_records: bool = False,
+    tally: Tally | None = None,
 ) -> RunReport:
     """Run the trials not yet in ``out``; the report summarizes every planned trial.
 
@@ -111,13 +112,14 @@ def run_trials(
     refused). With ``resume`` the trials ``out`` already holds are skipped and counted
     from the file, read line by line. On Ctrl-C the exception propagates after the
     file is closed; every finished record is in it. A full disk raises
-    :class:`~etrobo_dsl.trials.store.ResultsWriteError` the same way.
+    :class:`~etrobo_dsl.trials.store.ResultsWriteError` the same way. ``tally`` is the
+    summary to fill (a sweep's keeps one per setting); a new :class:`Tally` by default.
     """
     planned = list(trials)
     position: dict[str, int] = {}
     for index, trial in enumerate(planned):
         position.setdefault(trial.key, index)
-    report = RunReport()
+    report = RunReport(tally=tally if tally is not None else Tally())
     have: dict[str, dict[str, Any]] = {}
     # opened (and locked: another run on the same file is refused) before it is read
     store = ResultStore(out, resume=resume) if out is not None else None

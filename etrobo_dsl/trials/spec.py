@@ -33,7 +33,7 @@ WALL_CLOCK_FIELDS = ("wall_time_s", "worker",
 
 
 #: most trials one run may plan (``-n`` times the settings of a sweep): the planned
-#: trials (and a sweep's records) are held in memory, so this bounds what a run can take
+#: trials are held in memory, so this bounds what a run can take
 MAX_TRIALS = 50_000
 
 

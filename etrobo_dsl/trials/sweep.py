@@ -16,6 +16,7 @@ from typing import Any, Mapping, Sequence
 
 from etrobo_dsl.errors import UsageError
 from etrobo_dsl.trials.summary import format_rate, summarize
+from etrobo_dsl.trials.tally import Tally
 from etrobo_dsl.units import (UNITS, dimension_of, format_quantity, from_canonical, number_message,
                               number_problem, to_canonical)
 
@@ -126,6 +127,28 @@ def sweep_rows(points: Sequence[Sequence[tuple[str, str]]],
         mine = [r for r in records if all((r.get("overrides") or {}).get(k) == v for k, v in want.items())]
         rows.append({"setting": dict(point), "summary": summarize(mine)})
     return rows
+
+
+class PointTallies(Tally):
+    """The summary of every record (a :class:`Tally`) and one per grid point, filled
+    as the records arrive: a record counts for each point its overrides include (the
+    rule of :func:`sweep_rows`), so a sweep keeps no record per trial."""
+
+    def __init__(self, points: Sequence[Sequence[tuple[str, str]]]) -> None:
+        super().__init__()
+        self.points = [tuple(p) for p in points]
+        self.per_point = [Tally() for _ in self.points]
+
+    def add(self, record: Mapping[str, Any], position: int) -> None:
+        super().add(record, position)
+        overrides = record.get("overrides") or {}
+        for point, tally in zip(self.points, self.per_point):
+            if all(overrides.get(k) == v for k, v in point):
+                tally.add(record, position)
+
+    def rows(self) -> list[dict[str, Any]]:
+        """:func:`sweep_rows` of the records added, in trial order."""
+        return [{"setting": dict(p), "summary": t.summary()} for p, t in zip(self.points, self.per_point)]
 
 
 def shown_sections(rows: Sequence[Mapping[str, Any]], section: str | None) -> list[str]:

@@ -114,3 +114,21 @@ def test_sweep_plot_of_two_grids_and_words(tmp_path: Path) -> None:
     rows = sweep_rows(points, run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(1), keep_records=True).records)
     out = plot_sweep(tmp_path / "two.svg", grids, rows, ["figure_l"])
     assert b"<svg" in out.read_bytes()[:500]
+
+
+def test_a_sweep_streams_its_records_into_one_summary_per_setting(tmp_path: Path) -> None:
+    from etrobo_dsl.trials.sweep import PointTallies
+
+    points = grid_points([parse_grid("back_up=0mm..30mm:15mm")])
+    trials = [t for p in points for t in make_trials(STRATEGY, 8, overrides=list(p))]
+    tallies = PointTallies(points)
+    out = tmp_path / "sweep.jsonl"
+    run_trials(trials[:10], fn=trial_fakes.flaky_sim, executor=LocalExecutor(2), out=out)
+    report = run_trials(trials, fn=trial_fakes.flaky_sim, executor=LocalExecutor(2), out=out,
+                        resume=True, tally=tallies)
+    assert report.tally is tallies and tallies.total == len(trials)
+    from etrobo_dsl.trials.store import load_results
+
+    final = load_results(out).records
+    assert tallies.rows() == sweep_rows(points, [final[t.key] for t in trials])
+    assert [r["summary"]["n"] + r["summary"]["errors"] for r in tallies.rows()] == [8, 8, 8]
