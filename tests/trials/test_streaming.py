@@ -83,7 +83,7 @@ def test_resume_counts_the_file_s_records_in_the_summary(tmp_path: Path) -> None
 
 
 def _fat(trial: Trial) -> dict[str, Any]:
-    """A trial whose record is big (a real one is about 5 KB of JSON, 20 KB in memory)."""
+    """A trial whose record is big (a real one is about 5 KB of JSON)."""
     return {**trial_fakes.fake_sim(trial), "events": ["x" * 40 for _ in range(400)]}
 
 
@@ -101,4 +101,4 @@ def test_memory_does_not_grow_with_the_trials() -> None:
     finally:
         tracemalloc.stop()
     per_trial = (seen[699] - seen[100]) / 599
-    assert per_trial < 400, f"{per_trial:.0f} bytes kept per trial"  # a kept record is ~25 KB
+    assert per_trial < 400, f"{per_trial:.0f} bytes kept per trial"  # keeping them: ~4.7 KB
