@@ -31,6 +31,9 @@ from etrobo_dsl.lint.output import FORMATS, format_diagnostics
 from etrobo_dsl.requirements import Requirements, is_requirements_file, load_requirements
 
 if TYPE_CHECKING:
+    from typing import Callable
+
+    from etrobo_dsl.lang import LoadResult
     from etrobo_dsl.lint.context import LintContext
 
 __all__ = ["FORMATS", "LintConfig", "LintReport", "all_rules", "check_strategy",
@@ -123,6 +126,8 @@ class _Run:
                 source = _read(file)
                 self.reports.append(LintReport(file, source,
                                                tuple(finish(diags, config, ""))))
+            for ctx in contexts:
+                ctx.release()
         return self.reports
 
 
@@ -218,13 +223,15 @@ def lint_file(path: str, *, overrides: Sequence[str] | Mapping[str, Expr] = (),
 def lint_text(text: str, path: str = "strategy.etr", *,
               overrides: Sequence[str] | Mapping[str, Expr] = (),
               config: LintConfig | None = None, robot: str | None = None,
-              course: str | None = None) -> LintReport:
+              course: str | None = None,
+              loader: "Callable[[str, str], LoadResult] | None" = None) -> LintReport:
     """Lint strategy text (syntax from the path's suffix); ``robot``/``course`` as for
-    :func:`lint_paths`."""
+    :func:`lint_paths`. ``loader(text, path)`` replaces ``load_text`` (the language
+    server's :class:`~etrobo_dsl.lang.incremental.IncrementalLoader`, same answer)."""
     from etrobo_dsl.lang import load_text
 
     run = _Run(overrides, config if config is not None else LintConfig(), robot, course)
-    run.add(load_text(text, path), path)
+    run.add((loader or load_text)(text, path), path)
     return run.done()[0]
 
 
@@ -241,4 +248,5 @@ def check_strategy(strategy: Strategy, *, overrides: Mapping[str, Expr] | None =
     ctx = make_context(strategy, overrides=dict(overrides or {}), source=source, path=path,
                        requirements=reqs, robot=robot, course=course)
     diags = run_rules(ctx, cfg) + run_project_rules([ctx], cfg)
+    ctx.release()
     return tuple(finish(diags, cfg, source))

@@ -36,6 +36,8 @@ class RunReport:
 
     ran: int = 0
     skipped: int = 0
+    #: the run stopped before its last trial because ``until`` said the records decide it
+    stopped: bool = False
     bad_lines: list[BadLine] = field(default_factory=list)
     tally: Tally = field(default_factory=Tally)
     kept: list[dict[str, Any]] | None = None
@@ -103,6 +105,7 @@ def run_trials(
     on_record: Callable[[dict[str, Any]], None] | None = None,
     keep_records: bool = False,
     tally: Tally | None = None,
+    until: Callable[[list[dict[str, Any]]], bool] | None = None,
 ) -> RunReport:
     """Run the trials not yet in ``out``; the report summarizes every planned trial.
 
@@ -114,8 +117,15 @@ def run_trials(
     file is closed; every finished record is in it. A full disk raises
     :class:`~etrobo_dsl.trials.store.ResultsWriteError` the same way. ``tally`` is the
     summary to fill (a sweep's keeps one per setting); a new :class:`Tally` by default.
+
+    ``until(prefix)`` is called with the records of the first planned trials (in trial
+    order, as far as every one of them has finished); when it returns True the run
+    stops: trials not started are not run and running ones are given up (a results
+    file holds only finished trials), and ``stopped`` is set. A run with ``until``
+    keeps its records (the prefix is made of them).
     """
     planned = list(trials)
+    keep_records = keep_records or until is not None
     position: dict[str, int] = {}
     for index, trial in enumerate(planned):
         position.setdefault(trial.key, index)
@@ -132,12 +142,26 @@ def run_trials(
             raise
     todo = [t for t in planned if t.key not in done]
     report.skipped = len(planned) - len(todo)
+    prefix: list[dict[str, Any]] = []
+
+    def decided() -> bool:
+        while len(prefix) < len(planned):
+            record = have.get(planned[len(prefix)].key)
+            if record is None:
+                break
+            prefix.append(record)
+        return until is not None and until(list(prefix))
+
     own = executor is None
     engine = executor if executor is not None else LocalExecutor()
+    stream = None
     try:
         if progress is not None:
             progress(0, len(todo))
-        for record in engine.run(fn, todo):
+        if todo and until is not None and decided():
+            todo, report.stopped = [], True
+        stream = engine.run(fn, todo)
+        for record in stream:
             if store is not None:
                 store.append(record)
             report.tally.add(record, position.get(record["key"], len(planned)))
@@ -148,7 +172,13 @@ def run_trials(
                 on_record(record)
             if progress is not None:
                 progress(report.ran, len(todo))
+            if until is not None and report.ran < len(todo) and decided():
+                report.stopped = True
+                break
     finally:
+        close = getattr(stream, "close", None)
+        if close is not None:
+            close()  # an engine's generator ends its workers when it is closed
         if store is not None:
             store.close()
         if own:
