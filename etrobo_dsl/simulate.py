@@ -71,7 +71,8 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
              trace_path: str | None = None, robot: str | None = None,
              events: bool = False, start: str | None = None,
              from_item: str | None = None,
-             robot_values: Mapping[str, float] | None = None) -> dict[str, Any]:
+             robot_values: Mapping[str, float] | None = None,
+             checked: LintReport | None = None) -> dict[str, Any]:
     """Simulate one run of ``strategy``; the ``sim --json`` object.
 
     ``course`` defaults to the strategy's ``course``; ``robot`` to its ``robot``.
@@ -81,6 +82,9 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     (:mod:`etrobo_dsl.startpoint`). ``robot_values`` moves numbers of the simulated
     robot's profile (``{"motor.time_constant_s": 0.08}``): the robot on the mat differs
     from the profile the program was written with, which the program keeps.
+    ``checked`` is the strategy's lint report with these overrides, robot and course
+    (:func:`load_checked`'s), when the caller has it already: a trials worker lints
+    its strategy once for all its trials.
     Raises :class:`StrategyError` for lint errors, :class:`UsageError`/``CourseError``
     for an unknown course or robot.
     """
@@ -101,7 +105,7 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
         from etrobo_dsl.sim import load_course
 
         load_course(course)
-    report = load_checked(path, overrides, robot=robot, course=course)
+    report = checked if checked is not None else load_checked(path, overrides, robot=robot, course=course)
     from etrobo_dsl.runtime import EventLog, bind
     from etrobo_dsl.sim import Simulator
 

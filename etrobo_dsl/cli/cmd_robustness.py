@@ -165,7 +165,8 @@ class Prober:
         trials = make_trials(strategy, n, base_seed=self.args.seed, course=self.args.course,
                              overrides=sets, randomize=self.randomize, robot_values=robot)
         report = run_trials(trials, executor=self.engine, out=self.args.out, resume=self.resume,
-                            until=lambda first: verdict(first, n, target) is not None)
+                            until=lambda first: verdict(first, n, target) is not None,
+                            keep_records=True)
         self.resume = True  # later probes append to the same --out
         self.trials_run += report.ran
         have = {r["key"]: r for r in report.records}

@@ -35,7 +35,7 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"trials per setting (default 30, as the seed measured); at most "
                              f"{MAX_TRIALS} in one run, every setting together")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
-    from etrobo_dsl.cli.cmd_sim import add_color, seed_value
+    from etrobo_dsl.cli.cmd_sim import add_color, add_start_arguments, seed_value
 
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
                         help="base seed, 0 or more; trial seeds derive from it (default 0)")
@@ -62,15 +62,6 @@ def add_engine_arguments(parser: argparse.ArgumentParser) -> None:
                         help="local process pool (default) or a Dask distributed cluster")
     parser.add_argument("--scheduler", metavar="ADDR",
                         help="Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster)")
-
-
-def add_start_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--start`` and ``--from-item`` (sim, trials, sweep)."""
-    parser.add_argument("--start", metavar="WHERE",
-                        help="start there instead of at the course's start: s=14250mm (the rear "
-                        "axle on the line at that course distance) or X,Y,HEADING (1200mm,800mm,90deg)")
-    parser.add_argument("--from-item", metavar="NAME",
-                        help="start the plan at this item, skipping the ones before it (with --start)")
 
 
 def start_options(args: argparse.Namespace) -> tuple[tuple[str, str], ...]:
@@ -176,17 +167,19 @@ def check_course(path: Path, report: Any, course: str | None) -> None:
 
 def exit_status(report: Any) -> int:
     """0 when at least one trial ran; 1 when every trial raised (nothing was measured)."""
-    records = report.records
-    if records and all(r.get("status") == "error" for r in records):
-        first = records[0].get("error") or {}
+    tally = report.tally
+    if tally.total and tally.errors == tally.total:
+        first = tally.first_error[1] if tally.first_error else {}
         print(f"etrobo-dsl: error: every trial raised an error; nothing was measured "
               f"(first: {first.get('type', '?')}: {first.get('message', '')})", file=sys.stderr)
         return 1
     return 0
 
 
-def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
-    """Run the trials with the chosen engine, progress bar and results file."""
+def execute_all(args: argparse.Namespace, trials: list[Any], label: str, *,
+                tally: Any = None) -> Any:
+    """Run the trials with the chosen engine, progress bar and results file; the
+    report's tally (``tally``, or a new one) summarizes the records as they arrive."""
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.progress import progress_bar
@@ -199,7 +192,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
                 with progress_bar(label, color=getattr(args, "color", "auto")) as progress:
                     report = run_trials(trials, fn=fn, executor=engine, out=args.out,
-                                        resume=args.resume, progress=progress)
+                                        resume=args.resume, progress=progress, tally=tally)
         except KeyboardInterrupt:
             if args.out:
                 print(f"etrobo-dsl: the finished trials are in {args.out}; "
@@ -207,7 +200,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
             raise
     for bad in report.bad_lines:
         print(f"etrobo-dsl: warning: {bad}", file=sys.stderr)
-    errored = sum(1 for r in report.records if r.get("status") == "error")
+    errored = report.tally.errors
     if errored:
         print(f"etrobo-dsl: warning: {errored} trials raised an error (recorded with their "
               "cause; left out of the rates)", file=sys.stderr)
@@ -219,7 +212,7 @@ def execute_all(args: argparse.Namespace, trials: list[Any], label: str) -> Any:
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.spec import make_trials, with_traces
-    from etrobo_dsl.trials.summary import format_summary, summarize
+    from etrobo_dsl.trials.summary import format_summary
 
     if args.rerun is not None:
         return rerun(args)
@@ -235,7 +228,7 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.textsafe import escape_controls
 
     report = execute_all(args, trials, f"trials {escape_controls(path.name)}")
-    summary = summarize(report.records)
+    summary = report.summary()
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
