@@ -11,6 +11,8 @@ grid says something is near.
 from __future__ import annotations
 
 import math
+# by name, not ``math.cos``: one global per call here, a C call in the compiled build
+from math import cos as _cos, sin as _sin
 from typing import TYPE_CHECKING, Any
 
 from etrobo_dsl.sim.terrain import Z_BOARD, Z_GATE, Z_OBSTACLE, Z_SPACE, Z_TRACK
@@ -21,7 +23,6 @@ if TYPE_CHECKING:  # pragma: no cover
 DEG = math.pi / 180.0
 NOISE_N = 65536  # length of the simulator's Gaussian noise table (a power of two)
 NOISE_MASK = NOISE_N - 1
-_cos, _sin, _tan = math.cos, math.sin, math.tan
 
 
 def constants(s: "Simulator") -> tuple[float, ...]:

@@ -26,6 +26,7 @@ Model (numbers from the robot profile; assumptions documented there):
 from __future__ import annotations
 
 import math
+from math import cos as _cos, floor as _floor, sin as _sin  # see physics.py
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -49,7 +50,6 @@ WHEELS = ("front", "rear-left", "rear-right")
 #: a blocked episode this long is a ``stall`` event
 STALL_S = 1.0
 DEG = math.pi / 180.0
-_cos, _sin, _floor = math.cos, math.sin, math.floor
 
 
 class Simulator:

@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
-import weakref
-
 from etrobo_dsl.sim import Simulator
 
-
-_CAL: "weakref.WeakKeyDictionary[Simulator, tuple[float, float]]" = weakref.WeakKeyDictionary()
+#: the last few simulators' calibrations by id (the simulator kept with it, so the id is
+#: its own); not a WeakKeyDictionary: the compiled build's Simulator has no weak references
+_CAL: dict[int, tuple[Simulator, tuple[float, float]]] = {}
 
 
 def normalised(sim: Simulator, raw: float) -> float:
     """0 = black .. 1 = white, from the sim's calibration samples (seed REQ03-03)."""
-    cal = _CAL.get(sim)
-    if cal is None:
+    kept = _CAL.get(id(sim))
+    if kept is not None:
+        cal = kept[1]
+    else:
         b = sum(sim.calibration_sample("black") for _ in range(5)) / 5
         w = sum(sim.calibration_sample("white") for _ in range(5)) / 5
-        cal = _CAL[sim] = (b, w)
+        cal = (b, w)
+        if len(_CAL) >= 8:
+            del _CAL[next(iter(_CAL))]
+        _CAL[id(sim)] = (sim, cal)
     return (raw - cal[0]) / (cal[1] - cal[0])
 
 

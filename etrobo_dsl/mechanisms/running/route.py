@@ -291,6 +291,7 @@ class _Plan:
             return self._memo[key]
         n = self.n
         result = None
+        bend: tuple[tuple[float, float, float], ...]
         if k < n:  # positions that can pass column k's obstacle at all, within reach
             oy = self.centres[k][1]
             targets = tuple(v for v in self.lateral if abs(v - oy) >= self.side
