@@ -126,5 +126,8 @@ def verdict(ok: bool) -> str:
 
 
 def machine() -> str:
+    from etrobo_dsl.compiled import describe
+
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
-    return f"{os.cpu_count()} cores, load average {load} (CPU time; a loaded machine inflates it too)"
+    return (f"{os.cpu_count()} cores, load average {load} (CPU time; a loaded machine inflates it "
+            f"too); {describe()}")

@@ -7,6 +7,7 @@ course (seed 0). Prints, per part, the calls per tick and the µs per tick (CPU 
 inclusive: ``physics step`` includes boards, train, sonar…; ``sync`` includes the
 step). The timers themselves cost ~0.1-0.2 µs per call, so the sum is a little above the
 unwrapped loop of ``bench_closed_loop.py``; use this for the shares, that for the totals.
+The pure-Python build only: the compiled build's classes cannot be wrapped (exit 2).
 """
 
 from __future__ import annotations
@@ -79,6 +80,12 @@ def measure(strategy: str) -> list[tuple[str, int, float]]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from etrobo_dsl.compiled import compiled_modules
+
+    if compiled_modules():  # a native class's methods cannot be wrapped in timers
+        print("loop_parts: times the pure-Python build only (its timers replace methods); this "
+              "one is compiled: python tools/build_compiled.py --clean", file=sys.stderr)
+        return 2
     args = (argv if argv is not None else sys.argv[1:]) or [
         str(ROOT / "strategies" / "r_course.etr"), str(ROOT / "strategies" / "l_course.etr")]
     for strategy in args:

@@ -96,6 +96,16 @@ class World:
         self._far = (0.0, 0.0, 0.0, 0.0)
         self._poses_t = -1.0
         self._poses: list[tuple[float, float, float]] = []
+        # the obstacles' centres (vertex means) and the largest bounding circle (farthest
+        # vertex + 1 mm, squared): a ray near none of them cannot hit one (it is not cast)
+        self._obstacle_centres: list[tuple[float, float, float]] = []
+        self._obstacle_radius2 = 0.0
+        for obs in course.all_obstacles():
+            mx = sum(px for px, _ in obs.polygon) / len(obs.polygon)
+            my = sum(py for _, py in obs.polygon) / len(obs.polygon)
+            r = max(math.hypot(px - mx, py - my) for px, py in obs.polygon) + 1.0
+            self._obstacle_centres.append((mx, my, 0.0))
+            self._obstacle_radius2 = max(self._obstacle_radius2, r * r)
 
     def car_poses(self, t_s: float) -> list[tuple[float, float, float]]:
         """Centre and angle (rad) of each car at ``t_s`` (computed once per time)."""
@@ -157,17 +167,21 @@ class World:
         """Distance to the nearest echo within the beam (three rays: centre and both cone
         edges), ``inf`` when nothing is within ``reach_mm``. With ``t_s``, the train is
         where it is at ``t_s`` (placed only when a ray passes near a car; a ray that
-        passes no car ignores the cars); without, where it was last placed."""
+        passes no car ignores the cars); without, where it was last placed. A ray that passes
+        near no obstacle and no car is not cast."""
         best = math.inf
         for off in (0.0, -cone_deg, cone_deg):
             a = heading_rad + math.radians(off)
             bx, by = x + reach_mm * math.cos(a), y + reach_mm * math.sin(a)
-            which = ALL
+            which = ALL if self.train is not None else OBSTACLES
             if t_s is not None and self.train is not None and t_s != self._train_t:
                 if self._ray_near_car(t_s, x, y, bx, by):
                     self.place_train(t_s)
                 else:
                     which = OBSTACLES
+            if which is OBSTACLES and not _ray_near(self._obstacle_centres, self._obstacle_radius2,
+                                                    x, y, bx, by):
+                continue  # no car and no obstacle near this ray: nothing to hit
             hit = self.space.segment_query_first((x, y), (bx, by), 0.0, which)
             if hit is not None and hit.alpha * reach_mm < best:
                 best = hit.alpha * reach_mm
@@ -175,17 +189,22 @@ class World:
 
     def _ray_near_car(self, t_s: float, ax: float, ay: float, bx: float, by: float) -> bool:
         """Could the segment A→B meet a car at ``t_s``? (each car's bounding circle + 1 mm)"""
-        r2 = self._car_radius2
-        dx, dy = bx - ax, by - ay
-        dd = dx * dx + dy * dy
-        for cx, cy, _ in self.car_poses(t_s):
-            u = ((cx - ax) * dx + (cy - ay) * dy) / dd if dd > 0.0 else 0.0
-            u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
-            ex, ey = ax + u * dx - cx, ay + u * dy - cy
-            if ex * ex + ey * ey < r2:
-                return True
-        return False
+        return _ray_near(self.car_poses(t_s), self._car_radius2, ax, ay, bx, by)
 
     def step(self, dt: float) -> None:
         """The bare pymunk step (kinematic bodies only; kept for the benchmark and callbacks)."""
         self.space.step(dt)
+
+
+def _ray_near(points: list[tuple[float, float, float]], r2: float, ax: float, ay: float,
+              bx: float, by: float) -> bool:
+    """Does the segment A→B pass closer than sqrt(``r2``) to one of ``points`` (x, y, any)?"""
+    dx, dy = bx - ax, by - ay
+    dd = dx * dx + dy * dy
+    for cx, cy, _ in points:
+        u = ((cx - ax) * dx + (cy - ay) * dy) / dd if dd > 0.0 else 0.0
+        u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+        ex, ey = ax + u * dx - cx, ay + u * dy - cy
+        if ex * ex + ey * ey < r2:
+            return True
+    return False
