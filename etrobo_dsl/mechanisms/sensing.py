@@ -16,7 +16,7 @@ from typing import Any, Mapping
 
 from etrobo_dsl.devices.port import Reading
 from etrobo_dsl.mechanisms.base import Tick
-from etrobo_dsl.mechanisms.control.battery import compensate, compensation_factor
+from etrobo_dsl.mechanisms.control.battery import compensation_factor
 from etrobo_dsl.mechanisms.control.normalise import Normaliser
 from etrobo_dsl.mechanisms.control.odometry import OdometryEstimator
 
@@ -119,4 +119,8 @@ class FrontEnd:
             s = slim
         elif s < -slim:
             s = -slim
-        return compensate(tick.left_pct, f, lim), compensate(tick.right_pct, f, lim), s
+        # compensate() inline (two calls fewer per tick): the same product and clamp
+        left, right = tick.left_pct * f, tick.right_pct * f
+        left = lim if left > lim else (-lim if left < -lim else left)
+        right = lim if right > lim else (-lim if right < -lim else right)
+        return left, right, s
