@@ -3,9 +3,9 @@
 The project is pure Python and runs as such everywhere (``pip install .`` needs no
 compiler). On a machine with a C compiler the modules below can be compiled with mypyc,
 the compiler that ships with mypy: the same source, type-checked, turned into C
-extensions that Python loads in place of the ``.py`` files. A simulated tick then costs
-about a third less (``benchmarks/README.md``, "The compiled build"), and every record is
-the same bit for bit (``tests/sim/test_compiled_build.py``)::
+extensions that Python loads in place of the ``.py`` files. The closed loop then runs
+about twice as fast (``benchmarks/README.md``, "The compiled build"), and every record
+is the same bit for bit (``tests/sim/test_compiled_build.py``)::
 
     python tools/build_compiled.py            # in a checkout: compile in place
     python tools/build_compiled.py --clean    # back to pure Python
