@@ -12,8 +12,10 @@ is the same bit for bit (``tests/sim/test_compiled_build.py``)::
     ETROBO_DSL_COMPILE=1 pip install --no-build-isolation .   # a compiled install (needs mypy)
 
 A compiled module's classes are native: their methods cannot be replaced at run time
-(``benchmarks/loop_parts.py`` times the pure build only) and code must keep to the
-annotated types (each module is clean under mypy's strict mode, ``pyproject.toml``).
+(``benchmarks/loop_parts.py`` times the pure build only), they take no undeclared
+attribute and no weak reference, an interpreted class cannot derive from them, and
+values must have their annotated types (each module is clean under mypy's strict mode,
+``pyproject.toml``).
 This file imports nothing from the package: ``setup.py`` reads ``MODULES`` from it.
 """
 

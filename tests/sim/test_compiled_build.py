@@ -10,6 +10,7 @@ The build takes about 40 s of CPU.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import shutil
@@ -41,9 +42,7 @@ print(json.dumps({{"compiled": compiled_modules(), "records": pin.records(),
 
 
 def _missing() -> str | None:
-    try:
-        import mypyc.build  # noqa: F401
-    except ImportError:
+    if importlib.util.find_spec("mypyc") is None:  # not imported here: mypy is slow to import
         return "mypy (mypyc) is not installed: pip install -e '.[test]'"
     if compiler() is None:
         return "no C compiler on this machine: the compiled build needs one (the pure build does not)"
