@@ -173,7 +173,9 @@ machines:
         transitions:
           # the crossbar is one line width (20 mm) deep, so a short run of deep black; the
           # sensor reaches it ~200 mm after the climb, and crossing the line at an angle
-          # before that can look like a T, hence the guard
+          # before that can look like a T, hence the guard. The length cannot have ±10 mm of
+          # margin: crossing the 20 mm bar gives 15-20 mm of deep black and the trace's own
+          # dips ~5 mm, so only ~6..17 mm can tell them apart (robustness: 10..15 mm pass)
           - when: t_junction(length=10 mm)
             if: distance >= 150 mm
             goto: back
@@ -196,9 +198,11 @@ machines:
       # changes the heading by only ~20 deg (simulated: the steering is still slewing up
       # from 0 deg), with the rear axle ~190 mm short of leg 2's line (the sensor is 230 mm
       # ahead of it), and a trace cannot bring the axle onto the line in leg 2's 490 mm
-      # (it left ~10 deg off, too skewed for the Shinkansen's curve; docs/courses.md)
+      # (it left ~10 deg off, too skewed for the Shinkansen's curve; docs/courses.md).
+      # 45 mm, not the seed's 50: the robustness report clears 0..55 mm here (beyond, the
+      # circle below overturns), so 50 mm had 5 mm of margin and 45 mm has 10
       turn:
-        do: drive(steer=55 deg, left=80 %, right=0 %, distance=50 mm)
+        do: drive(steer=55 deg, left=80 %, right=0 %, distance=45 mm)
         transitions:
           - when: done
             goto: reacquire
@@ -213,7 +217,7 @@ machines:
       # circle, too much and the rear-right wheel leaves leg 1's inner side (edge 1): the
       # seed's back-up window (docs/courses.md, Figure L)
       reacquire:
-        do: circle_turn(angle=66 deg, radius=290 mm, speed=30 %)
+        do: circle_turn(angle=67 deg, radius=290 mm, speed=30 %)
         transitions:
           - when: done
             goto: descend
@@ -221,14 +225,17 @@ machines:
       # 5: trace the left edge down leg 2 (seed), then straight over the descent edge
       # (s 13846) so that no wheel is still up when the line bends left
       descend:
-        # the circle ends at a known place (rear axle ~245 mm down leg 2, s ~13600): re-anchor
-        # there. 13550 keeps the odometry reading ~45 mm short, as the Shinkansen's positions
-        # below assume (13545..13555 gave 19-20/20 with --randomize all; 10 mm either side
-        # of that already loses Shinkansen runs: they hang on these course distances)
+        # the circle ends at a known place (rear axle ~245 mm down leg 2, s ~13560):
+        # re-anchor there; the Shinkansen's and the parking's positions below count from it
+        # (13550 keeps the odometry reading a little short, as those positions assume)
         entry: [reanchor(course_distance=13550 mm)]
+        # the circle ends ~12 deg short of leg 2's heading with the sensor ~50 mm left of
+        # the line: a short trace turns the robot onto it before the straight. Its length
+        # is counted from the state's start, not as a course distance: a course distance
+        # tied it to the re-anchor above, and the pair cleared only 13545..13565 mm
         do: line_trace(edge=left, profile=on_board)
         transitions:
-          - when: course_distance >= 13590 mm
+          - when: distance >= 45 mm
             goto: step_down
         req: [REQ01-13]
       step_down:
@@ -243,9 +250,12 @@ machines:
   # position; cross the second track the same way. Positions are the rear axle's on the
   # R course (tracks at s 14732 and 15232, the train 80 mm wide; the front wheel is
   # 170 mm ahead of the rear axle).
-  # Re-anchored at the Figure L T, the odometry reads ~50 mm short here (the trace
-  # cuts the T's corner and the r 200 curve), hence the thresholds below (stops at
-  # s ~14404 and ~14884, the turn-in at ~16236; simulated).
+  # Re-anchored at the end of Figure L's circle, the odometry reads ~15 mm short here
+  # (the trace cuts the r 200 curve), hence the thresholds below (stops at s ~14390 and
+  # ~14900, the turn-in at ~16215; simulated). How the robot came off Figure L moves
+  # that by up to ~40 mm, so each stop sits in the middle of its window: the second
+  # clears at 14835..14930 mm (robustness), stopping short leaves the robot's tail over
+  # the first track
   shinkansen:
     params:
       wait_after: 1 s
@@ -253,14 +263,28 @@ machines:
     initial: curve
     states:
       # the left curve r 200 after Figure L is tighter than the sensor can follow:
-      # steady-circle turn until the sensor meets the line again
+      # steady-circle turn until the sensor meets the line again; stop there, so that the
+      # trace starts with the steering centred (going on at once, the steering was still
+      # hard left and the sensor crossed the whole line in some randomized runs)
       curve:
         do: circle_turn(angle=-120 deg, radius=200 mm, speed=40 %)
         transitions:
           - when: line_found and distance >= 250 mm
-            goto: approach
+            goto: settle
+            effect: [stop()]
           - when: done
+            goto: settle
+            effect: [stop()]
+      # the sensor has just met the line after the curve: trace slowly until the robot
+      # has settled on the line. (Re-anchoring here was tried: where the sensor meets the
+      # line moves with the curve's radius, ~2 mm per mm, so the curve became the
+      # knife-edge: 195..220 mm)
+      settle:
+        do: line_trace(edge=right, profile=on_board)
+        transitions:
+          - when: distance >= 100 mm
             goto: approach
+        req: [REQ01-19]
       approach:
         do: line_trace(edge=right, profile=board)
         transitions:
@@ -283,8 +307,13 @@ machines:
           - when: done
             goto: cross_1
         req: [REQ01-18]
+      # straight over the first track until the sensor (230 mm ahead of the rear axle)
+      # is ~30 mm past the track's far side; then the trace takes over. The straight
+      # holds the heading it starts with, so the shorter it is, the less a skew out of the
+      # curve carries onto the platform (300 mm left the sensor off the line in some
+      # randomized runs)
       cross_1:
-        do: straight(distance=300 mm, speed=60 %)
+        do: straight(distance=200 mm, speed=60 %)
         transitions:
           - when: done
             goto: platform
@@ -292,7 +321,7 @@ machines:
       platform:
         do: line_trace(edge=right, profile=on_board)
         transitions:
-          - when: course_distance >= 14850 mm
+          - when: course_distance >= 14880 mm
             goto: watch_2
             effect: [stop()]
         req: [REQ01-19]
@@ -311,11 +340,15 @@ machines:
           - when: done
             goto: cross_2
         req: [REQ01-18]
-      # over the second track and on past the grey marker at s 15700, which an edge trace
-      # would take for the line's edge
+      # over the second track and on past the grey marker at s 15700..15740, which an edge
+      # trace would take for the line's edge: to a place (the sensor ~60 mm past the
+      # marker), not a length, so that where watch_2 stopped does not matter (650 mm from
+      # a stop 20 mm short left the sensor on the marker)
       cross_2:
-        do: straight(distance=650 mm, speed=60 %)
+        do: straight(distance=900 mm, speed=60 %)
         transitions:
+          - when: course_distance >= 15560 mm
+            goto: finish
           - when: done
             goto: finish
         req: [REQ01-18]
