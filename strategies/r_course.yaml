@@ -235,7 +235,7 @@ machines:
         # tied it to the re-anchor above, and the pair cleared only 13545..13565 mm
         do: line_trace(edge=left, profile=on_board)
         transitions:
-          - when: distance >= 45 mm
+          - when: distance >= 45 mm  # 35..50 mm clear: shorter stops short of the heading, longer overshoots it
             goto: step_down
         req: [REQ01-13]
       step_down:
@@ -250,11 +250,11 @@ machines:
   # position; cross the second track the same way. Positions are the rear axle's on the
   # R course (tracks at s 14732 and 15232, the train 80 mm wide; the front wheel is
   # 170 mm ahead of the rear axle).
-  # Re-anchored at the end of Figure L's circle, the odometry reads ~15 mm short here
-  # (the trace cuts the r 200 curve), hence the thresholds below (stops at s ~14390 and
-  # ~14900, the turn-in at ~16215; simulated). How the robot came off Figure L moves
+  # Re-anchored at the end of Figure L's circle, the odometry reads within ~10 mm here
+  # on the nominal run (stops at s ~14375 and ~14885, the turn-in at ~16200; simulated),
+  # hence the thresholds below. How the robot came off Figure L moves
   # that by up to ~40 mm, so each stop sits in the middle of its window: the second
-  # clears at 14835..14930 mm (robustness), stopping short leaves the robot's tail over
+  # clears at 14845..14930 mm (robustness), stopping short leaves the robot's tail over
   # the first track
   shinkansen:
     params:
