@@ -174,8 +174,8 @@ machines:
           # the crossbar is one line width (20 mm) deep, so a short run of deep black; the
           # sensor reaches it ~200 mm after the climb, and crossing the line at an angle
           # before that can look like a T, hence the guard. The length cannot have ±10 mm of
-          # margin: crossing the 20 mm bar gives 15-20 mm of deep black and the trace's own
-          # dips ~5 mm, so only ~6..17 mm can tell them apart (robustness: 10..15 mm pass)
+          # margin: crossing the 20 mm bar gives only 15-20 mm of deep black, and near 0 any
+          # dark speck reads as the T (robustness: 5..15 mm pass, 0 and 20 mm fall later)
           - when: t_junction(length=10 mm)
             if: distance >= 150 mm
             goto: back
