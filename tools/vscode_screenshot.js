@@ -26,6 +26,10 @@ if (!out) {
     await page.waitForTimeout(2000);
     await page.keyboard.press('Control+Shift+M'); // the Problems panel
     await page.waitForTimeout(2000);
+    // scroll the editor to the end of the file, where the plan is
+    await page.locator('.view-line').first().click();
+    await page.keyboard.press('Control+End');
+    await page.waitForTimeout(1500);
     const line = page.locator('.view-line', { hasText: `do ${hover}` });
     await line.locator('span span', { hasText: hover }).first().hover();
     await page.waitForSelector('.monaco-hover:not(.hidden)', { timeout: 30000 });

@@ -33,6 +33,8 @@ if [ ! -x "$work/node_modules/.bin/code-server" ] || [ ! -d "$work/node_modules/
     "code-server@$code_server_version" playwright-core
 fi
 code_server=$work/node_modules/.bin/code-server
+# its own config (without one, code-server writes ~/.config/code-server/config.yaml)
+printf 'bind-addr: 127.0.0.1:%s\nauth: none\ncert: false\n' "$port" > "$work/config.yaml"
 
 # 2. the extension as it is in this checkout
 vsix=$work/etrobo-dsl.vsix
@@ -41,8 +43,8 @@ vsix=$work/etrobo-dsl.vsix
   [ -d node_modules ] || npm ci --no-audit --no-fund
   bash scripts/package.sh "$vsix"
 )
-"$code_server" --extensions-dir "$work/ext" --user-data-dir "$work/ud" \
-  --install-extension "$vsix" --force
+"$code_server" --config "$work/config.yaml" --extensions-dir "$work/ext" \
+  --user-data-dir "$work/ud" --install-extension "$vsix" --force
 
 # 3. the workspace: the planted copy, the server command, a quiet editor
 demo=$work/demo
@@ -65,13 +67,15 @@ with open(user, "w") as f:
         "telemetry.telemetryLevel": "off",
         "extensions.ignoreRecommendations": True,
         "update.mode": "none",
+        "editor.minimap.enabled": False,
+        "editor.scrollBeyondLastLine": False,
+        "remote.autoForwardPorts": False,
     }, f, indent=2)
 PY
 echo "etrobo-dsl lint of the file in the picture:"
 (cd "$demo" && "$server" lint 01_line_trace.etr) || true
 
 # 4. code-server on loopback, the picture, code-server stopped
-printf 'bind-addr: 127.0.0.1:%s\nauth: none\ncert: false\n' "$port" > "$work/config.yaml"
 "$code_server" --config "$work/config.yaml" --user-data-dir "$work/ud" \
   --extensions-dir "$work/ext" --disable-telemetry --disable-update-check \
   --disable-workspace-trust "$demo" > "$work/code-server.log" 2>&1 &
