@@ -23,6 +23,9 @@ die() { echo "vscode_screenshot.sh: $*" >&2; exit 2; }
 [ -n "$chromium" ] && [ -x "$chromium" ] || die "no Chromium found; set CHROMIUM=/path/to/chromium"
 [ -n "$server" ] && [ -x "$server" ] || die "no etrobo-dsl found; pip install -e '.[lsp]' or set ETROBO_DSL"
 server=$(realpath "$server")
+# stdin closed: a working server exits 0 at once; without the [lsp] extra it says why
+timeout 60 "$server" lsp </dev/null >/dev/null \
+  || die "'$server lsp' cannot run (pip install -e '.[lsp]')"
 command -v npm >/dev/null || die "npm is missing"
 mkdir -p "$work"
 
@@ -81,9 +84,10 @@ echo "etrobo-dsl lint of the file in the picture:"
   --disable-workspace-trust "$demo" > "$work/code-server.log" 2>&1 &
 cs_pid=$!
 trap 'kill "$cs_pid" 2>/dev/null || true; wait "$cs_pid" 2>/dev/null || true' EXIT
-for _ in $(seq 60); do
+for i in $(seq 60); do
   curl -fsS -o /dev/null "http://127.0.0.1:$port/healthz" 2>/dev/null && break
   kill -0 "$cs_pid" 2>/dev/null || die "code-server exited; see $work/code-server.log"
+  [ "$i" -lt 60 ] || die "code-server did not answer on 127.0.0.1:$port in 60 s"
   sleep 1
 done
 shot=$work/shot.png
