@@ -291,15 +291,19 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
         return escape(escape_controls(str(text)))
 
     con = _console()
+
+    def line(text: str, **kw: Any) -> None:  # one line of text: a path in it is never broken
+        con.print(text, soft_wrap=True, **kw)
+
     done = "[green]completed[/]" if r["completed"] else "[red]not completed[/]"
-    con.print(f"[bold]{user(r['strategy'])}[/] ({user(r['path'])}) on course [bold]{user(r['course'])}[/], "
-              f"seed {r['seed']}: {done}", soft_wrap=True)  # a path is never broken
+    line(f"[bold]{user(r['strategy'])}[/] ({user(r['path'])}) on course [bold]{user(r['course'])}[/], "
+         f"seed {r['seed']}: {done}")
     if r.get("overrides"):
-        con.print("  overrides: " + ", ".join(user(o) for o in r["overrides"]), soft_wrap=True)
-    con.print(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
-              f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
+        line("  overrides: " + ", ".join(user(o) for o in r["overrides"]))
+    line(f"  run time {_s(r['run_time_s'])}   bonus {_s(r['bonus_s'])}   "
+         f"[bold]result {_s(r['result_time_s'], signed=True)}[/]")
     if r.get("reason"):
-        con.print("  why: " + escape(r["reason"]), soft_wrap=True)
+        line("  why: " + escape(r["reason"]))
     plan = [s for s in r["sections"] if s.get("kind") == "plan"]
     if plan:
         t = Table(title="plan", title_justify="left", show_edge=False, pad_edge=False)
@@ -332,20 +336,20 @@ def print_run(r: Mapping[str, Any], *, events: bool = False) -> None:
             if f.get(key):
                 parts.append(f"{key} {f[key]}")
         if f.get("source"):
-            parts.append(f"({f['source']})")
+            parts.append(f"({user(f['source'])})")
         if f.get("detail"):
-            parts.append(f"— {f['detail']}")
-        con.print("  " + " ".join(parts))
-    con.print(f"  [dim]{timing(r)}[/]")
+            parts.append(f"— {user(f['detail'])}")
+        line("  " + " ".join(parts))
+    line(f"  [dim]{timing(r)}[/]")
     if r.get("trace"):
-        con.print(f"  trace: {r['trace']}")
+        line(f"  trace: {user(r['trace'])}")
     if r.get("plot"):
-        con.print(f"  plot: {r['plot']}")
+        line(f"  plot: {user(r['plot'])}")
     if events and isinstance(r["events"], list):
         for e in r["events"]:
             where = f"  ({e['where']})" if e["where"] else ""
             detail = f" {e['detail']}" if e["detail"] else ""
-            con.print(f"    {e['t_s']:8.3f} s  {e['kind']:<13} {e['name']}{detail}{where}", markup=False)
+            line(f"    {e['t_s']:8.3f} s  {e['kind']:<13} {e['name']}{detail}{where}", markup=False)
     con.print()
 
 

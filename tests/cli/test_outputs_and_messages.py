@@ -148,3 +148,13 @@ def test_sim_header_keeps_a_long_course_path_on_one_line(tmp_path: Path,
     assert got.code == 0, got.text
     header = got.out.splitlines()[0]
     assert header.endswith(f"on course {course}, seed 0: not completed"), got.out
+
+
+def test_sim_prints_the_trace_path_as_written_not_as_markup(tmp_path: Path,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    """Square brackets in a path are not rich markup: the path is printed as it is."""
+    trace = tmp_path / "run[red]1.npz"
+    got = run_cli(["sim", "tests/cli/data/short.etr", "--trace", str(trace)], capsys)
+    assert got.code == 0, got.text
+    assert trace.exists()
+    assert f"  trace: {trace}\n" in got.out, got.out
