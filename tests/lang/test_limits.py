@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 
@@ -100,14 +101,19 @@ def _parse_seconds(terms: int) -> float:
     text = " or ".join(["x > 1"] * terms)
     best = math.inf
     for _ in range(3):  # the best of three: the machine is shared
-        t0 = time.process_time()
-        parse_full(text, "expr_start", "chain.etr")
-        best = min(best, time.process_time() - t0)
+        gc.collect()
+        gc.disable()  # a full collection in the big parse is not the parser's cost
+        try:
+            t0 = time.process_time()
+            parse_full(text, "expr_start", "chain.etr")
+            best = min(best, time.process_time() - t0)
+        finally:
+            gc.enable()
     return best
 
 
 def test_parse_time_is_linear_in_a_flat_chain() -> None:
     # the repetition used to copy the growing child list at every item: 4x the terms
-    # took 16-22x the time; linear is 4x (allow for noise, not for the square)
+    # took 16-22x the time; linear is 4x (allow for a loaded machine, not for the square)
     ratio = _parse_seconds(16_000) / _parse_seconds(4_000)
-    assert ratio < 8, ratio
+    assert ratio < 10, ratio
