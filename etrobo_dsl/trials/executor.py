@@ -248,11 +248,19 @@ class DaskExecutor(Executor):
         if connect_timeout_s is None:  # read now, so a test (or a caller) can lower it
             connect_timeout_s = DASK_CONNECT_TIMEOUT_S
         self._cluster: Any = None
+        self._settings: Any = None
         if scheduler:
             self._client = None
             self._client, self.workers = self._connect(distributed, scheduler, connect_timeout_s)
         else:
             n = check_workers(default_workers() if workers is None else int(workers))
+            import dask
+
+            from etrobo_dsl.trials.dask_batches import DASK_SETTINGS
+
+            # kept while the cluster lives: the in-process scheduler reads some of
+            # them as it goes; the nannies pass them to their worker processes
+            self._settings = dask.config.set(DASK_SETTINGS)
             try:
                 with _children_ignore_sigint(), _quiet_worker_logs():
                     self._cluster = distributed.LocalCluster(
@@ -262,6 +270,7 @@ class DaskExecutor(Executor):
                     )
                 self._client = distributed.Client(self._cluster, set_as_default=False)
             except Exception as exc:  # noqa: BLE001 - dask raises many kinds here
+                self._end_settings()
                 raise EtroboError(
                     f"could not start a local Dask cluster: {type(exc).__name__}: {exc}",
                     hint="try --engine local, or start `dask scheduler` and pass --scheduler",
@@ -301,37 +310,11 @@ class DaskExecutor(Executor):
             ) from None
 
     def run(self, fn: TrialFn, trials: Iterable[Trial]) -> Iterator[dict[str, Any]]:
-        from distributed import as_completed
+        """Batches of trials, two tasks in flight per worker, each record streamed
+        back as its trial finishes (:func:`etrobo_dsl.trials.dask_batches.stream`)."""
+        from etrobo_dsl.trials.dask_batches import stream
 
-        todo = iter(trials)
-        call = functools.partial(execute, fn)
-        live: dict[str, tuple[Any, Trial]] = {}  # key -> (future, trial) not yet yielded
-
-        def submit(batch: Iterable[Trial]) -> list[Any]:
-            made = []
-            for trial in batch:
-                # pure=False: equal trials are still separate runs, never deduplicated
-                future = self._client.submit(call, trial, pure=False, key=f"trial-{trial.key}")
-                live[future.key] = (future, trial)
-                made.append(future)
-            return made
-
-        first = submit(itertools.islice(todo, _in_flight(self.workers)))
-        if not first:
-            return
-        pending = as_completed(first, loop=self._client.loop)
-        try:
-            for future in pending:
-                _, trial = live.pop(future.key)
-                try:
-                    record = future.result()
-                except Exception as exc:  # noqa: BLE001 - a worker was lost
-                    record = error_record(trial, exc)
-                yield record
-                pending.update(submit(itertools.islice(todo, _in_flight(self.workers) - len(live))))
-        finally:
-            if live:
-                self._client.cancel([f for f, _ in live.values()])
+        return stream(self._client, fn, trials, self.workers)
 
     def close(self) -> None:
         client, self._client = getattr(self, "_client", None), None
@@ -340,6 +323,12 @@ class DaskExecutor(Executor):
         if self._cluster is not None:
             self._cluster.close()
             self._cluster = None
+        self._end_settings()
+
+    def _end_settings(self) -> None:
+        settings, self._settings = getattr(self, "_settings", None), None
+        if settings is not None:
+            settings.__exit__(None, None, None)
 
 
 def make_executor(engine: str = "local", *, workers: int | None = None,
