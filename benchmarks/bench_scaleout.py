@@ -158,6 +158,13 @@ def main(argv: list[str] | None = None) -> int:
         a, peak, slope = growth(r["samples"])
         print(f"  client RSS {label:<15}: start {a:.0f} MB, peak {peak:.0f} MB, "
               f"{slope:+.2f} MB per 1,000 trials after the first 10 %")
+    quarters = []  # the client's RSS when the file held 25/50/75/100 % of the trials
+    for part, (r, offset) in ((1, (first, 0)), (2, (first, 0)), (3, (second, first["ran"])),
+                              (4, (second, first["ran"]))):
+        due = part * args.n // 4 - offset
+        mem = next((m for d, m in r["samples"] if d >= due), r["samples"][-1][1] if r["samples"] else 0.0)
+        quarters.append(f"{25 * part} % {mem:.0f} MB")
+    print("  client RSS at " + ", ".join(quarters) + " of the trials (a new client from 50 %: --resume)")
     ref, got = records(work / "local.jsonl"), records(dask_out)
     complete = len(got) == args.n and set(got) == set(ref)
     same = complete and all(got[k] == ref[k] for k in ref)
