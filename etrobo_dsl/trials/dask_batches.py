@@ -54,8 +54,9 @@ DASK_SETTINGS: dict[str, Any] = {
     "distributed.admin.system-monitor.gil.enabled": False,
     # worker and nanny memory checks every 100 ms
     "distributed.worker.memory.monitor-interval": "1s",
-    # per-topic event logs, transition and message logs (1,000 entries each)
-    "distributed.admin.low-level-log-length": 100,
+    # per-topic event logs, transition logs and each connection's copy of its last
+    # 1,000 message batches (which hold the records sent as events): 10 each
+    "distributed.admin.low-level-log-length": 10,
     "distributed.admin.log-length": 100,
     "distributed.diagnostics.computations.max-history": 5,
     # the engine hands out two tasks a worker: nothing is queued to steal
