@@ -371,13 +371,35 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
     return out
 
 
+#: routes this process has planned, by every argument of :func:`plan_route` (a
+#: Route is immutable): a trials worker meets the same layouts again and again, 256
+#: on a 4 x 4 grid, and a search takes tens of milliseconds
+_PLANNED: dict[tuple[tuple[int, ...], str, float, float, Board | None, float], Route] = {}
+#: most routes kept (a few hundred bytes each)
+_PLANNED_MAX = 1024
+
+
 def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
                approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None,
                rear_mm: float = REAR_CELLS * CELL_MM) -> Route:
     """The route through the grid for ``layout`` (a row per column), starting
     ``approach_mm`` before the entry side, on ``board`` when given; the body reaches
-    ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it."""
+    ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it. Planned once per
+    process for the same arguments."""
     lay = tuple(int(v) for v in layout)
+    key = (lay, exit_side, float(overhang_mm), float(approach_mm), board, float(rear_mm))
+    known = _PLANNED.get(key)
+    if known is None:
+        known = _search(lay, exit_side, overhang_mm, approach_mm, board, rear_mm)
+        if len(_PLANNED) >= _PLANNED_MAX:
+            _PLANNED.pop(next(iter(_PLANNED)))
+        _PLANNED[key] = known
+    return known
+
+
+def _search(lay: tuple[int, ...], exit_side: str, overhang_mm: float, approach_mm: float,
+            board: Board | None, rear_mm: float) -> Route:
+    """:func:`plan_route`'s search (not cached)."""
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
     overhang = overhang_mm / CELL_MM
