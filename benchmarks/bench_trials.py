@@ -7,9 +7,11 @@ engine), on the local engine in-process, with a 1-process pool and with 2 worker
 and on a Dask LocalCluster with 1 and 2 workers; prints wall and CPU times, the
 1 → 2 worker scaling efficiency (target ≥ 85 %), each engine's per-trial overhead
 against the bare loop, the dispatch cost of a trial that does nothing, and whether
-every configuration gave the same records, and the set-up part of a trial in a warm
-worker (``setup_s`` of its record: lint, bind, course).  Targets (issue 17): all 60 trials (n = 30)
-in at most 5 s with 2 workers, and ≥ 85 % scaling from 1 to 2 workers.  The Dask rows
+every configuration gave the same records, the set-up part of a trial in a warm
+worker (``setup_s`` of its record: lint, bind, course), and the CPU time of a trial in a
+warm process by phase (set-up and scoring, the closed loop, ``plan_route``).  Every
+configuration starts without planned routes (``plan_route`` plans each layout once per
+process).  Targets (issue 17): all 60 trials (n = 30) in at most 5 s with 2 workers, and ≥ 85 % scaling from 1 to 2 workers.  The Dask rows
 need the ``[cluster]`` extra (``pip install -e '.[cluster]'``); without it the benchmark
 says so and runs the local engine only.
 
@@ -83,12 +85,72 @@ def timed(label: str, fn: Callable[[], list[dict[str, Any]]]) -> tuple[float, li
     return wall, records
 
 
+def forget_routes() -> None:
+    """Empty this process's planned routes (``plan_route`` plans each layout once per
+    process): every configuration starts without them, as a new run's workers do."""
+    from etrobo_dsl.mechanisms.running import route
+
+    route._PLANNED.clear()
+
+
 def on(engine_factory: Callable[[], Executor], trials: list[Trial],
        fn: Callable[[Trial], Any] = simulate_trial) -> Callable[[], list[dict[str, Any]]]:
     def go() -> list[dict[str, Any]]:
+        forget_routes()
         with engine_factory() as engine:
             return run_trials(trials, fn=fn, executor=engine, keep_records=True).records
     return go
+
+
+class _TimedRun:
+    """A bound program whose ``run`` (the closed loop) is timed; the rest delegates."""
+
+    def __init__(self, program: Any, acc: dict[str, float]) -> None:
+        self._program, self._acc = program, acc
+
+    def run(self, *args: Any, **kwargs: Any) -> Any:
+        start = time.process_time()
+        try:
+            return self._program.run(*args, **kwargs)
+        finally:
+            self._acc["run"] += time.process_time() - start
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._program, name)
+
+
+def cpu_split(trials: list[Trial]) -> dict[str, float]:
+    """CPU seconds per trial of a warm process (this one), by phase: the whole trial,
+    building the simulator, binding the program, the closed loop (``program.run``)
+    and ``plan_route`` inside it (the pure build only: a compiled module calls it
+    directly); the rest is set-up and scoring around them."""
+    import etrobo_dsl.runtime as runtime
+    import etrobo_dsl.sim as sim
+    from etrobo_dsl.mechanisms.running import route
+
+    acc = {"trial": 0.0, "simulator": 0.0, "bind": 0.0, "run": 0.0, "plan_route": 0.0}
+    real = {"Simulator": sim.Simulator, "bind": runtime.bind, "plan_route": route.plan_route}
+
+    def timed(label: str, fn: Callable[..., Any], wrap: Callable[[Any], Any] = lambda x: x) -> Callable[..., Any]:
+        def call(*args: Any, **kwargs: Any) -> Any:
+            start = time.process_time()
+            try:
+                return wrap(fn(*args, **kwargs))
+            finally:
+                acc[label] += time.process_time() - start
+        return call
+
+    sim.Simulator = timed("simulator", real["Simulator"])  # type: ignore[misc]
+    runtime.bind = timed("bind", real["bind"], lambda p: _TimedRun(p, acc))  # type: ignore[assignment]
+    route.plan_route = timed("plan_route", real["plan_route"])  # type: ignore[assignment]
+    try:
+        for trial in trials:
+            start = time.process_time()
+            execute(simulate_trial, trial)
+            acc["trial"] += time.process_time() - start
+    finally:
+        sim.Simulator, runtime.bind, route.plan_route = real["Simulator"], real["bind"], real["plan_route"]  # type: ignore[misc,assignment]
+    return {k: v / len(trials) for k, v in acc.items()}
 
 
 def main() -> int:
@@ -121,6 +183,7 @@ def main() -> int:
 
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(the machine is shared: wall times include other users' work)")
+    forget_routes()
     bare, ref = timed("bare loop (no engine)", lambda: [execute(simulate_trial, t) for t in trials])
     bare_cpu = CPU["bare loop (no engine)"]
     w1, rec1 = timed("local, 1 worker (in-process)", on(lambda: LocalExecutor(1), trials))
@@ -141,6 +204,17 @@ def main() -> int:
     if setups:  # simulate()'s own split: lint, bind, course before the closed loop
         print(f"set-up per trial in a warm worker (simulate's setup_s, bare loop): median "
               f"{statistics.median(setups) * 1000:.1f} ms wall, least {setups[0] * 1000:.1f} ms")
+    print("CPU per trial in a warm process, by phase (each strategy's trials again, in this process):")
+    for first in range(0, n, args.n):
+        forget_routes()
+        split = cpu_split(trials[first:first + args.n])
+        setup = split["trial"] - split["run"]
+        print(f"  {trials[first].strategy.split('/')[-1]:<16} {split['trial'] * 1000:6.1f} ms = set-up and "
+              f"scoring {setup * 1000:5.1f} (simulator {split['simulator'] * 1000:.1f}, bind "
+              f"{split['bind'] * 1000:.1f}) + closed loop {split['run'] * 1000:6.1f}"
+              + (f" (plan_route in it {split['plan_route'] * 1000:.1f})" if split["plan_route"] else "")
+              + "; "
+              f"set-up {100 * setup / split['trial']:.0f} %")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     eff = w1 / (2 * w2)
     print(f"scaling 1 -> 2 workers (local): speed-up {w1 / w2:.2f}x, efficiency {100 * eff:.0f} % "
