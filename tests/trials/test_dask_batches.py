@@ -136,3 +136,26 @@ def test_the_client_keeps_nothing_per_trial() -> None:
             tracemalloc.stop()
     grown = marks[400] - marks[100]
     assert grown < 300 * BULK // 3, f"{grown / 300:.0f} bytes a trial"
+
+
+def _worker_setting(key: str) -> Any:
+    import dask
+
+    return dask.config.get(key)
+
+
+def test_the_engine_s_cluster_settings_are_dask_s_own_and_reach_the_worker_processes() -> None:
+    pytest.importorskip("distributed")
+    import dask
+
+    from etrobo_dsl.trials.dask_batches import DASK_SETTINGS
+    from etrobo_dsl.trials.executor import DaskExecutor
+
+    for key in DASK_SETTINGS:  # a key this Dask does not know would be set for nothing
+        dask.config.get(key)
+    before = dask.config.get("distributed.worker.profile.enabled")
+    with DaskExecutor(workers=1) as engine:  # a real worker process, through its nanny
+        got = engine._client.submit(_worker_setting, "distributed.worker.profile.enabled", pure=False).result()
+        length = engine._client.submit(_worker_setting, "distributed.admin.low-level-log-length", pure=False).result()
+    assert (got, length) == (False, DASK_SETTINGS["distributed.admin.low-level-log-length"])
+    assert dask.config.get("distributed.worker.profile.enabled") == before  # this process's, restored
