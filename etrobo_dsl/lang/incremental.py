@@ -6,8 +6,12 @@ of the document's last version and, for the next one:
 
 1. cuts the text into *chunks* at lines that start (in column 1, outside any ``{}``
    block, string or comment) with a statement keyword such as ``machine`` or ``plan``;
-2. parses each chunk it has not seen at that line (grammar start symbol
-   ``items_start``: a run of top-level statements) and reuses the others;
+2. parses each chunk whose text it has not seen (grammar start symbol ``items_start``:
+   a run of top-level statements) and reuses the others; a chunk that now starts on
+   another line (a line was added or removed above it) is moved there: the parse
+   recorded every span it made, and each moves by the same number of lines (columns
+   stay: a chunk starts in column 1). A chunk the parse had findings about is parsed
+   again when it moves, as a message may quote a line number;
 3. hands all statements to the same callback that builds the strategy after a whole
    parse (:meth:`~etrobo_dsl.lang.transformer.IRBuilder.start`).
 
@@ -27,6 +31,7 @@ import re
 from typing import Any
 
 from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.ir import Span
 from etrobo_dsl.lang import LoadResult, load_text
 from etrobo_dsl.lang.items import Item
 from etrobo_dsl.lang.limits import MAX_INPUT_BYTES
@@ -39,8 +44,33 @@ SPLIT_KEYWORDS = ("machine", "plan", "param", "profile", "calibration", "robot",
 _SCAN = re.compile(r'"(?:[^"\\\n]|\\.)*"|#[^\n]*|[{}]|^(?:' + "|".join(SPLIT_KEYWORDS) + r")\b",
                    re.M)
 
-#: a chunk: (its top-level statements, the builder's findings about them)
-Chunk = tuple[list[Any], tuple[Diagnostic, ...]]
+
+class Chunk:
+    """One parsed chunk: its top-level statements, the builder's findings about them,
+    every span the parse made and the line the chunk starts on (they are at)."""
+
+    __slots__ = ("items", "found", "spans", "line")
+
+    def __init__(self, items: list[Any], found: tuple[Diagnostic, ...], spans: list[Span],
+                 line: int) -> None:
+        self.items, self.found, self.spans, self.line = items, found, spans, line
+
+    def move_to(self, line: int) -> None:
+        """Put the chunk's statements on ``line`` onwards: every span moves by the same
+        number of lines; columns stay, as a chunk always starts in column 1."""
+        by = line - self.line
+        if by:
+            set_line, set_end = _SET_LINE, _SET_END_LINE
+            for s in self.spans:
+                set_line(s, s.line + by)
+                set_end(s, s.end_line + by)
+            self.line = line
+
+
+# spans are frozen for everyone else; the loader owns the spans of its chunks and moves
+# them in place through the slot descriptors (one pass over a chunk's spans)
+_SET_LINE = Span.__dict__["line"].__set__
+_SET_END_LINE = Span.__dict__["end_line"].__set__
 
 
 def chunk_starts(text: str) -> list[int]:
@@ -60,17 +90,25 @@ def chunk_starts(text: str) -> list[int]:
 
 
 class IncrementalLoader:
-    """Loads successive versions of one ``.etr`` document (one loader per document)."""
+    """Loads successive versions of one ``.etr`` document (one loader per document).
+
+    The strategy a load returns shares its statements with the loader's chunks: the
+    next load may move their spans to other lines, so only the newest version's
+    strategy holds the right positions (the language server keeps only that one)."""
 
     def __init__(self) -> None:
-        #: (path, first line, chunk text) -> its parse, for the last version that loaded
-        self._chunks: dict[tuple[str, int, str], Chunk] = {}
+        #: chunk text -> its parses in the last version that loaded (one per occurrence)
+        self._chunks: dict[str, list[Chunk]] = {}
+        self._path = ""
         self.reparsed = 0  # chunks parsed by the last load (the tests watch it)
+        self.moved = 0  # chunks the last load reused on other lines
 
     def load(self, text: str, path: str) -> LoadResult:
         """What ``load_text(text, path)`` returns, reusing the last version's chunks."""
         if not path.lower().endswith(".etr") or len(text) > MAX_INPUT_BYTES:
             return load_text(text, path)
+        if path != self._path:  # the spans name the file
+            self._chunks, self._path = {}, path
         paused = gc.isenabled()
         if paused:
             gc.disable()  # as load_text: many small objects, no cycles
@@ -85,36 +123,60 @@ class IncrementalLoader:
         from etrobo_dsl.lang.parser import build_strategy, parse_full
 
         starts = chunk_starts(text)
-        old, new = self._chunks, {}
-        self._chunks = new
-        self.reparsed = 0
-        items: list[Any] = []
-        diags: list[Diagnostic] = []
+        old = self._chunks
+        taken: set[int] = set()
+        placed: list[tuple[Chunk, int, str]] = []
+        self.reparsed = self.moved = 0
         line = 1
         for k, begin in enumerate(starts):
             end = starts[k + 1] if k + 1 < len(starts) else len(text)
             piece = text[begin:end]
-            key = (path, line, piece)
-            chunk = old.get(key)
+            chunk = _reusable(old.get(piece), line, taken)
             if chunk is None:
-                node, found = parse_full(piece, "items_start", path, line, 1)
+                spans: list[Span] = []
+                node, found = parse_full(piece, "items_start", path, line, 1, spans=spans)
                 if node is None:
                     # a syntax error: the whole parse reports it; the chunks of the last
-                    # version that loaded are kept for the version that mends it
-                    self._chunks = old
+                    # version that loaded are kept (unmoved) for the version that mends it
                     return None
-                chunk = (node, tuple(found))
+                chunk = Chunk(node, tuple(found), spans, line)
                 self.reparsed += 1
-            new[key] = chunk
-            items += chunk[0]
-            diags += chunk[1]
+            else:
+                taken.add(id(chunk))
+            placed.append((chunk, line, piece))
             line += piece.count("\n")
+        items: list[Any] = [x for chunk, _, _ in placed for x in chunk.items]
         heads = [i for i, x in enumerate(items) if isinstance(x, Item) and x.kind == "strategy"]
         if heads != [0]:
-            self._chunks = old
             return None  # no `strategy` first, or a second one: the whole parse says so
+        new: dict[str, list[Chunk]] = {}
+        diags: list[Diagnostic] = []
+        for chunk, at, piece in placed:
+            if chunk.line != at:
+                chunk.move_to(at)
+                self.moved += 1
+            new.setdefault(piece, []).append(chunk)
+            diags += chunk.found
+        self._chunks = new
         strategy, more = build_strategy(items, path)
         return LoadResult(strategy, tuple(diags) + tuple(more), text, path, "etr")
+
+
+def _reusable(candidates: list[Chunk] | None, line: int, taken: set[int]) -> Chunk | None:
+    """The last version's parse of this chunk text to use at ``line``: the one on that
+    line if there is one, else any not used yet. A chunk with findings stays on its
+    line (a message may quote a line number)."""
+    if not candidates:
+        return None
+    best = None
+    for c in candidates:
+        if id(c) in taken:
+            continue
+        if c.line == line:
+            return c
+        if best is None and not c.found:
+            best = c
+    return best
 
 
 __all__ = ["IncrementalLoader", "SPLIT_KEYWORDS", "chunk_starts"]

@@ -186,12 +186,14 @@ _span = fastnew.span
 
 
 def parse_full(text: str, start: str, path: str, line: int = 1, column: int = 1,
-               context: str = "") -> tuple[Any, list[Diagnostic]]:
-    """:func:`parse` without the shortcut for tiny texts."""
+               context: str = "", spans: list[ir.Span] | None = None
+               ) -> tuple[Any, list[Diagnostic]]:
+    """:func:`parse` without the shortcut for tiny texts; every span the parse makes
+    is appended to ``spans`` (the incremental loader moves them)."""
     with _lock:
         t = _get_tables()
         builder = t.builder
-        builder.reset(path, line, column)
+        builder.reset(path, line, column, spans)
         errors: list[Diagnostic] = []
         try:
             node = _drive(t, text, start, errors, context)

@@ -36,14 +36,29 @@ def is_token(x: Any) -> bool:
     return x.__class__ in TOKEN_CLASSES
 
 
+def _recording(spans: list[ir.Span]) -> Any:
+    """``fastnew.span`` that also appends each span it makes to ``spans``."""
+    new, add = fastnew.span, spans.append
+
+    def span(path: str, line: int, column: int, end_line: int, end_column: int) -> ir.Span:
+        s = new(path, line, column, end_line, end_column)
+        add(s)
+        return s
+    return span
+
+
 class IRBuilder:
     """Callbacks for lark. Set :attr:`path` and the offsets before each parse."""
 
     def __init__(self) -> None:
         self.reset("<string>")
 
-    def reset(self, path: str, line: int = 1, column: int = 1) -> None:
+    def reset(self, path: str, line: int = 1, column: int = 1,
+              spans: list[ir.Span] | None = None) -> None:
+        """Before a parse of text that starts at ``line``/``column`` of ``path``;
+        every :class:`~etrobo_dsl.ir.Span` the parse makes is appended to ``spans``."""
         self.path = path
+        self._new_span = fastnew.span if spans is None else _recording(spans)
         self.line_offset = line - 1
         self.col_offset = column - 1
         self.diagnostics: list[Diagnostic] = []
@@ -59,12 +74,12 @@ class IRBuilder:
     def span_at(self, line: int, column: int, end_line: int, end_column: int) -> ir.Span:
         a, b = self._pos(line, column)
         c, d = self._pos(end_line, end_column)
-        return fastnew.span(self.path, a, b, c, d)
+        return self._new_span(self.path, a, b, c, d)
 
     def tok_span(self, tok: Tok) -> ir.Span:
         line, col, end_line, end_col = tok.line or 1, tok.column or 1, tok.end_line or 1, tok.end_column or 1
         lo, co = self.line_offset, self.col_offset
-        return fastnew.span(self.path, line + lo, col + (co if line == 1 else 0),
+        return self._new_span(self.path, line + lo, col + (co if line == 1 else 0),
                             end_line + lo, end_col + (co if end_line == 1 else 0))
 
     def _span(self, children: list[Any]) -> ir.Span:
@@ -91,7 +106,7 @@ class IRBuilder:
             else:
                 end_line, end_col = x.span.end_line, x.span.end_column
             break
-        return fastnew.span(self.path, line, col, end_line, end_col)
+        return self._new_span(self.path, line, col, end_line, end_col)
 
     # ------------------------------------------------------------------ expressions
     def _nest(self, node: Any, span: ir.Span, *parts: Any) -> Any:

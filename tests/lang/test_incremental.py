@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import random
 from pathlib import Path
+from typing import Any
 
 import pytest
 
+from etrobo_dsl import ir
 from etrobo_dsl.lang import load_text
 from etrobo_dsl.lang.incremental import IncrementalLoader, chunk_starts
 
@@ -40,9 +43,27 @@ BASE = "\n".join([
 ]) + "\n"
 
 
+def spans(node: Any, where: str = "") -> list[tuple[str, Any]]:
+    """Every span in an IR value with where it hangs, in field order (the IR's
+    equality leaves spans out)."""
+    if isinstance(node, ir.Span):
+        return [(where, (node.file, node.line, node.column, node.end_line, node.end_column))]
+    if dataclasses.is_dataclass(node):
+        return [x for f in dataclasses.fields(node)
+                for x in spans(getattr(node, f.name), f"{where}.{f.name}")]
+    if isinstance(node, (tuple, list)):
+        return [x for i, v in enumerate(node) for x in spans(v, f"{where}[{i}]")]
+    if isinstance(node, dict):
+        return [x for k, v in node.items() for x in spans(v, f"{where}[{k!r}]")]
+    return []
+
+
 def same(loader: IncrementalLoader, text: str, path: str = PATH) -> int:
-    """Load ``text`` both ways, check the answers are equal; the chunks re-parsed."""
-    assert loader.load(text, path) == load_text(text, path)
+    """Load ``text`` both ways, check the answers are equal, spans too; the chunks
+    re-parsed."""
+    got, want = loader.load(text, path), load_text(text, path)
+    assert got == want
+    assert spans(got.strategy) == spans(want.strategy)
     return loader.reparsed
 
 
@@ -75,11 +96,19 @@ def test_edits_across_machines_and_lines_moved() -> None:
     same(loader, BASE)
     both = BASE.replace("-> s2 }", "-> s3 }")  # in every machine
     assert same(loader, both) == 3
-    # a line added at the top moves every chunk below it: each is parsed at its new line
+    # a line added at the top moves every chunk below it: only the first one (which
+    # grew) is parsed again, the others are moved to their new lines
     moved = "# new first line\n" + both
-    assert same(loader, moved) == len(chunk_starts(moved))
+    assert same(loader, moved) == 1
+    assert loader.moved == len(chunk_starts(moved)) - 1
     assert loader.load(moved, PATH).strategy.machines[2].span.line == \
         load_text(both, PATH).strategy.machines[2].span.line + 1
+    # and removed again; then lines removed and added in the middle
+    assert same(loader, both) == 1 and loader.moved == len(chunk_starts(both)) - 1
+    middle = both.replace("\nmachine m1", "\n\n\n# two more lines\nmachine m1")
+    assert same(loader, middle) == 1  # the plan ... m0 chunk grew; m1 and m2 moved
+    assert loader.moved == 2
+    assert same(loader, middle.replace("  final finish\n", "", 1)) == 1
 
 
 def test_findings_that_look_across_statements() -> None:
@@ -168,6 +197,52 @@ def test_random_line_edits_most_of_them_incremental() -> None:
         same(loader, text)
         incremental += loader.reparsed < len(chunk_starts(text))
     assert incremental > 60  # the comparisons above were mostly of the incremental path
+
+
+def test_a_chunk_with_findings_is_parsed_again_when_it_moves() -> None:
+    """The builder's message quotes a line number: a moved chunk with findings is
+    parsed at its new line; identical chunks each keep their own spans."""
+    loader = IncrementalLoader()
+    twice = BASE.replace("  state s1 { do", "  state s1 { timeout 1 s -> s2 timeout 2 s -> s2 do", 1)
+    twice += "param dup = 1 mm\nparam other = 2 mm\nparam dup = 1 mm\n"
+    at = next(n for n, line in enumerate(twice.splitlines(), 1) if "timeout 1 s" in line)
+    same(loader, twice)
+    (finding,) = loader.load(twice, PATH).diagnostics
+    assert f"the first is on line {at}" in finding.message
+    assert same(loader, "\n\n" + twice) == 2  # the first chunk and the one with the finding
+    (finding,) = loader.load("\n\n" + twice, PATH).diagnostics
+    assert f"the first is on line {at + 2}" in finding.message
+    last = twice.count("\n") + 2  # the last line of the moved text
+    assert [p.span.line for p in loader.load("\n\n" + twice, PATH).strategy.params] == \
+        [5 + 2, last - 2, last - 1, last]
+
+
+def test_random_line_moves_give_the_whole_parse() -> None:
+    """Lines added and removed at the top, between statements and inside them: most
+    chunks move rather than parse, and every span is where the whole parse puts it."""
+    rng = random.Random(1414)
+    loader = IncrementalLoader()
+    lines = (BASE + _machine(3).replace("m3", "m2") + "\n").splitlines()  # m2 twice
+    moved = 0
+    for _ in range(120):
+        kind = rng.randrange(6)
+        n = rng.randrange(len(lines))
+        if kind == 0:
+            lines.insert(0, "# on top")
+        elif kind == 1 and lines[0] in ("# on top", ""):
+            del lines[0]
+        elif kind == 2 and lines[n].startswith("machine "):
+            lines.insert(n, rng.choice(["", "# between", "req REQ03"]))
+        elif kind == 3 and lines[n].startswith("  state "):
+            lines.insert(n, rng.choice(["", "  # inside", "  state extra { do stop }"]))
+        elif kind == 4 and lines[n] in ("", "# between", "  # inside", "# on top"):
+            del lines[n]
+        elif kind == 5:
+            lines.insert(n, "")
+        text = "\n".join(lines) + "\n"
+        same(loader, text)
+        moved += loader.moved
+    assert moved > 200  # the comparisons were mostly of moved chunks
 
 
 def test_yaml_and_other_paths_load_whole() -> None:

@@ -4,10 +4,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+from lsprotocol import types
+from pytest_lsp import LanguageClient
+
+from etrobo_dsl.ir import Span
 from etrobo_dsl.lint import lint_text
-from etrobo_dsl.lsp.analysis import analyse
+from etrobo_dsl.lsp.analysis import Analysis, analyse, outline
+from tests.lsp.support import change, open_doc, position_of
 
 ROOT = Path(__file__).resolve().parents[2]
+TD = types.TextDocumentIdentifier
 
 
 def test_each_version_gets_the_whole_lint_findings(tmp_path: Path) -> None:
@@ -33,3 +40,55 @@ def test_each_version_gets_the_whole_lint_findings(tmp_path: Path) -> None:
         assert a.strategy == want.strategy, k
         assert bool(a.diagnostics) == (k not in (2, 6)), k  # the edits were seen
     assert a.loader.reparsed == 1  # only the statement whose comment changed back
+
+
+def _names(a: Analysis) -> list[tuple[object, ...]]:
+    """The index of a version: every occurrence and outline entry with its range."""
+    assert a.index is not None and not a.stale
+    def at(s: Span) -> tuple[int, int, int, int]:
+        return (s.line, s.column, s.end_line, s.end_column)
+    occ = [(o.kind, o.name, o.scope, o.definition, at(o.span)) for o in a.index.occurrences]
+    return occ + [(o.kind, o.name, o.line, o.column, o.end_line, o.end_column) for o in outline(a)]
+
+
+def test_the_index_after_lines_added_and_removed_is_the_fresh_one(tmp_path: Path) -> None:
+    """Hover, definition, references, rename and the outline read the index: after lines
+    move, it is the one a freshly opened document gets."""
+    path = str(tmp_path / "r_course.etr")
+    text = (ROOT / "strategies" / "r_course.etr").read_text(encoding="utf-8")
+    lines = text.split("\n")
+    middle = next(n for n, line in enumerate(lines) if line.startswith("machine "))
+    inside = next(n for n, line in enumerate(lines) if line.startswith("  state "))
+    steps = ["# one\n# two\n" + text, text, "\n".join(lines[:middle] + ["", "# mid"] + lines[middle:]),
+             "\n".join(lines[:inside] + ["  # inside"] + lines[inside:]), "\n" + text]
+    a = analyse(path, text)
+    _names(a)  # built, as after a hover: the next versions move the spans under it
+    for k, new in enumerate(steps):
+        a = analyse(path, new, a)
+        assert a.loader.moved > 0, k  # the moving path answered
+        assert _names(a) == _names(analyse(path, new)), k
+
+
+@pytest.mark.asyncio
+async def test_navigation_through_the_client_after_a_line_added_on_top(
+        client: LanguageClient, workdir: Path) -> None:
+    path = workdir / "r_course.etr"
+    text = path.read_text()
+    uri, _ = await open_doc(client, path)
+    new = "# a new first line\n" + text
+    assert await change(client, uri, 2, new) == []
+    use = position_of(new, "-> climb", 7)
+    loc = await client.text_document_definition_async(types.DefinitionParams(TD(uri), use))
+    assert isinstance(loc, types.Location)
+    want = position_of(new, "state climb", 6)
+    assert (loc.range.start.line, loc.range.start.character) == (want.line, want.character)
+    hover = await client.text_document_hover_async(types.HoverParams(TD(uri), use))
+    assert hover is not None and "state **climb**" in str(hover.contents)
+    edit = await client.text_document_rename_async(types.RenameParams(TD(uri), use, "mount"))
+    assert edit is not None and edit.changes is not None
+    lines = new.split("\n")
+    for e in edit.changes[uri]:  # every edit covers the word "climb" of the moved text
+        r = e.range
+        assert r.start.line == r.end.line
+        assert lines[r.start.line][r.start.character:r.end.character] == "climb"
+    assert len(edit.changes[uri]) == new.count("-> climb") + 1
