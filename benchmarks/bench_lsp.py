@@ -6,18 +6,20 @@ Starts ``etrobo-dsl lsp`` as an editor would, opens a generated 2,000-state stra
 (the one ``bench_lint.py`` lints) and the seed strategies, then sends whole-document
 changes one at a time and measures the wall time from sending each ``didChange`` to
 receiving its ``publishDiagnostics`` (the server's 30 ms debounce included), and the
-CPU time the server process spent on it (from /proc, Linux only: on a loaded machine
-the wall time also counts waiting for a core). Prints the median and the worst of
-each. The changes:
+CPU time the server process spent on it (psutil's reading of the child process: on a
+loaded machine the wall time also counts waiting for a core). Prints the median and
+the worst of each. The changes:
 
 * ``edit in a machine``: each change edits one more state's ``timeout`` (in turn in
   every machine) — typing inside a statement;
 * ``line added on top``: each change adds a comment line at the top, which moves every
-  statement below it (the server re-parses them all: the worst case);
+  statement below it (the server moves their spans rather than parsing them again);
+* ``line removed on top``: the file opens with as many comment lines as there are
+  changes and each change removes the first one;
 * the seed strategies: each change rewrites a comment line at the end.
 
 Targets (issue 14): 2,000 states within 300 ms, the seed strategies within 50 ms.
-Needs the ``[lsp]`` and ``[test]`` extras (pytest-lsp's client).
+Needs the ``[lsp]``, ``[test]`` (pytest-lsp's client) and ``[bench]`` (psutil) extras.
 """
 
 from __future__ import annotations
@@ -44,14 +46,17 @@ Edits = Callable[[int], str]
 async def measure(path: Path, text: str, edits: Edits, changes: int
                   ) -> tuple[list[float], list[float]]:
     """Wall and server CPU seconds of each change ``edits(k)``, k = 0 .. changes-1."""
+    import psutil
     from lsprotocol import types
     from pytest_lsp import client_capabilities, make_test_lsp_client
 
     client = make_test_lsp_client()
+    me = psutil.Process()
+    before = {p.pid for p in me.children()}
     await client.start_io(sys.executable, "-m", "etrobo_dsl", "lsp")
     await client.initialize_session(types.InitializeParams(
         capabilities=client_capabilities("visual-studio-code")))
-    pid = client._server.pid  # pygls's handle on the server process
+    (server,) = [p for p in me.children() if p.pid not in before]  # the one just started
     uri = path.resolve().as_uri()
     try:
         client.text_document_did_open(types.DidOpenTextDocumentParams(
@@ -61,13 +66,13 @@ async def measure(path: Path, text: str, edits: Edits, changes: int
         for k in range(changes):
             new = edits(k)
             client.diagnostics.pop(uri, None)
-            c0, t0 = _cpu(pid), time.perf_counter()
+            c0, t0 = _cpu(server), time.perf_counter()
             client.text_document_did_change(types.DidChangeTextDocumentParams(
                 text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=k + 2),
                 content_changes=[types.TextDocumentContentChangeWholeDocument(text=new)]))
             await _published(client, uri)
             times.append(time.perf_counter() - t0)
-            cpu.append(_cpu(pid) - c0)
+            cpu.append(_cpu(server) - c0)
             if client.diagnostics[uri]:
                 raise SystemExit(f"{path.name}: the edit made findings; the benchmark's edits "
                                  "must keep the file clean")
@@ -76,13 +81,10 @@ async def measure(path: Path, text: str, edits: Edits, changes: int
         await client.shutdown_session()
 
 
-def _cpu(pid: int) -> float:
-    """User + system CPU seconds of process ``pid`` so far (NaN without /proc)."""
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except OSError:
-        return float("nan")
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+def _cpu(process) -> float:  # type: ignore[no-untyped-def]
+    """User + system CPU seconds of a ``psutil.Process`` so far."""
+    times = process.cpu_times()
+    return float(times.user + times.system)
 
 
 def in_machines(text: str) -> Edits:
@@ -106,6 +108,10 @@ def in_machines(text: str) -> Edits:
     return edit
 
 
+def _lines_on_top(n: int) -> str:
+    return "".join(f"# line {j}\n" for j in range(n))
+
+
 async def _published(client, uri: str) -> None:  # type: ignore[no-untyped-def]
     from lsprotocol import types
 
@@ -114,7 +120,7 @@ async def _published(client, uri: str) -> None:  # type: ignore[no-untyped-def]
             client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS), 60)
 
 
-def in_process(text: str, path: str, changes: int) -> None:
+def in_process(text: str, path: str, changes: int, edits: Edits, label: str) -> None:
     """The same edits linted in this process, whole and through the server's
     incremental loader, alternately (CPU time: the ratio is the figure)."""
     import gc
@@ -122,7 +128,7 @@ def in_process(text: str, path: str, changes: int) -> None:
     from etrobo_dsl.lang.incremental import IncrementalLoader
     from etrobo_dsl.lint import lint_text
 
-    edits, loader = in_machines(text), IncrementalLoader()
+    loader = IncrementalLoader()
     loader.load(text, path)
     whole, incremental = [], []
     for k in range(changes):
@@ -139,7 +145,7 @@ def in_process(text: str, path: str, changes: int) -> None:
         whole.append(t1 - t0)
         incremental.append(t2 - t1)
     w, i = statistics.median(whole), statistics.median(incremental)
-    print(f"  in-process lint CPU per edit in a machine: whole {w * 1000:.0f} ms, incremental "
+    print(f"  in-process lint CPU per {label}: whole {w * 1000:.0f} ms, incremental "
           f"{i * 1000:.0f} ms ({i / w:.2f} of the whole; same findings)", flush=True)
 
 
@@ -154,12 +160,16 @@ def main() -> int:
         big = Path(tmp) / "big.etr"
         text = generate_etr(args.states)
         big.write_text(text)
-        in_process(text, str(big), args.changes)
+        in_process(text, str(big), args.changes, in_machines(text), "edit in a machine")
+        in_process(text, str(big), args.changes, lambda k: _lines_on_top(k + 1) + text,
+                   "line added on top")
         label = f"{args.states} states"
         cases: list[tuple[str, Path, str, Edits, float]] = [
             (f"{label}, edit in a machine", big, text, in_machines(text), 0.300),
             (f"{label}, line added on top", big, text,
-             lambda k: "".join(f"# line {j}\n" for j in range(k + 1)) + text, 0.300)]
+             lambda k: "".join(f"# line {j}\n" for j in range(k + 1)) + text, 0.300),
+            (f"{label}, line removed on top", big, _lines_on_top(args.changes) + text,
+             lambda k: _lines_on_top(args.changes - 1 - k) + text, 0.300)]
         for name in ("r_course.etr", "l_course.etr"):
             seed = (ROOT / "strategies" / name).read_text()
             cases.append((name, ROOT / "strategies" / name, seed,
