@@ -47,7 +47,7 @@ Passing example (yaml):
 
 from __future__ import annotations
 
-from typing import Iterable, Iterator
+from typing import Any, Callable, Iterable, Iterator
 
 from etrobo_dsl.diagnostics import Diagnostic, Severity
 from etrobo_dsl.ir import Section, Span
@@ -71,21 +71,22 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     yield from _dups("plan item", ((i.name if isinstance(i, Section) else i.label, i.span)
                                    for i in st.plan), "the plan")
     for m in st.machines:
-        yield from _dups("state", ((s.name, ctx.word_span(s.span, s.name) or s.span)
-                                   for s in m.states), f"machine '{m.name}'")
+        yield from _dups("state", ((s.name, s) for s in m.states), f"machine '{m.name}'",
+                         lambda s: ctx.word_span(s.span, s.name) or s.span)
         yield from _dups("parameter", ((p.name, p.span) for p in m.params),
                          f"machine '{m.name}'")
 
 
-def _dups(what: str, items: Iterable[tuple[str, Span | None]], owner: str = "the strategy"
-          ) -> Iterator[Diagnostic]:
-    """One finding per later definition: "state 'go' is defined twice in machine 'm'"."""
-    first: dict[str, Span | None] = {}
-    for name, span in items:
+def _dups(what: str, items: Iterable[tuple[str, Any]], owner: str = "the strategy",
+          span_of: Callable[[Any], Span | None] = lambda span: span) -> Iterator[Diagnostic]:
+    """One finding per later definition: "state 'go' is defined twice in machine 'm'".
+    ``span_of`` finds where a definition is written, for the duplicates only."""
+    first: dict[str, Any] = {}
+    for name, item in items:
         if name not in first:
-            first[name] = span
+            first[name] = item
             continue
-        where = first[name]
+        where, span = span_of(first[name]), span_of(item)
         yield Diagnostic(CODE, NAME, SEVERITY, f"{what} '{name}' is defined twice in {owner}",
                          span,
                          f"first defined at line {where.line}; rename one" if where

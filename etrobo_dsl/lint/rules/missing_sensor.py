@@ -35,9 +35,9 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     robot = ctx.robot
     if robot is None:
         return
-    have = set(robot.sensors)
+    have, drive = set(robot.sensors), robot.drive
     for node, prim, _machine in ctx.primitive_nodes:
-        if robot.drive not in prim.drives:
+        if drive not in prim.drives:
             continue  # a primitive of another drive: wrong-drive reports it
         missing = [s for s in prim.sensors if s not in have]
         if missing:

@@ -66,8 +66,9 @@ def check(ctx: LintContext) -> Iterator[Diagnostic]:
     robot = ctx.robot
     if robot is None:
         return
+    drive = robot.drive
     for node, prim, machine in ctx.primitive_nodes:
-        if robot.drive not in prim.drives:
+        if drive not in prim.drives:
             yield Diagnostic(CODE, NAME, SEVERITY,
                              f"{prim.name} is for {_KIND.get(prim.drives[0], prim.drives[0])}; robot "
                              f"'{robot.name}' is {_KIND.get(robot.drive, robot.drive)}",
