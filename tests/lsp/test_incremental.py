@@ -9,6 +9,7 @@ from lsprotocol import types
 from pytest_lsp import LanguageClient
 
 from etrobo_dsl.ir import Span
+from etrobo_dsl.lang import convert_source, load_text
 from etrobo_dsl.lint import lint_text
 from etrobo_dsl.lsp.analysis import Analysis, analyse, outline
 from tests.lsp.support import change, open_doc, position_of
@@ -53,7 +54,7 @@ def _names(a: Analysis) -> list[tuple[object, ...]]:
 
 def test_the_index_after_lines_added_and_removed_is_the_fresh_one(tmp_path: Path) -> None:
     """Hover, definition, references, rename and the outline read the index: after lines
-    move, it is the one a freshly opened document gets."""
+    move, it is the one a freshly opened document gets; so is the conversion."""
     path = str(tmp_path / "r_course.etr")
     text = (ROOT / "strategies" / "r_course.etr").read_text(encoding="utf-8")
     lines = text.split("\n")
@@ -67,6 +68,10 @@ def test_the_index_after_lines_added_and_removed_is_the_fresh_one(tmp_path: Path
         a = analyse(path, new, a)
         assert a.loader.moved > 0, k  # the moving path answered
         assert _names(a) == _names(analyse(path, new)), k
+        # "convert to the other syntax" places the comments by the strategy's spans
+        assert a.strategy is not None
+        assert convert_source(a.strategy, new, "etr", "yaml", path) == \
+            convert_source(load_text(new, path).strategy, new, "etr", "yaml", path), k
 
 
 @pytest.mark.asyncio
