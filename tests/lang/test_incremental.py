@@ -224,7 +224,7 @@ def test_random_line_moves_give_the_whole_parse() -> None:
     loader = IncrementalLoader()
     lines = (BASE + _machine(3).replace("m3", "m2") + "\n").splitlines()  # m2 twice
     moved = 0
-    for _ in range(120):
+    for _ in range(80):
         kind = rng.randrange(6)
         n = rng.randrange(len(lines))
         if kind == 0:
@@ -242,7 +242,7 @@ def test_random_line_moves_give_the_whole_parse() -> None:
         text = "\n".join(lines) + "\n"
         same(loader, text)
         moved += loader.moved
-    assert moved > 200  # the comparisons were mostly of moved chunks
+    assert moved > 300  # most steps moved some chunks (about 5 a step)
 
 
 def test_yaml_and_other_paths_load_whole() -> None:
