@@ -167,7 +167,7 @@ def main() -> int:
         cases: list[tuple[str, Path, str, Edits, float]] = [
             (f"{label}, edit in a machine", big, text, in_machines(text), 0.300),
             (f"{label}, line added on top", big, text,
-             lambda k: "".join(f"# line {j}\n" for j in range(k + 1)) + text, 0.300),
+             lambda k: _lines_on_top(k + 1) + text, 0.300),
             (f"{label}, line removed on top", big, _lines_on_top(args.changes) + text,
              lambda k: _lines_on_top(args.changes - 1 - k) + text, 0.300)]
         for name in ("r_course.etr", "l_course.etr"):
