@@ -41,7 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--search-limit", type=float, default=16.0, metavar="K",
                         help="move an item at most K knife-edge thresholds from its current value "
                              "(steps 1, 2, 4 ... K; default 16: 160 mm, 48 deg, 160 %%)")
-    parser.add_argument("--strict", action="store_true", help="exit 1 when an item is knife-edge")
+    parser.add_argument("--strict", action="store_true", help="exit 1 when an item is knife-edge (a narrow window its "
+                             "'# etrobo: narrow[NAME] REASON' comment explains is not)")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
                         help="base seed, 0 or more; every probe uses the same trial seeds (default 0)")
@@ -185,6 +186,7 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.cli.cmd_trials import check_course, lint_or_report, prepare
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
+    from etrobo_dsl.lang.narrow import explain
     from etrobo_dsl.trials.robot_items import robot_items
     from etrobo_dsl.trials.robustness import collect_items, find_window, format_report, select, window_json
 
@@ -213,13 +215,15 @@ def run(args: argparse.Namespace) -> int:
     if not items:
         raise UsageError(f"{path}: no param, numeric literal or robot value to probe",
                          hint="drop --no-literals or --no-robot")
+    explained, warnings = explain(lint.strategy, path.read_text(encoding="utf-8"), items)
     rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
                 prober = Prober(args, path, sets, randomize, engine, Path(tmp))
                 for item in items:
-                    rows.append(window_json(find_window(item, prober, knife, args.search_limit), knife))
+                    window = find_window(item, prober, knife, args.search_limit)
+                    rows.append(window_json(window, knife, explained.get(item.name)))
                 print(f"etrobo-dsl: {len(items)} items, {len(prober.seen)} settings probed, "
                       f"{prober.trials_run} trials run", file=sys.stderr)
         except KeyboardInterrupt:
@@ -234,7 +238,7 @@ def run(args: argparse.Namespace) -> int:
         plot_windows(args.plot, rows, title)
     if args.format == "json":
         print(json.dumps({"strategy": str(path), "trials": args.trials, "target": args.target,
-                          "knife_edge": knife, "items": rows}, indent=2))
+                          "knife_edge": knife, "items": rows, "warnings": warnings}, indent=2))
     else:
-        print(format_report(rows, title))
+        print(format_report(rows, title, warnings))
     return 1 if args.strict and any(r["knife_edge"] for r in rows) else 0

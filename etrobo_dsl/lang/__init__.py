@@ -185,6 +185,12 @@ def convert_source(strategy: Strategy, source: str, source_syntax: str, target: 
     from etrobo_dsl.lang.convert_comments import convert_with_comments
 
     text = convert_with_comments(strategy, source, source_syntax, target)
+    if "narrow" in source:  # explained narrow windows stay on their literals' lines
+        from etrobo_dsl.lang.narrow import keep_explanations
+
+        back = load_text(text, path, target)
+        if back.strategy is not None:
+            text = keep_explanations(strategy, source, text, back.strategy)
     check_same_meaning(strategy, text, target, path)
     return text
 

@@ -321,8 +321,15 @@ def knife_edge(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> bool:
     return low_tight or high_tight
 
 
-def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> dict[str, Any]:
+def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE,
+                explained: str | None = None) -> dict[str, Any]:
+    """The report's row of ``window``. ``explained`` is the reason of the literal's
+    ``# etrobo: narrow[...]`` comment (:mod:`etrobo_dsl.lang.narrow`): a narrow window
+    it explains is not knife-edge (unless the item fails where it stands), and an
+    explanation of a window that is not narrow is stale."""
     it = window.item
+    narrow = knife_edge(window, knife)
+    passes = bool(window.current and window.current.passed)
     return {
         "item": it.name, "kind": it.kind, "value": it.value, "unit": it.unit,
         "passes_now": bool(window.current and window.current.passed),
@@ -332,7 +339,10 @@ def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> dict
         "low": window.low, "high": window.high, "margin": window.margin,
         "low_is_range_end": window.low_bound, "high_is_range_end": window.high_bound,
         "beyond_low": window.low_reason, "beyond_high": window.high_reason,
-        "threshold": threshold(it, knife), "knife_edge": knife_edge(window, knife),
+        "threshold": threshold(it, knife),
+        "knife_edge": narrow and (explained is None or not passes),
+        "narrow": narrow, "explained": explained,
+        "stale_explanation": explained is not None and not narrow,
         "probes": [{"value": p.value, "passed": p.passed, "rate": p.rate, "trials": p.trials}
                    for p in window.probes],
     }
@@ -344,7 +354,7 @@ def _end(at_end: bool, reason: str) -> str:
     return " (search limit)" if reason else " (range end)"
 
 
-def format_report(rows: Sequence[Mapping[str, Any]], title: str) -> str:
+def format_report(rows: Sequence[Mapping[str, Any]], title: str, warnings: Sequence[str] = ()) -> str:
     from etrobo_dsl.textsafe import escape_controls
 
     out = [escape_controls(title)]
@@ -358,12 +368,22 @@ def format_report(rows: Sequence[Mapping[str, Any]], title: str) -> str:
             continue
         lo = format_value(r["low"], unit) + _end(r["low_is_range_end"], r["beyond_low"])
         hi = format_value(r["high"], unit) + _end(r["high_is_range_end"], r["beyond_high"])
-        flag = "KNIFE-EDGE " if r["knife_edge"] else ""
+        why = r.get("explained")
+        flag = "KNIFE-EDGE " if r["knife_edge"] else (
+            f"narrow (explained: {escape_controls(why)}) " if r.get("narrow") else "")
         out.append(f"  {flag}{name} = {now}: window {lo} .. {hi}, margin "
                    f"{format_value(r['margin'], unit)} ({len(r['probes']) + 1} probes)")
+        if r.get("stale_explanation"):
+            out.append(f"      warning: stale explanation: the margin reaches the threshold "
+                       f"{format_value(r['threshold'], unit)}; drop its '# etrobo: narrow' comment")
         for side, key in (("below", "beyond_low"), ("above", "beyond_high")):
             if r[key]:
                 out.append(f"      {side}: {escape_controls(r[key])}")
+    out.extend(f"  warning: {escape_controls(w)}" for w in warnings)
     flagged = sum(1 for r in rows if r["knife_edge"])
-    out.append(f"{len(rows)} items, {flagged} knife-edge")
+    explained = sum(1 for r in rows if r.get("narrow") and not r["knife_edge"])
+    stale = sum(1 for r in rows if r.get("stale_explanation"))
+    tail = f", {explained} narrow (explained)" if explained else ""
+    tail += f", {stale} stale explanation{'s' if stale != 1 else ''}" if stale else ""
+    out.append(f"{len(rows)} items, {flagged} knife-edge{tail}")
     return "\n".join(out)

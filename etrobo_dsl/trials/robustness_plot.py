@@ -4,7 +4,7 @@ One row per item. The x axis is the move from the current value in multiples of 
 item's knife-edge threshold (10 mm, 3 deg, 10 % of the value), so items of every unit
 share it; the band between -1 and +1 is the knife-edge zone. A bar is the window; an
 edge that fails ends in a bar, an edge that is a range end or the search limit in an
-arrow; a knife-edge item is red, and one that fails where it stands is a red cross at 0.
+arrow; a knife-edge item is red, an explained narrow one orange, and one that fails where it stands is a red cross at 0.
 matplotlib runs headless (Agg) and is imported only when a plot is asked for.
 """
 
@@ -43,7 +43,7 @@ def plot_windows(path: str | Path, rows: Sequence[Mapping[str, Any]], title: str
     labels = []
     for y, r in enumerate(rows):
         t = r["threshold"] or 1.0
-        colour = "tab:red" if r["knife_edge"] else "tab:blue"
+        colour = "tab:red" if r["knife_edge"] else "tab:orange" if r.get("narrow") else "tab:blue"
         labels.append(f"{escape_controls(short_name(str(r['item'])))} = {format_value(r['value'], r['unit'])}")
         if not r["passes_now"] or r["low"] is None or r["high"] is None:
             ax.plot([0], [y], marker="x", color="tab:red", markersize=9, mew=2)
@@ -58,7 +58,7 @@ def plot_windows(path: str | Path, rows: Sequence[Mapping[str, Any]], title: str
     ax.set_ylim(len(rows) - 0.5, -0.5)
     ax.set_xlabel("move from the current value, in knife-edge thresholds\n"
                   "bar: the window;  |: fails beyond;  < >: range end or search limit;  "
-                  "grey: the knife-edge zone;  red: knife-edge",
+                  "grey: the knife-edge zone;  red: knife-edge;  orange: narrow, explained",
                   fontsize="small")
     ax.axvline(0, color="black", linewidth=0.8)
     ax.grid(True, axis="x", alpha=0.3)
