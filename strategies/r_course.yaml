@@ -174,9 +174,9 @@ machines:
           # the crossbar is one line width (20 mm) deep, so a short run of deep black; the
           # sensor reaches it ~200 mm after the climb, and crossing the line at an angle
           # before that can look like a T, hence the guard. The length cannot have ±10 mm of
-          # margin: crossing the 20 mm bar gives only 15-20 mm of deep black, and near 0 any
-          # dark speck reads as the T (robustness: 5..15 mm pass, 0 and 20 mm fall later)
-          - when: t_junction(length=10 mm)
+          # margin (robustness: 5..15 mm pass, 0 and 20 mm fall later), as the comment at the
+          # end of the line tells the robustness report
+          - when: t_junction(length=10 mm)  # etrobo: narrow[length] crossing the 20 mm crossbar gives only 15-20 mm of deep black, and near 0 any dark speck reads as the T
             if: distance >= 150 mm
             goto: back
             effect: [stop()]
@@ -230,12 +230,18 @@ machines:
         # (13550 keeps the odometry reading a little short, as those positions assume)
         entry: [reanchor(course_distance=13550 mm)]
         # the circle ends ~12 deg short of leg 2's heading with the sensor ~50 mm left of
-        # the line: a short trace turns the robot onto it before the straight. Its length
-        # is counted from the state's start, not as a course distance: a course distance
-        # tied it to the re-anchor above, and the pair cleared only 13545..13565 mm
+        # the line: a short trace turns the robot onto it before the straight, which holds
+        # the heading the trace leaves. The trace ends at a heading (turned 18.5 deg since
+        # the circle), not after a length: the length cleared only 35..50 mm (the heading
+        # it left turns ~0.4 deg per mm), the heading clears 15.5..21.5 deg, ±3 deg
+        # (robustness -n 10), wherever the circle ended. Beyond either edge the
+        # Shinkansen's stops, counted from the re-anchor above, fall on a track (touched
+        # the train): the platform between the tracks leaves the robot ~110 mm of slack
         do: line_trace(edge=left, profile=on_board)
         transitions:
-          - when: distance >= 45 mm  # 35..50 mm clear: shorter stops short of the heading, longer overshoots it
+          - when: heading >= 18.5 deg
+            goto: step_down
+          - when: distance >= 80 mm  # a guard: the heading comes after ~45 mm
             goto: step_down
         req: [REQ01-13]
       step_down:
