@@ -231,17 +231,15 @@ machines:
         entry: [reanchor(course_distance=13550 mm)]
         # the circle ends ~12 deg short of leg 2's heading with the sensor ~50 mm left of
         # the line: a short trace turns the robot onto it before the straight, which holds
-        # the heading the trace leaves. The trace ends at a heading (turned 18.5 deg since
-        # the circle), not after a length: the length cleared only 35..50 mm (the heading
-        # it left turns ~0.4 deg per mm), the heading clears 15.5..21.5 deg, ±3 deg
-        # (robustness -n 10), wherever the circle ended. Beyond either edge the
-        # Shinkansen's stops, counted from the re-anchor above, fall on a track (touched
-        # the train): the platform between the tracks leaves the robot ~110 mm of slack
+        # the heading the trace leaves (~0.4 deg per mm of trace). Its length is counted
+        # from the state's start, not as a course distance: a course distance tied it to
+        # the re-anchor above, and the pair cleared only 13545..13565 mm. Beyond either
+        # edge of its window (35..50 mm) a Shinkansen stop, counted from that re-anchor,
+        # falls on a track (touched the train). Ending the trace at a heading instead
+        # (turned 18.5 deg: 15.5..21.5 deg clear) halved the tread's window
         do: line_trace(edge=left, profile=on_board)
         transitions:
-          - when: heading >= 18.5 deg
-            goto: step_down
-          - when: distance >= 80 mm  # a guard: the heading comes after ~45 mm
+          - when: distance >= 45 mm  # etrobo: narrow[distance] the heading it leaves sets where the Shinkansen's stops fall, and the platform between the tracks leaves the robot ~110 mm of slack
             goto: step_down
         req: [REQ01-13]
       step_down:
