@@ -236,7 +236,7 @@ machines:
         # the re-anchor above, and the pair cleared only 13545..13565 mm. Beyond either
         # edge of its window (35..50 mm) a Shinkansen stop, counted from that re-anchor,
         # falls on a track (touched the train). Ending the trace at a heading instead
-        # (turned 18.5 deg: 15.5..21.5 deg clear) halved the tread's window
+        # (turned 18.5 deg: 15.5..21.5 deg clear) narrowed the tread's window (docs/experiments.md)
         do: line_trace(edge=left, profile=on_board)
         transitions:
           - when: distance >= 45 mm  # etrobo: narrow[distance] the heading it leaves sets where the Shinkansen's stops fall, and the platform between the tracks leaves the robot ~110 mm of slack

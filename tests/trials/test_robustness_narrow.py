@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from etrobo_dsl.cli.main import main
-from etrobo_dsl.lang import convert_source, load_text
+from etrobo_dsl.lang import convert_source, format_source, load_text
 from etrobo_dsl.lang.narrow import explain, find_explanations, literal_names
 from etrobo_dsl.trials.robustness import Item, Probe, collect_items, find_window, format_report, window_json
 
@@ -123,6 +123,7 @@ def test_convert_keeps_the_explanation_on_its_literals_line_both_ways() -> None:
     # the transition is four YAML lines; the comment is on the one with the literal
     assert "- when: t_junction(length=10 mm)  # etrobo: narrow[length] bar\n" in yaml_text
     assert yaml_text.count("etrobo: narrow") == 1
+    assert "stop()  # etrobo: narrow[length] bar\n" in format_source(MACHINE, "m.etr")  # fmt keeps it
     back = convert_source(load_text(yaml_text, "m.yaml").strategy, yaml_text, "yaml", "etr", "m.etr")
     assert "-> b / stop()  # etrobo: narrow[length] bar\n" in back
     for text, name in ((MACHINE, "m.etr"), (yaml_text, "m.yaml")):
