@@ -215,7 +215,7 @@ def run(args: argparse.Namespace) -> int:
     if not items:
         raise UsageError(f"{path}: no param, numeric literal or robot value to probe",
                          hint="drop --no-literals or --no-robot")
-    explained, warnings = explain(lint.strategy, path.read_text(encoding="utf-8"), items)
+    explained, warnings = explain(lint.strategy, path.read_text(encoding="utf-8"), items, str(path))
     rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:

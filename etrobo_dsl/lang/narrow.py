@@ -38,8 +38,9 @@ class Explanation:
     reason: str
 
 
-def find_explanations(source: str) -> tuple[list[Explanation], list[str]]:
-    """Every well-formed explanation of ``source`` and a warning for each malformed one."""
+def find_explanations(source: str, path: str = "") -> tuple[list[Explanation], list[str]]:
+    """Every well-formed explanation of ``source`` and a warning for each malformed one
+    (located ``PATH:LINE``, or ``line LINE`` without a path)."""
     found: list[Explanation] = []
     bad: list[str] = []
     if "narrow" not in source:
@@ -54,7 +55,7 @@ def find_explanations(source: str) -> tuple[list[Explanation], list[str]]:
         reason = m.group(2).strip().lstrip(_LEAD).strip()
         if not names or not reason:
             missing = "the literal's NAME" if not names else "a reason"
-            bad.append(f"line {number}: '# etrobo: narrow' without {missing} (expected '{FORM}')")
+            bad.append(f"{_at(path, number)}: '# etrobo: narrow' without {missing} (expected '{FORM}')")
             continue
         found.append(Explanation(number, names, reason))
     return found, bad
@@ -92,11 +93,16 @@ def literal_names(strategy: Strategy) -> dict[tuple[int, int], str]:
     return out
 
 
-def explain(strategy: Strategy, source: str, items: Sequence[Any]) -> tuple[dict[str, str], list[str]]:
+def _at(path: str, line: int) -> str:
+    return f"{path}:{line}" if path else f"line {line}"
+
+
+def explain(strategy: Strategy, source: str, items: Sequence[Any],
+            path: str = "") -> tuple[dict[str, str], list[str]]:
     """(item name -> reason, warnings): the explained items among ``items`` (params and
     literals; see :func:`etrobo_dsl.trials.robustness.collect_items`) and a warning for
     every malformed explanation or one that names no literal or param on its line."""
-    found, warnings = find_explanations(source)
+    found, warnings = find_explanations(source, path)
     names = literal_names(strategy)
     by_line: dict[int, list[tuple[str, str]]] = {}  # line -> (its name, item name)
     for line_col, name in names.items():
@@ -115,7 +121,7 @@ def explain(strategy: Strategy, source: str, items: Sequence[Any]) -> tuple[dict
         for wanted in ex.names:
             if not any(name == wanted for name, _ in here):
                 known = ", ".join(sorted({n for n, _ in here})) or "none"
-                warnings.append(f"line {ex.line}: '# etrobo: narrow[{wanted}]' names no literal or param "
+                warnings.append(f"{_at(path, ex.line)}: '# etrobo: narrow[{wanted}]' names no literal or param "
                                 f"on its line (names here: {known})")
         for (line, col), name in names.items():
             if line == ex.line and name in ex.names and (line, col) in item_of:

@@ -42,6 +42,7 @@ def test_the_comment_names_the_literal_it_explains() -> None:
     assert marked == {text.splitlines()[3].index("40 mm") + 1}  # distance=40 mm, not steer's 5 deg
     assert warnings == ["line 5: '# etrobo: narrow[nope]' names no literal or param on its line "
                         "(names here: distance)"]
+    assert explain(strategy, text, items, "s.etr")[1][0].startswith("s.etr:5: '# etrobo: narrow[nope]'")
 
 
 def test_a_comment_without_a_name_or_a_reason_is_a_warning() -> None:
@@ -66,6 +67,8 @@ def test_an_explained_narrow_window_is_not_knife_edge_and_a_stale_one_warns() ->
     assert "KNIFE-EDGE" not in text
     assert "warning: stale explanation" in text and "  warning: line 9: something" in text
     assert text.endswith("2 items, 0 knife-edge, 1 narrow (explained), 1 stale explanation")
+    shown = format_report([window_json(narrow, explained="bar\x1b[2J")], "t", ["line 1: \x1b[2J"])
+    assert "\x1b" not in shown  # the user's text reaches the terminal escaped
 
 
 def _where(text: str) -> str:
