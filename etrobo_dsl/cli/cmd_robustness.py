@@ -41,7 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--search-limit", type=float, default=16.0, metavar="K",
                         help="move an item at most K knife-edge thresholds from its current value "
                              "(steps 1, 2, 4 ... K; default 16: 160 mm, 48 deg, 160 %%)")
-    parser.add_argument("--strict", action="store_true", help="exit 1 when an item is knife-edge (a narrow window its "
+    parser.add_argument("--strict", action="store_true",
+                        help="exit 1 when an item is knife-edge (a narrow window its "
                              "'# etrobo: narrow[NAME] REASON' comment explains is not)")
     parser.add_argument("--course", metavar="COURSE", help="course to run on (default: the strategy's)")
     parser.add_argument("--seed", type=seed_value, default=0, metavar="N",
@@ -184,9 +185,9 @@ class Prober:
 
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.cli.cmd_trials import check_course, lint_or_report, prepare
+    from etrobo_dsl.lang.narrow import explain
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
-    from etrobo_dsl.lang.narrow import explain
     from etrobo_dsl.trials.robot_items import robot_items
     from etrobo_dsl.trials.robustness import collect_items, find_window, format_report, select, window_json
 

@@ -4,8 +4,8 @@ One row per item. The x axis is the move from the current value in multiples of 
 item's knife-edge threshold (10 mm, 3 deg, 10 % of the value), so items of every unit
 share it; the band between -1 and +1 is the knife-edge zone. A bar is the window; an
 edge that fails ends in a bar, an edge that is a range end or the search limit in an
-arrow; a knife-edge item is red, an explained narrow one orange, and one that fails where it stands is a red cross at 0.
-matplotlib runs headless (Agg) and is imported only when a plot is asked for.
+arrow; a knife-edge item is red, an explained narrow one orange, and one that fails
+where it stands is a red cross at 0. matplotlib runs headless (Agg) and is imported only when a plot is asked for.
 """
 
 from __future__ import annotations
