@@ -389,9 +389,15 @@ machines:
             goto: exit_curve
             effect: [reanchor(course_distance=11250 mm)]
         req: [REQ01-20]
-      # the board profile to the curve's end (as before the hardening)
+      # the board profile to the curve's end. The grey marker at s 11500..11540 (L.yaml: 40 mm
+      # wide, half way between black and white) lies just past the curve, where the robot
+      # still heads ~30 deg left of the line (its sensor is 230 mm ahead of the rear axle):
+      # with the threshold at the calibration's 50 % the grey read as the edge, the trace
+      # went straight on across it and left it on the white right of the line, then turned
+      # away and circled (2/120 at seed 3000, ~1/30 at seeds 1000 and 5000, simulated).
+      # At 70 % the grey reads as the line, so the trace keeps turning left over it
       exit_curve:
-        do: line_trace(edge=left, profile=board)
+        do: line_trace(edge=left, profile=board, threshold=70 %)
         transitions:
           - when: course_distance >= 11690 mm
             goto: to_space

@@ -4,7 +4,9 @@
   turned away and circled off the mat; ``pickup`` notices the turn and swings back;
 - the right-angle parking with the motor time constant at 0.04 s and 0.08 s instead of
   the profile's 0.06 s: the re-anchor at the curve's end (heading -85 deg) moved the turn
-  by ~150 mm; the re-anchor now sits mid-curve.
+  by ~150 mm; the re-anchor now sits mid-curve;
+- the grey marker just past the parking curve: read as the line's edge, the trace went
+  straight across it and off the line's right side; it now reads as the line.
 """
 
 from __future__ import annotations
@@ -61,3 +63,17 @@ def test_parking_survives_a_faster_or_slower_motor(tmp_path: Path, time_constant
         if not parking["cleared"]:
             missed.append((i, parking.get("why")))
     assert not missed, missed
+
+
+@pytest.mark.parametrize("base_seed, trial", [(3000, 16), (5000, 29)])
+def test_the_grey_marker_after_the_parking_curve_keeps_the_trace_turning(base_seed: int,
+                                                                          trial: int) -> None:
+    """Whole randomized runs whose trace, before the fix, crossed the grey marker at s
+    11500 still heading ~30 deg left of the line, came off it on the white right of the
+    line and circled: not stopped inside the space."""
+    from etrobo_dsl.trials.spec import trial_seed
+
+    r = simulate(L, seed=trial_seed(base_seed, trial), randomize="all")
+    assert r["failure"] is None, r["failure"]
+    parking = _section(r, "right_angle_parking")
+    assert parking["cleared"], parking.get("why")
