@@ -245,9 +245,13 @@ machines:
     states:
       # the left curve r 250 (s 6041..6434) is at the limit of what the sensor, 230 mm
       # ahead of the rear axle, can follow: a stiffer, slower profile on the curve's outer
-      # (right) edge, which also catches the overshoot at the curve's exit
+      # (right) edge, which also catches the overshoot at the curve's exit. The grey marker
+      # at s 6500..6540 (L.yaml) comes 66 mm after the curve, where the robot still heads
+      # ~30 deg left of the line: at the calibration's 50 % the grey read as white, the
+      # trace kept turning left across the line onto its inner side and circled there
+      # (trial 11 of seed 1000, 17 of seed 2000, simulated); at 70 % it reads as the line
       to_curve:
-        do: line_trace(edge=right, profile=tight)
+        do: line_trace(edge=right, profile=tight, threshold=70 %)
         transitions:
           - when: course_distance >= 6450 mm
             goto: approach
