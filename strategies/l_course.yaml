@@ -83,9 +83,14 @@ plan:
     do: line_trace(edge=left, profile=curve)
     until: course_distance >= 3900 mm
     req: [REQ02-06, REQ02-09]
-  # the sharp-curve profile's lower speed (65 %) to slow down before the bridge
+  # the sharp-curve profile's lower speed (65 %) to slow down before the bridge. The
+  # grey marker at s 4800..4840 (L.yaml) comes 35 mm after the curve, where the robot
+  # still heads ~10 deg left of the line: read as the edge (the calibration's 50 %),
+  # the trace went straight across it, came off on the white right of the line and
+  # circled (1/120 at seed 3000, simulated); at 70 % it reads as the line, and the trace
+  # keeps turning left over it (as past the r 250 curve and the parking curve)
   - section: to_bridge
-    do: line_trace(edge=left, profile=sharp)
+    do: line_trace(edge=left, profile=sharp, threshold=70 %)
     until: course_distance >= 4700 mm
     budget: 15 s
     req: [REQ02-06, REQ02-09]

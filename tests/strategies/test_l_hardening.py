@@ -8,7 +8,8 @@
 - the grey marker just past the parking curve: read as the line's edge, the trace went
   straight across it and off the line's right side; it now reads as the line;
 - the grey marker just past the r 250 curve: read as white, the right-edge trace turned
-  left across the line and circled inside the curve; it now reads as the line too.
+  left across the line and circled inside the curve; it now reads as the line too (and
+  past the first curve, before the bridge).
 """
 
 from __future__ import annotations
@@ -67,12 +68,13 @@ def test_parking_survives_a_faster_or_slower_motor(tmp_path: Path, time_constant
     assert not missed, missed
 
 
-@pytest.mark.parametrize("base_seed, trial", [(3000, 16), (5000, 29), (1000, 11)])
+@pytest.mark.parametrize("base_seed, trial", [(3000, 16), (5000, 29), (1000, 11), (3000, 108)])
 def test_a_grey_marker_after_a_curve_reads_as_the_line(base_seed: int, trial: int) -> None:
     """Whole randomized runs whose trace, before the fix, crossed a grey marker just past
     a curve still heading ~30 deg left of the line and came off it on the wrong side:
     at s 11500 (seeds 3000 and 5000: not stopped inside the parking space) and at s 6500
-    (seed 1000: circled inside the r 250 curve, area II not reached)."""
+    (seed 1000: circled inside the r 250 curve, area II not reached) and at s 4800
+    (seed 3000, trial 108: circled before the bridge, course-out)."""
     from etrobo_dsl.trials.spec import trial_seed
 
     r = simulate(L, seed=trial_seed(base_seed, trial), randomize="all")
