@@ -385,9 +385,9 @@ machines:
       # (s 10952..11423) turns the robot 90 deg: re-anchor in its middle, at odometry heading
       # -45 deg (rear axle at s ~11250), where the heading changes a degree every 5 mm (the
       # seed's -85 deg, at the curve's end, is ~20 mm a degree: with the motor time constant
-      # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). The robustness
-      # windows of -45 deg (-60 .. -43.5) and of bridge_trace (595 .. 725 mm) end where this
-      # trace loses the curve's line in 2 of 10 runs (simulated), not at their own limits
+      # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). Its robustness
+      # window is -60 .. -34.5 deg (10 trials a probe, seed 4, simulated); it was -60 .. -43.5
+      # while the trace past the curve lost the line on the grey marker (exit_curve)
       approach:
         # the slow, damped board profile: `slow` lost the curve's inner edge in some runs,
         # and `tight` (30 %) let the sensor cut across the line at the curve's exit, onto
