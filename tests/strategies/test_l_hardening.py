@@ -4,7 +4,12 @@
   turned away and circled off the mat; ``pickup`` notices the turn and swings back;
 - the right-angle parking with the motor time constant at 0.04 s and 0.08 s instead of
   the profile's 0.06 s: the re-anchor at the curve's end (heading -85 deg) moved the turn
-  by ~150 mm; the re-anchor now sits mid-curve.
+  by ~150 mm; the re-anchor now sits mid-curve;
+- the grey marker just past the parking curve: read as the line's edge, the trace went
+  straight across it and off the line's right side; it now reads as the line;
+- the grey marker just past the r 250 curve: read as white, the right-edge trace turned
+  left across the line and circled inside the curve; it now reads as the line too (and
+  past the first curve, before the bridge).
 """
 
 from __future__ import annotations
@@ -61,3 +66,18 @@ def test_parking_survives_a_faster_or_slower_motor(tmp_path: Path, time_constant
         if not parking["cleared"]:
             missed.append((i, parking.get("why")))
     assert not missed, missed
+
+
+@pytest.mark.parametrize("base_seed, trial", [(3000, 16), (5000, 29), (1000, 11), (3000, 108)])
+def test_a_grey_marker_after_a_curve_reads_as_the_line(base_seed: int, trial: int) -> None:
+    """Whole randomized runs whose trace, before the fix, crossed a grey marker just past
+    a curve still heading ~30 deg left of the line and came off it on the wrong side:
+    at s 11500 (seeds 3000 and 5000: not stopped inside the parking space) and at s 6500
+    (seed 1000: circled inside the r 250 curve, area II not reached) and at s 4800
+    (seed 3000, trial 108: circled before the bridge, course-out)."""
+    from etrobo_dsl.trials.spec import trial_seed
+
+    r = simulate(L, seed=trial_seed(base_seed, trial), randomize="all")
+    assert r["failure"] is None, r["failure"]
+    parking = _section(r, "right_angle_parking")
+    assert parking["cleared"], parking.get("why")
