@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
-from etrobo_dsl.ir import Span
+from etrobo_dsl.ir import Span, Strategy
 
 
 class Severity(str, Enum):
@@ -39,3 +39,19 @@ class Diagnostic:
 
 def has_errors(diags: "list[Diagnostic] | tuple[Diagnostic, ...]") -> bool:
     return any(d.is_error for d in diags)
+
+
+@dataclass(frozen=True)
+class LintReport:
+    """One file's lint result (:mod:`etrobo_dsl.lint`): its text, its findings and, when
+    it loaded, its strategy. Defined here so a cached result
+    (:mod:`etrobo_dsl.lintcache`) is built without importing the linter."""
+
+    path: str
+    source: str
+    diagnostics: tuple[Diagnostic, ...]
+    strategy: Strategy | None = None
+
+    @property
+    def has_errors(self) -> bool:
+        return any(d.is_error for d in self.diagnostics)

@@ -50,15 +50,23 @@ def load_checked(strategy: str | os.PathLike[str], overrides: Sequence[str] = ()
                  robot: str | None = None, course: str | None = None) -> LintReport:
     """Lint ``strategy`` with ``overrides`` (and the ``robot``/``course`` a command line
     gave); the lint report, or :class:`StrategyError` carrying every error-level finding
-    (``sim`` prints them as ``lint`` does)."""
-    from etrobo_dsl.lint import lint_file
+    (``sim`` prints them as ``lint`` does). A clean report of an unchanged file comes
+    from the lint result cache (:mod:`etrobo_dsl.lintcache`), equal to a new lint's."""
+    from etrobo_dsl import lintcache
 
     path = os.fspath(strategy)
     problem = input_problem(path)
     if problem is not None:  # "no such file", "it is a FIFO (named pipe)...", a symlink loop
         raise UsageError(f"cannot read strategy {path}: {problem}",
                          hint="give a strategy file (.etr, .yaml or .yml)")
-    report = lint_file(path, overrides=list(overrides), robot=robot, course=course)
+    entry = lintcache.probe(path, list(overrides), robot=robot, course=course)
+    report = entry.load() if entry is not None else None
+    if report is None:
+        from etrobo_dsl.lint import lint_file
+
+        report = lint_file(path, overrides=list(overrides), robot=robot, course=course)
+        if entry is not None and report.source == entry.data.decode("utf-8-sig"):
+            entry.save(report)  # only what was linted: not a file changed meanwhile
     errors = tuple(d for d in report.diagnostics if d.is_error)
     if errors or report.strategy is None:
         raise StrategyError(f"{path}: {len(errors)} lint error(s); not simulated",

@@ -13,13 +13,12 @@ How children reach a callback reproduces lark's ``ExpandSingleChild`` and
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from etrobo_dsl import cachefile
 from etrobo_dsl.fileio import cache_dir as _user_cache_dir
-from etrobo_dsl.fileio import read_cache_bytes
 
 #: bump when the cached layout or the builder's method names change
 FORMAT = 2
@@ -106,16 +105,11 @@ def load_cached(grammar: str) -> Tables | None:
     if folder is None:
         return None
     key = grammar_hash(grammar)
-    raw = read_cache_bytes(_path(folder, key), MAX_CACHE_BYTES)
-    if raw is None:
+    body = cachefile.load(_path(folder, key), FORMAT, key, MAX_CACHE_BYTES)
+    if body is None:
         return None
-    head, _, body = raw.partition(b"\n")
     try:
-        header = json.loads(head[:1024])
-        if header != {"format": FORMAT, "key": key, "size": len(body),
-                      "sha256": hashlib.sha256(body).hexdigest()}:
-            return None
-        return check_tables(Tables.from_json(json.loads(body)))
+        return check_tables(Tables.from_json(body))
     except (ValueError, KeyError, TypeError, IndexError, AttributeError, RecursionError):
         return None  # damaged or foreign: rebuild
 
@@ -125,20 +119,7 @@ def save_cached(grammar: str, tables: Tables) -> None:
     if folder is None:
         return
     key = grammar_hash(grammar)
-    body = json.dumps(tables.to_json(), separators=(",", ":")).encode("utf-8")
-    header = json.dumps({"format": FORMAT, "key": key, "size": len(body),
-                         "sha256": hashlib.sha256(body).hexdigest()}).encode("utf-8")
-    path = _path(folder, key)
-    tmp = f"{path}.{os.getpid()}.tmp"
-    try:
-        with open(tmp, "wb") as fh:
-            fh.write(header + b"\n" + body)
-        os.replace(tmp, path)
-    except OSError:  # a read-only cache folder: the tables are simply not kept
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
+    cachefile.save(_path(folder, key), FORMAT, key, tables.to_json())
 
 
 def check_tables(t: Tables) -> Tables:

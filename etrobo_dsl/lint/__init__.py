@@ -17,11 +17,10 @@ from __future__ import annotations
 
 import os
 import re
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Mapping, Sequence
 
-from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.diagnostics import Diagnostic, LintReport
 from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.ir import Expr, Strategy
 from etrobo_dsl.lint.config import LintConfig, load_config
@@ -39,18 +38,6 @@ if TYPE_CHECKING:
 __all__ = ["FORMATS", "LintConfig", "LintReport", "all_rules", "check_strategy",
            "discover", "format_diagnostics", "get_rule", "lint_file", "lint_paths",
            "lint_text", "load_config"]
-
-@dataclass(frozen=True)
-class LintReport:
-    path: str
-    source: str
-    diagnostics: tuple[Diagnostic, ...]
-    strategy: Strategy | None = None
-
-    @property
-    def has_errors(self) -> bool:
-        return any(d.is_error for d in self.diagnostics)
-
 
 def _requirements(config: LintConfig, cache: dict[str, Requirements]) -> Requirements | None:
     if not config.requirements:
