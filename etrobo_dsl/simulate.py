@@ -137,9 +137,11 @@ def simulate(strategy: str | os.PathLike[str], *, course: str | None = None, see
     recorder = sim.record() if trace_path else None
     if recorder is not None:
         log.listener = _trace_listener(recorder)
-    from etrobo_dsl.lang import parse_overrides
+    parsed: Mapping[str, Any] = {}
+    if overrides:  # the parser is imported only for them
+        from etrobo_dsl.lang import parse_overrides
 
-    parsed, _diags = parse_overrides(list(overrides))  # already linted: no errors here
+        parsed = parse_overrides(list(overrides))[0]  # already linted: no errors here
     program = bind(ir_strategy, overrides=parsed, robot=profile, check=False, log=log)
     run0 = time.perf_counter()
     try:

@@ -8,9 +8,11 @@ lint errors is refused with the lint output (exit 1).
 from __future__ import annotations
 
 import argparse
+import contextlib
+import gc
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Iterator, Mapping, Sequence
 
 from etrobo_dsl.errors import StrategyError
 
@@ -201,6 +203,23 @@ def replay_trial(results: str, index: int, *, strategy: str | None = None, trace
     return 0
 
 
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector off while the command simulates. The set-up
+    leaves some 10^5 long-lived objects (modules, the IR, the course), which every
+    older-generation collection walks again: about a tenth of the set-up's CPU time
+    (benchmarks/bench_sim_startup.py). A whole R run leaves about 1,000 objects in
+    reference cycles, so keeping them until the command ends costs little memory; the
+    trials engine, which runs thousands of trials in one process, keeps the collector."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.errors import UsageError
     from etrobo_dsl.simulate import combine
@@ -219,7 +238,8 @@ def run(args: argparse.Namespace) -> int:
     if not args.strategies:
         raise UsageError("give a strategy file (or --trial FILE.jsonl:K)")
     try:
-        runs = simulate_all(args, args.strategies, args.course, args.trace, args.plot)
+        with _collector_paused():
+            runs = simulate_all(args, args.strategies, args.course, args.trace, args.plot)
     except Refused:
         return 1
     combined = combine(runs) if len(runs) > 1 else None

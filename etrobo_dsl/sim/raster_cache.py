@@ -38,6 +38,8 @@ from etrobo_dsl.fileio import read_cache_bytes
 
 #: bump when the drawing changes in a way the hashed source text would not show
 RENDERER_VERSION = 1
+#: bump when the file's layout changes (2: the blurred image stored uncompressed)
+LAYOUT = 2
 
 #: the modules whose code decides the pixels (their text is part of the key)
 _CODE = ("raster.py", "geometry.py")
@@ -67,8 +69,8 @@ def _code() -> str:
 
 def key(parts: Any) -> str:
     """The cache key of an image: ``parts`` (plain numbers, strings and tuples, whose
-    ``repr`` is exact) plus the renderer version, code and numpy version."""
-    text = repr((RENDERER_VERSION, _code(), np.__version__, parts))
+    ``repr`` is exact) plus the renderer version, the file layout, code and numpy version."""
+    text = repr((RENDERER_VERSION, LAYOUT, _code(), np.__version__, parts))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]
 
 
@@ -76,7 +78,7 @@ def key(parts: Any) -> str:
 _MEMBERS = ("blurred.npy", "check.json", "img.npy")
 #: room for an ``.npy`` header (numpy pads it to 64 or 128 bytes; 4 KB is generous)
 _HEADER = 4096
-#: a cache file larger than this is not read (a course image packs to about 40 KB)
+#: a cache file larger than this is not read (R's is about 5 MB, the blurred image as it is)
 MAX_FILE_BYTES = 64 << 20
 
 
@@ -138,6 +140,13 @@ def load(name: str, shape: tuple[int, int], *, img: bool = True
         return None  # damaged or foreign: draw it again
 
 
+def _npy(image: np.ndarray) -> bytes:
+    """``image`` as the bytes of an ``.npy`` file (``uint8``, C order)."""
+    buf = io.BytesIO()
+    np.lib.format.write_array(buf, np.ascontiguousarray(image, np.uint8), allow_pickle=False)
+    return buf.getvalue()
+
+
 def save(name: str, img: np.ndarray, blurred: np.ndarray) -> bool:
     """Store the images under key ``name`` (atomically); ``False`` if not stored."""
     folder = cache_dir()
@@ -147,12 +156,13 @@ def save(name: str, img: np.ndarray, blurred: np.ndarray) -> bool:
     # a name of this writer's own: trial workers (processes or threads) may race here
     tmp = folder / f"{name}.{os.getpid()}-{threading.get_ident()}.tmp"
     try:
-        with open(tmp, "wb") as fh:
-            # compressed: a course image is ~10 MB raw but ~40 KB packed (mostly white)
-            np.savez_compressed(fh, img=np.ascontiguousarray(img, np.uint8),
-                                blurred=np.ascontiguousarray(blurred, np.uint8))
-        with zipfile.ZipFile(tmp, "a") as z:  # the pixels' CRCs are known once written
-            z.writestr("check.json", _check(name, img.shape, z))
+        with zipfile.ZipFile(tmp, "w") as z:
+            # the blurred image, which every run reads, is stored as it is: inflating its
+            # ~5 MB (R) cost more than reading them; the unblurred one, read only to
+            # paint barcodes, packs to ~10 KB (mostly white)
+            z.writestr("img.npy", _npy(img), compress_type=zipfile.ZIP_DEFLATED)
+            z.writestr("blurred.npy", _npy(blurred), compress_type=zipfile.ZIP_STORED)
+            z.writestr("check.json", _check(name, img.shape, z))  # the pixels' CRCs, known now
         os.replace(tmp, path)
     except OSError:  # a read-only cache folder: the image is simply not kept
         try:

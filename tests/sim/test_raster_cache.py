@@ -210,11 +210,9 @@ def test_a_course_without_barcodes_reads_only_the_blurred_image(cache: Path) -> 
     name = R.disk_key(course, 8.0)
     path = _files(cache)[0]
     damaged = bytearray(path.read_bytes())
-    damaged[len(damaged) // 3] ^= 0xFF  # inside a member's compressed pixels
+    damaged[len(damaged) // 3] ^= 0xFF  # inside the blurred image's pixels (stored as they are)
     path.write_bytes(bytes(damaged))
-    # damaged pixels are refused, whichever image the byte lands in: never wrong ones
-    assert raster_cache.load(name, img.shape, img=False) is None or \
-        np.array_equal(raster_cache.load(name, img.shape, img=False)[1], blurred)
+    assert raster_cache.load(name, img.shape, img=False) is None  # refused: never wrong pixels
 
 
 # -- hostile cache files: nothing read back is trusted ------------------------------
