@@ -35,6 +35,9 @@ TARGET_PROCESS_S, TARGET_SETUP_S = 0.4, 0.150
 #: ``etrobo_dsl.simulate.simulate`` does before its closed loop)
 SETUP_CPU = """
 import json, sys, time
+import gc
+if "_collector_paused" in open("etrobo_dsl/cli/cmd_sim.py").read():
+    gc.disable()  # as the sim command does (a copy from before it had no pause)
 c = time.process_time
 t0 = c()
 from etrobo_dsl.simulate import load_checked

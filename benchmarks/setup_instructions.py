@@ -31,6 +31,8 @@ ROOT = Path(__file__).resolve().parents[1]
 CHILD = """
 import sys
 root, strategy, stop = sys.argv[1], sys.argv[2], int(sys.argv[3])
+if "_collector_paused" in open(root + "/etrobo_dsl/cli/cmd_sim.py").read():
+    import gc; gc.disable()  # as that copy's sim command does
 sys.path.insert(0, root)
 if stop >= 1:
     from etrobo_dsl.simulate import load_checked

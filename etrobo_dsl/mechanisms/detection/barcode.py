@@ -14,8 +14,15 @@ so a small odometry bias does not eat into the seed's 15 mm margin.
 
 from __future__ import annotations
 
-from statistics import median
 from typing import Sequence
+
+
+def median(values: Sequence[float]) -> float:
+    """:func:`statistics.median`, imported when a code is read: statistics brings
+    fractions and decimal with it, which every other run would import for nothing."""
+    from statistics import median as _median
+
+    return _median(values)
 
 
 def decide_bits(positions_mm: Sequence[float], lights: Sequence[float], n_data: int,
