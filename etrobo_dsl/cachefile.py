@@ -28,6 +28,33 @@ from typing import Any
 from etrobo_dsl.errors import UsageError
 from etrobo_dsl.fileio import atomic_output, read_cache_bytes
 
+_package_digest: str | None = None
+
+
+def package_digest() -> str:
+    """Path, size and modification time of every file of the installed package (code,
+    compiled modules, grammar, shipped data), hashed: part of the key of a cached value
+    the package's code computed. Computed once per process (about 260 files)."""
+    global _package_digest
+    if _package_digest is None:
+        root = os.path.dirname(os.path.abspath(__file__))
+        h = hashlib.sha256()
+        folders = [root]
+        while folders:
+            folder = folders.pop()
+            with os.scandir(folder) as it:
+                entries = sorted(it, key=lambda e: e.name)
+            for e in entries:
+                if e.is_dir(follow_symlinks=False):
+                    if e.name != "__pycache__":
+                        folders.append(e.path)
+                    continue
+                st = e.stat()
+                h.update(f"{os.path.relpath(e.path, root)}\0{st.st_size}\0{st.st_mtime_ns}\n".encode())
+        _package_digest = h.hexdigest()
+    return _package_digest
+
+
 #: the header line is read only this far
 _HEADER_BYTES = 1024
 

@@ -56,32 +56,6 @@ DEFAULT_ROBOT = "nxtrike"
 #: strategy files the loader reads (others are refused by the linter, never cached)
 SUFFIXES = (".etr", ".yaml", ".yml")
 
-_package_digest: str | None = None
-
-
-def package_digest() -> str:
-    """Path, size and modification time of every file of the installed package (code,
-    compiled modules, grammar, shipped data), hashed; computed once per process."""
-    global _package_digest
-    if _package_digest is None:
-        root = os.path.dirname(os.path.abspath(__file__))
-        h = hashlib.sha256()
-        folders = [root]
-        while folders:
-            folder = folders.pop()
-            with os.scandir(folder) as it:
-                entries = sorted(it, key=lambda e: e.name)
-            for e in entries:
-                if e.is_dir(follow_symlinks=False):
-                    if e.name != "__pycache__":
-                        folders.append(e.path)
-                    continue
-                st = e.stat()
-                h.update(f"{os.path.relpath(e.path, root)}\0{st.st_size}\0{st.st_mtime_ns}\n".encode())
-        _package_digest = h.hexdigest()
-    return _package_digest
-
-
 def _plugins() -> list[str]:
     """The primitives installed packages register, as text (the built-in ones are part
     of the package digest)."""
@@ -124,7 +98,7 @@ class Probe:
         self.robot, self.course = robot, course
         material = {
             "format": FORMAT, "ir": ircodec.FORMAT, "version": __version__,
-            "python": list(sys.version_info[:3]), "package": package_digest(),
+            "python": list(sys.version_info[:3]), "package": cachefile.package_digest(),
             "cwd": os.getcwd(), "home": os.path.expanduser("~"), "path": path,
             "abspath": os.path.abspath(path), "sha256": hashlib.sha256(data).hexdigest(),
             "overrides": list(overrides), "robot": robot, "course": course,

@@ -17,8 +17,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
-
 from etrobo_dsl.errors import CourseError
 from etrobo_dsl.fileio import input_problem
 from etrobo_dsl.locate import is_path
@@ -94,13 +92,9 @@ def load_robot(name_or_path: str) -> RobotProfile:
             known = ", ".join(shipped_robots())
             raise CourseError(f"unknown robot profile {name_or_path!r} (known: {known})")
         text = res.read_text(encoding="utf-8")
-    try:
-        data = _load_yaml(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "a YAML error"
-        raise CourseError(f"malformed {what}: not valid YAML{at}: {problem}") from None
+    from etrobo_dsl.yamlcache import cached
+
+    data = cached("robot", text, lambda t: _parse_profile(t, what))
     if not isinstance(data, dict) or "name" not in data:
         raise CourseError(f"malformed {what}: it must be a mapping with a 'name'",
                           hint="the shipped profiles in etrobo_dsl/data/robots/ show the format")
@@ -108,10 +102,25 @@ def load_robot(name_or_path: str) -> RobotProfile:
     return RobotProfile(str(data["name"]), data)
 
 
+def _parse_profile(text: str, what: str) -> Any:
+    """A profile's YAML; :class:`CourseError` naming ``what`` and the position."""
+    import yaml
+
+    try:
+        return _load_yaml(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "a YAML error"
+        raise CourseError(f"malformed {what}: not valid YAML{at}: {problem}") from None
+
+
 def _load_yaml(text: str) -> Any:
     """``yaml.safe_load`` through libyaml when PyYAML has it (a profile loads in a
     fifth of the time); a text libyaml refuses is read again by the pure-Python loader,
     whose error message (and position) is the one reported."""
+    import yaml  # here, not at the top: a profile read from the cache needs no parser
+
     fast = getattr(yaml, "CSafeLoader", None)
     if fast is not None:
         try:

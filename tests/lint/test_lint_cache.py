@@ -176,7 +176,7 @@ def test_changed_inputs_are_linted_again(cache: Path, strategy: str, tmp_path: P
     code = first.diagnostics[0].code
     (tmp_path / "pyproject.toml").write_text(f'[tool.etrobo-dsl]\nignore = ["{code}"]\n')
     assert not load_checked(strategy).diagnostics and spy.calls == 2
-    monkeypatch.setattr(lintcache, "_package_digest", "another build of the package")
+    monkeypatch.setattr(cachefile, "_package_digest", "another build of the package")
     load_checked(strategy)
     assert spy.calls == 3
 
