@@ -4,12 +4,15 @@
 
 Each command runs in a new process. Python's bytecode is cached first (a private
 ``PYTHONPYCACHEPREFIX``, one untimed run), as a normal installation has it, and the
-course raster and parser tables come from a private cache folder filled by that run;
-``no cache`` runs with ``ETROBO_DSL_NO_CACHE=1`` for comparison. Prints, per mode, the
+course raster, parser tables, lint result and parsed course and robot files come from
+a private cache folder filled by that run; ``no cache`` runs with
+``ETROBO_DSL_NO_CACHE=1`` for comparison. Prints, per mode, the
 median process wall time, the process's CPU time (user + system, from ``wait4``) and the
 run object's own split in wall time: ``setup_s`` (imports the run needs, lint, bind, the
 course) and ``run_wall_s`` (the closed loop); then the set-up in CPU time, phase by phase
-(imports, lint, bind, the simulator's construction), in a process of its own. Targets (issue 17), on the default
+(imports, lint, bind, the simulator's construction), in a process of its own; then the
+library floors: ``python -c "import numpy, pymunk"`` (and rich) alone, over ``python -c
+pass``. Targets (issue 17), on the default
 ``strategies/r_course.etr``: the process ≤ 0.4 s wall on a quiet machine, set-up
 ≤ 150 ms. On a loaded machine wall time measures the neighbours too: compare the CPU
 column, which they inflate much less.
@@ -111,11 +114,20 @@ def main() -> int:
             for k, v in json.loads(out).items():
                 if isinstance(v, float):
                     phases.setdefault(k, []).append(v)
+        floors = {}
+        for label, code in (("pass", "pass"), ("numpy, pymunk", "import numpy, pymunk"),
+                            ("rich", "import rich.console, rich.markup, rich.table")):
+            floors[label] = statistics.median(run(["-c", code], env, module=False)[1]
+                                              for _ in range(args.repeat))
         cpu_setup = {k: statistics.median(v) for k, v in phases.items()}
         total = sum(v for k, v in cpu_setup.items() if k != "interpreter")
         print(f"  set-up, CPU time  {total * 1000:5.0f} ms = " + " + ".join(
             f"{k} {v * 1000:.0f}" for k, v in cpu_setup.items() if k != "interpreter")
             + f" ms (after the interpreter's own start, {cpu_setup['interpreter'] * 1000:.0f} ms)")
+        print(f"  library floors    python -c 'import numpy, pymunk' alone "
+              f"{(floors['numpy, pymunk'] - floors['pass']) * 1000:.0f} ms CPU, rich (the text "
+              f"output's tables) {(floors['rich'] - floors['pass']) * 1000:.0f} ms, over the "
+              f"interpreter's start ({floors['pass'] * 1000:.0f} ms)")
     wall, cpu, setup = rows["text"][0], rows["text"][1], total
     print(f"target process <= {TARGET_PROCESS_S:g} s wall (text output): "
           f"{'met' if wall <= TARGET_PROCESS_S else 'NOT met'} ({wall:.2f} s wall, {cpu:.2f} s CPU)")

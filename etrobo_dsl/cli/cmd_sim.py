@@ -206,11 +206,11 @@ def replay_trial(results: str, index: int, *, strategy: str | None = None, trace
 @contextlib.contextmanager
 def _collector_paused() -> Iterator[None]:
     """Python's cyclic garbage collector off while the command simulates. The set-up
-    leaves some 10^5 long-lived objects (modules, the IR, the course), which every
-    older-generation collection walks again: about a tenth of the set-up's CPU time
-    (benchmarks/bench_sim_startup.py). A whole R run leaves about 1,000 objects in
-    reference cycles, so keeping them until the command ends costs little memory; the
-    trials engine, which runs thousands of trials in one process, keeps the collector."""
+    allocates the long-lived objects of a run (modules, the IR, the course), which every
+    older-generation collection walks again for nothing. A run leaves only a few
+    objects in reference cycles (tests/sim/test_collector_pause.py keeps it far from one
+    a tick), so keeping them until the command ends costs little memory; the trials
+    engine, which runs thousands of trials in one process, keeps the collector."""
     was = gc.isenabled()
     gc.disable()
     try:
