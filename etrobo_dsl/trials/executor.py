@@ -146,6 +146,7 @@ class LocalExecutor(Executor):
             return
         import multiprocessing
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures.process import BrokenProcessPool
 
         # fork: workers inherit the warmed-up simulator instead of each building it again
         method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
@@ -155,18 +156,29 @@ class LocalExecutor(Executor):
                 prepare(first)  # the trials of a run share their strategy and course
             except Exception:  # noqa: BLE001 - only an optimisation: the trials report errors
                 pass
-        self._pool = ProcessPoolExecutor(
-            max_workers=min(self.workers, len(first)),
-            mp_context=multiprocessing.get_context(method),
-            initializer=_worker_init,
-            initargs=(os.getpid(),),
-        )
+        def start() -> None:
+            self._pool = ProcessPoolExecutor(
+                max_workers=min(self.workers, len(first)),
+                mp_context=multiprocessing.get_context(method),
+                initializer=_worker_init,
+                initargs=(os.getpid(),),
+            )
+
+        start()
         call = functools.partial(execute, fn)
         running: dict[Any, Trial] = {}
 
         def submit(batch: Iterable[Trial]) -> None:
             for trial in batch:
-                running[self._pool.submit(call, trial)] = trial
+                try:
+                    future = self._pool.submit(call, trial)
+                except BrokenProcessPool:
+                    # a worker died (its trials in flight are recorded as errors):
+                    # the trials not yet started get a fresh pool
+                    self.close()
+                    start()
+                    future = self._pool.submit(call, trial)
+                running[future] = trial
 
         try:
             submit(first)

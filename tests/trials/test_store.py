@@ -119,3 +119,14 @@ def test_a_dead_worker_is_recorded_and_resume_reruns_what_it_took(tmp_path: Path
     again = run_trials(trials, fn=trial_fakes.fake_sim, executor=LocalExecutor(2), out=out, resume=True,
                        keep_records=True)
     assert again.ran == len(dead) and all(r["status"] == "ok" for r in again.records)
+
+
+def test_the_trials_after_a_dead_worker_run_on_a_fresh_pool(tmp_path: Path) -> None:
+    # the pool breaks while most trials are not yet submitted: they still run, and
+    # only the trials that were in flight with the dead one are recorded as errors
+    trials = make_trials(STRATEGY, 12)
+    report = run_trials(trials, fn=trial_fakes.crashing_first_sim, executor=LocalExecutor(2),
+                        out=tmp_path / "r.jsonl", keep_records=True)
+    assert sorted(r["trial"] for r in report.records) == list(range(12))
+    dead = [r["trial"] for r in report.records if r["status"] == "error"]
+    assert 0 in dead and len(dead) < 12 // 2

@@ -69,3 +69,11 @@ def crashing_sim(trial: Trial) -> dict[str, Any]:
 def broken_sim(trial: Trial) -> dict[str, Any]:
     """Raises on every trial: nothing is ever measured."""
     raise RuntimeError(f"simulator exploded on trial {trial.index}")
+
+
+def crashing_first_sim(trial: Trial) -> dict[str, Any]:
+    """Kills its worker at once on trial 0, while the later trials wait to be submitted."""
+    if trial.index == 0:
+        os._exit(3)
+    time.sleep(0.2)
+    return fake_sim(trial)
