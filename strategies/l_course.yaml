@@ -308,10 +308,10 @@ machines:
           - when: done
             goto: plan
         req: [REQ01-05]
-      # the route starts on the barcode board (L.yaml: 300 mm wide, its far end 150 mm
-      # before the grid): the first side-step waits until no wheel can drive off its side
+      # from the barcode board (L.yaml: 300 mm wide, 150 mm before the grid) no wheel may leave its
+      # side; room_left: L.yaml's mat is empty 700 mm beside the grid (docs/mechanisms.md, plan_route)
       plan:
-        do: plan_route(layout=layout, board_width=300 mm, board_gap=150 mm) -> route
+        do: plan_route(layout=layout, board_width=300 mm, board_gap=150 mm, room_left=400 mm) -> route
         transitions:
           - when: done
             goto: drive

@@ -114,7 +114,12 @@ ACTIONS: tuple[Primitive, ...] = (
          P("board_width", Dim.LENGTH, 0.0, min=0.0,
            doc="width of a board the route starts on (0: none); the wheels stay on it"),
          P("board_gap", Dim.LENGTH, 0.0, min=0.0,
-           doc="from that board's far end to the area's entry side")),
+           doc="from that board's far end to the area's entry side"),
+         P("room_left", Dim.LENGTH, 0.0, min=0.0,
+           doc="free mat beside the area's left side the body may reach onto when no "
+               "route exists inside the area (0: none)"),
+         P("room_right", Dim.LENGTH, 0.0, min=0.0,
+           doc="the same beside its right side")),
         "Plan the path through the 4 x 4 grid: the sqrt(5) rule, first two columns "
         "trusted, column 1 corrected for an impossible layout; produces the route.",
         completes=True, produces="route", technology="route planning"),

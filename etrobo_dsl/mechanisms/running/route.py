@@ -26,6 +26,11 @@ The seed's rules [interpreted, docs/facts.md "The seed's experiments"]:
 * the route may start on a board before the area (the L course's barcode board,
   ``Board``): until a wheel has left the board's far end it must stay on the board,
   so the first sideways move is placed where no wheel drives off the board's side;
+* when no route exists inside the grid and the strategy declares free mat beside it
+  (``room_left``/``room_right``: how far beyond the grid's side the body may reach),
+  the lanes extend onto that mat and the exit bend may turn up to
+  ``EXIT_BEND_ANGLE_DEG`` (across the far side, then onto the exit line); every pose
+  keeps the body's corners on the declared mat; ``Route.beside`` says so;
 * the first two columns are trusted (read first, least odometry drift); when no route
   exists the layout is taken as misread and column 1 is corrected first (the seed), by
   the fewest bit flips, then columns 3 and 2; ``Route.corrected`` says so.
@@ -39,7 +44,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Mapping, Sequence
+from typing import Iterator, Mapping, Sequence
 
 from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_arg
 from etrobo_dsl.mechanisms.base import Action, Tick
@@ -61,6 +66,9 @@ REAR_CELLS = 0.25
 #: S-bend shape: arc radius (cells) and largest arc angle (deg)
 BEND_RADIUS_CELLS = 0.45
 BEND_ANGLE_DEG = 60.0
+#: beside the grid: the exit bend's largest arc angle (deg); 90 deg drives across the
+#: far side and turns onto the exit line, from a lane beside the grid to the exit line
+EXIT_BEND_ANGLE_DEG = 90.0
 #: lateral positions the planner chooses from, across the grid (cells; 65 mm): finer
 #: than the rows, so the robot can pass an obstacle with only the side-step it needs
 LANE_STEP_CELLS = 0.25
@@ -114,6 +122,11 @@ class Route:
     corrected: bool = False
     cell_mm: float = CELL_MM
 
+    @property
+    def beside(self) -> bool:
+        """Does the route pass a column beside the grid (on the mat next to it)?"""
+        return any(not 0.5 <= y <= len(self.layout) - 0.5 for y in self.lanes)
+
 
 def passable(a: tuple[float, float], b: tuple[float, float]) -> bool:
     """Seed: two obstacles at grid distance >= sqrt(5) can be passed between."""
@@ -140,10 +153,18 @@ def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
     return math.degrees(a), straight, 2.0 * radius * math.sin(a) + straight * math.cos(a)
 
 
+#: a bend: (start, lateral before, lateral after, largest arc angle in deg)
+_Bend = tuple[float, float, float, float]
+#: a search answer: ((lane changes, sideways travel), lanes, bends)
+_Found = tuple[tuple[float, float], tuple[float, ...], tuple[_Bend, ...]]
+
+
 class _Plan:
     """Places the S-bends of lane sequences and checks the body clears every obstacle.
 
-    Cell units throughout. The body is the rectangle from ``rear`` (``REAR_CELLS``) behind the rear
+    Cell units throughout. ``room`` (left, right): how far beyond the grid's sides the
+    body may reach (None: lanes inside the grid, no side check); ``exit_angle``: the
+    exit bend's largest arc angle. The body is the rectangle from ``rear`` (``REAR_CELLS``) behind the rear
     axle to ``overhang`` ahead of it, ``HALF_WIDTH_MM`` each side; an obstacle is the
     circle round its square plus ``MARGIN_MM``. Each bend is placed as early as the
     previous one and the obstacles allow: sideways before the obstacle that blocks
@@ -152,8 +173,11 @@ class _Plan:
 
     def __init__(self, layout: Sequence[int], overhang: float,
                  approach: float = APPROACH_CELLS, board: Board | None = None,
-                 rear: float = REAR_CELLS) -> None:
+                 rear: float = REAR_CELLS, room: tuple[float, float] | None = None,
+                 exit_angle: float = BEND_ANGLE_DEG) -> None:
         self.layout = tuple(layout)
+        self.room = room
+        self.exit_angle = exit_angle
         self.rear = rear
         self.board = board
         self.approach = approach
@@ -165,15 +189,20 @@ class _Plan:
         body = math.hypot(max(overhang, rear), self.hw)
         self.reach = (body + clear) ** 2
         self.side = self.hw + clear  # closest lateral distance that passes an obstacle
-        self._bends: dict[float, list[tuple[float, float, float]]] = {}
+        self._bends: dict[tuple[float, float], list[tuple[float, float, float]]] = {}
         self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
-        self.lateral = tuple(0.5 + LANE_STEP_CELLS * i
-                             for i in range(int((self.n - 1) / LANE_STEP_CELLS) + 1))
-        self._memo: dict[tuple[int, float, float], tuple[tuple[float, float], tuple[float, ...],
-                                                         tuple[tuple[float, float, float], ...]] | None] = {}
+        lo, hi = 0.5, self.n - 0.5
+        if room is not None:  # lanes onto the mat beside the grid, the body on it
+            while lo - LANE_STEP_CELLS - self.hw >= -room[0] - 1e-9:
+                lo -= LANE_STEP_CELLS
+            while hi + LANE_STEP_CELLS + self.hw <= self.n + room[1] + 1e-9:
+                hi += LANE_STEP_CELLS
+        self.lateral = tuple(lo + LANE_STEP_CELLS * i
+                             for i in range(int(round((hi - lo) / LANE_STEP_CELLS)) + 1))
+        self._memo: dict[tuple[int, float, float], _Found | None] = {}
         # the search asks the same pure questions many times: answers kept per plan
         self._straight: dict[tuple[float, float, float], bool] = {}
-        self._bend: dict[tuple[float, float, float], bool] = {}
+        self._bend: dict[tuple[float, float, float, float], bool] = {}
         if board is not None:  # the wheels (cells from the rear axle) and the board's end
             self._wheels = tuple((ahead / CELL_MM, left / CELL_MM) for ahead, left in (
                 (board.wheelbase_mm, 0.0), (0.0, board.tread_mm / 2.0), (0.0, -board.tread_mm / 2.0)))
@@ -194,6 +223,19 @@ class _Plan:
                 return True
         return False
 
+    def outside(self, x: float, y: float, h: float) -> bool:
+        """With ``room``: does a corner of the body at (x, y, h) reach past the mat
+        declared beside the grid?"""
+        if self.room is None:
+            return False
+        c, s = math.cos(h), math.sin(h)
+        lo, hi = -self.room[0] - 1e-9, self.n + self.room[1] + 1e-9
+        for a in (-self.rear, self.front):
+            for l in (-self.hw, self.hw):
+                if not lo <= y + a * s + l * c <= hi:
+                    return True
+        return False
+
     def hits(self, x: float, y: float, h: float) -> bool:
         """Does the body at rear-axle pose (x, y, heading h rad, + right) touch an obstacle?"""
         c, s = math.cos(h), math.sin(h)
@@ -209,12 +251,12 @@ class _Plan:
                 return True
         return False
 
-    def bend_poses(self, h: float) -> list[tuple[float, float, float]]:
+    def bend_poses(self, h: float, max_angle: float = BEND_ANGLE_DEG) -> list[tuple[float, float, float]]:
         """Rear-axle poses along an S-bend moving ``h`` sideways, relative to its start."""
-        key = round(h, 9)
+        key = (round(h, 9), max_angle)
         poses = self._bends.get(key)
         if poses is None:
-            angle, straight, _ = bend_shape(h)
+            angle, straight, _ = bend_shape(h, max_angle_deg=max_angle)
             sign = 1.0 if h > 0 else -1.0
             r, a = BEND_RADIUS_CELLS, math.radians(angle)
             x = y = hd = 0.0
@@ -256,87 +298,112 @@ class _Plan:
                 return False
         return True
 
-    def bend_clear(self, earliest: float, x0: float, y0: float, y1: float, until: float) -> bool:
-        """The straight along y0 from ``earliest`` to x0, the S-bend from there to
-        lateral y1, and the straight after it along y1 up to x = ``until`` are clear."""
+    def bend_clear(self, earliest: float, x0: float, y0: float, y1: float, until: float,
+                   angle: float = BEND_ANGLE_DEG) -> bool:
+        """The straight along y0 from ``earliest`` to x0, the S-bend (arcs of at most
+        ``angle``) from there to lateral y1, and the straight after it along y1 up to
+        x = ``until`` are clear."""
         if not self.straight_clear(earliest, x0, y0):
             return False
-        key = (x0, y0, y1)
+        key = (x0, y0, y1, angle)
         clear = self._bend.get(key)
         if clear is None:
             clear = self._bend[key] = not any(
                 self.hits(x0 + dx, y0 + dy, h) or self.off_board(x0 + dx, y0 + dy, h)
-                for dx, dy, h in self.bend_poses(y1 - y0))
+                or self.outside(x0 + dx, y0 + dy, h)
+                for dx, dy, h in self.bend_poses(y1 - y0, angle))
         if not clear:
             return False
-        end = x0 + bend_shape(y1 - y0)[2]
+        end = x0 + bend_shape(y1 - y0, max_angle_deg=angle)[2]
         return end >= until or self.straight_clear(end, until, y1)
 
-    def place(self, earliest: float, y0: float, y1: float, limit: float) -> float | None:
+    def place(self, earliest: float, y0: float, y1: float, limit: float,
+              angle: float = BEND_ANGLE_DEG) -> float | None:
         """The earliest clear start for a bend y0 -> y1 at or after ``earliest``."""
         x = earliest
         while x <= limit:
             if not self.straight_clear(earliest, x, y0):
                 return None  # blocked before the bend: starting later cannot help
-            if self.bend_clear(earliest, x, y0, y1, limit):
+            if self.bend_clear(earliest, x, y0, y1, limit, angle):
                 return x
             x += STEP_CELLS
         return None
 
-    def best(self, k: int, y: float, earliest: float, exit_y: float
-             ) -> tuple[tuple[float, float], tuple[float, ...], tuple[tuple[float, float, float], ...]] | None:
-        """Cheapest (cost, lateral positions, bends) from transition ``k`` on, or None."""
-        key = (k, y, round(earliest, 6))
-        if key in self._memo:
-            return self._memo[key]
+    def moves(self, k: int, y: float, earliest: float, exit_y: float,
+              why: list[str] | None = None) -> Iterator[tuple[float, float, tuple[_Bend, ...]]]:
+        """The clear ways past column ``k`` (``k == n``: onto the exit line) from lateral
+        ``y``, its body free from ``earliest`` on: (lateral, next earliest, bends);
+        ``why`` collects the reasons of the ways refused."""
         n = self.n
-        result = None
-        bend: tuple[tuple[float, float, float], ...]
+        note = why.append if why is not None else (lambda _reason: None)
         if k < n:  # positions that can pass column k's obstacle at all, within reach
             oy = self.centres[k][1]
             targets = tuple(v for v in self.lateral if abs(v - oy) >= self.side
                             and abs(v - y) <= MAX_SIDESTEP_CELLS)
+            if why is not None:
+                if oy - self.side < self.lateral[0] - 1e-9:
+                    note(f"passing column {k}'s obstacle on its left needs mat beside the grid")
+                if oy + self.side > self.lateral[-1] + 1e-9:
+                    note(f"passing column {k}'s obstacle on its right needs mat beside the grid")
         else:
             targets = (exit_y,)
         for y1 in targets:
             if 1 <= k < n and y1 != y:
                 a, b = self.centres[k - 1], self.centres[k]
                 if (y - a[1]) * (y1 - b[1]) < 0 and not passable(a, b):
-                    continue  # would pass between two obstacles closer than sqrt(5)
+                    note(f"between columns {k - 1} and {k}: closer than sqrt(5)")
+                    continue
             if y1 == y:
                 if k < n and not self.straight_clear(earliest, k + 0.5, y):
-                    continue  # the column's obstacle is in the way
+                    note(f"column {k}'s obstacle is in the way of lane {y:g}")
+                    continue
                 nxt, bend = earliest, ()
             else:
-                start = self.place(earliest, y, y1, k + 0.5 if k < n else n + 1.0)
+                angle = BEND_ANGLE_DEG if k < n else self.exit_angle
+                start = self.place(earliest, y, y1, k + 0.5 if k < n else n + 1.0, angle)
                 if start is None:
+                    note(f"no clear side-step {y:g} -> {y1:g} "
+                         + (f"before column {k}" if k < n else "onto the exit line")
+                         + (" (the board's side, an obstacle)" if self.board is not None else " (an obstacle)"))
                     continue
-                nxt = start + bend_shape(y1 - y)[2]
+                nxt = start + bend_shape(y1 - y, max_angle_deg=angle)[2]
                 if k == n and nxt > n + EXIT_CELLS + 1e-9:
-                    continue  # must be on the exit line within EXIT_CELLS of the far side
-                bend = ((start, y, y1),)
-            if k < n:
+                    note("the exit line is reached too late")
+                    continue
+                bend = ((start, y, y1, angle),)
+            if k == n and self.hits(n + EXIT_CELLS, y1, 0.0):
+                note("the exit line's end is blocked")
+                continue
+            yield y1, nxt, bend
+
+    def best(self, k: int, y: float, earliest: float, exit_y: float
+             ) -> _Found | None:
+        """Cheapest (cost, lateral positions, bends) from transition ``k`` on, or None."""
+        key = (k, y, round(earliest, 6))
+        if key in self._memo:
+            return self._memo[key]
+        result = None
+        for y1, nxt, bend in self.moves(k, y, earliest, exit_y):
+            if k < self.n:
                 tail = self.best(k + 1, y1, nxt, exit_y)
                 if tail is None:
                     continue
                 cost = (tail[0][0] + len(bend), tail[0][1] + abs(y1 - y))
                 cand = (cost, (y1,) + tail[1], bend + tail[2])
             else:
-                if self.hits(n + EXIT_CELLS, y1, 0.0):
-                    continue
                 cand = ((float(len(bend)), abs(y1 - y)), (), bend)
             if result is None or cand[0] < result[0]:
                 result = cand
         self._memo[key] = result
         return result
 
-    def legs(self, bends: Sequence[tuple[float, float, float]], cell_mm: float) -> tuple[Leg, ...]:
+    def legs(self, bends: Sequence[_Bend], cell_mm: float) -> tuple[Leg, ...]:
         legs: list[Leg] = []
         x = -self.approach
-        for start, y0, y1 in bends:
+        for start, y0, y1, max_angle in bends:
             if start > x + 1e-9:
                 legs.append(Leg("straight", (start - x) * cell_mm))
-            angle, straight, forward = bend_shape(y1 - y0)
+            angle, straight, forward = bend_shape(y1 - y0, max_angle_deg=max_angle)
             sign = 1.0 if y1 > y0 else -1.0  # y grows to the right; + angle = right
             r = BEND_RADIUS_CELLS * cell_mm
             legs.append(Leg("arc", angle_deg=sign * angle, radius_mm=r))
@@ -351,9 +418,14 @@ class _Plan:
 
 
 def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float,
-          board: Board | None = None, rear: float = REAR_CELLS) -> Route | None:
+          board: Board | None = None, rear: float = REAR_CELLS,
+          room: tuple[float, float] | None = None) -> Route | None:
+    """Inside the grid first; with ``room`` (cells beside its sides), then beside it."""
     plan = _Plan(layout, overhang, approach, board, rear)
     found = plan.best(0, plan.n / 2.0, -approach, exit_y)
+    if found is None and room is not None and max(room) > 0.0:
+        plan = _Plan(layout, overhang, approach, board, rear, room, EXIT_BEND_ANGLE_DEG)
+        found = plan.best(0, plan.n / 2.0, -approach, exit_y)
     if found is None:
         return None
     return Route(plan.legs(found[2], CELL_MM), found[1], tuple(layout))
@@ -373,21 +445,24 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
 
 def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
                approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None,
-               rear_mm: float = REAR_CELLS * CELL_MM) -> Route:
+               rear_mm: float = REAR_CELLS * CELL_MM, room_left_mm: float = 0.0,
+               room_right_mm: float = 0.0) -> Route:
     """The route through the grid for ``layout`` (a row per column), starting
     ``approach_mm`` before the entry side, on ``board`` when given; the body reaches
-    ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it."""
+    ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it; when no route exists
+    inside the grid it may reach ``room_left_mm``/``room_right_mm`` beyond its sides."""
     lay = tuple(int(v) for v in layout)
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
     overhang = overhang_mm / CELL_MM
     approach = approach_mm / CELL_MM
     rear = rear_mm / CELL_MM
-    route = _best(lay, exit_y, overhang, approach, board, rear)
+    room = (room_left_mm / CELL_MM, room_right_mm / CELL_MM)
+    route = _best(lay, exit_y, overhang, approach, board, rear, room)
     if route is not None:
         return route
     for alt in _corrections(lay):
-        route = _best(alt, exit_y, overhang, approach, board, rear)
+        route = _best(alt, exit_y, overhang, approach, board, rear, room)
         if route is not None:
             return Route(route.legs, route.lanes, alt, corrected=True)
     # nothing passes: go straight along the middle and let the contact escape act
@@ -395,10 +470,10 @@ def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: flo
 
 
 class PlanRoute(Action):
-    """``plan_route(layout, exit_side, approach, board_width, board_gap) -> route``;
-    completes at once."""
+    """``plan_route(layout, exit_side, approach, board_width, board_gap, room_left,
+    room_right) -> route``; completes at once."""
 
-    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board", "rear_mm")
+    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board", "rear_mm", "room_mm")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.args = args  # the layout is produced by an earlier state: read it at start
@@ -412,6 +487,7 @@ class PlanRoute(Action):
         width = num(args, "board_width", 0.0)
         self.board = (Board(width, num(args, "board_gap", 0.0), geo.third_wheel, geo.tread)
                       if width > 0.0 else None)
+        self.room_mm = (num(args, "room_left", 0.0), num(args, "room_right", 0.0))
 
     def start(self, tick: Tick) -> None:
         layout = value_arg(self.args, "layout")
@@ -419,7 +495,7 @@ class PlanRoute(Action):
             raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
                                  hint="read the barcode first: read_barcode() -> layout")
         self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm,
-                                 self.board, self.rear_mm)
+                                 self.board, self.rear_mm, *self.room_mm)
         finish(self, tick)
 
     def step(self, tick: Tick) -> None:
