@@ -197,3 +197,79 @@ def test_a_trailing_caster_is_part_of_the_body() -> None:
         assert not any(_body_hits(x, y, h, route.layout, 110.0, 90.0) for x, y, h in path), layout
         changed += route.legs != plan_route(layout, "right", 90.0).legs
     assert changed > 0
+
+
+# the 7 layouts with no route inside the grid from the L board that pass beside its left
+# side (tools/area2_layouts.py lists all 14 and why)
+BESIDE = [(2, 1, 0, 0), (2, 1, 0, 1), (2, 1, 0, 2), (2, 1, 0, 3), (2, 1, 1, 0), (2, 2, 1, 0), (3, 2, 1, 0)]
+ROOM_MM = 400.0  # strategies/l_course.etr: room_left
+
+
+def _body_corners_lateral(x: float, y: float, h: float, rear_mm: float = REAR_CELLS * CELL_MM,
+                          front_mm: float = OVERHANG_MM) -> list[float]:
+    """Independent check in mm: the lateral of the body rectangle's four corners."""
+    return [y + a * math.sin(h) + side * math.cos(h)
+            for a in (-rear_mm, front_mm) for side in (-HALF_WIDTH_MM, HALF_WIDTH_MM)]
+
+
+@pytest.mark.parametrize("layout", BESIDE)
+def test_no_route_inside_passes_beside_the_grid_on_the_declared_mat(layout: tuple[int, ...]) -> None:
+    assert plan_route(layout, "right", OVERHANG_MM, board=L_BOARD).corrected  # none inside the grid
+    route = plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM)
+    assert not route.corrected and route.beside and route.layout == layout
+    assert min(route.lanes) < 0.5  # a column passed on the mat left of the grid
+    pts = path_points(route.legs, -APPROACH_CELLS * CELL_MM, 2.0 * CELL_MM, 0.0)
+    lateral = []
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        h = math.atan2(y1 - y0, x1 - x0)
+        assert not _body_hits(x1, y1, h, layout)
+        assert not _wheels_off_board(x1, y1, h, L_BOARD)
+        lateral += _body_corners_lateral(x1, y1, h)
+    assert min(lateral) >= -ROOM_MM - 1.0  # the body stays on the room declared beside the grid
+    assert max(lateral) <= 4 * CELL_MM + 80.0  # nothing of the right side's mat used but a bend's swing
+    assert pts[-1][0] <= (4 + EXIT_CELLS) * CELL_MM + 2.0  # ends on the exit line, as inside
+    assert pts[-1][1] == pytest.approx(3.0 * CELL_MM, abs=2.0)
+
+
+def test_the_room_beside_the_grid_is_a_bound() -> None:
+    # the bends of these routes reach 280 mm beyond the grid's left side: with less room
+    # declared they have no route, and no room on the left never lends the right side's
+    for layout in BESIDE:
+        assert plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=260.0).corrected
+        assert plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_right_mm=ROOM_MM).corrected
+
+
+def test_room_changes_no_route_that_exists_inside_the_grid() -> None:
+    for layout in LAYOUTS[::37] + [(1, 3, 0, 2)]:
+        inside = plan_route(layout, "right", OVERHANG_MM, board=L_BOARD)
+        if not inside.corrected:
+            assert plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM) == inside
+            assert not inside.beside
+
+
+def test_plan_route_action_reads_the_room() -> None:
+    from etrobo_dsl.mechanisms.running.route import PlanRoute
+    action = PlanRoute({"layout": (2, 1, 0, 0), "board_width": 300.0, "board_gap": 150.0,
+                        "room_left": ROOM_MM}, {"wheelbase_mm": 170.0, "tread_mm": 150.0, "sensor_offset_mm": 60.0})
+    assert action.room_mm == (ROOM_MM, 0.0)
+    assert PlanRoute({"layout": (1, 3, 0, 2)}, {}).room_mm == (0.0, 0.0)
+
+
+def test_the_layout_report_says_why_a_layout_has_no_route() -> None:
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "tools" / "area2_layouts.py"
+    spec = importlib.util.spec_from_file_location("area2_layouts", path)
+    assert spec and spec.loader
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    act = tool.planner(tool.argparse.Namespace(board_width=300.0, board_gap=150.0, room_left=ROOM_MM,
+                                               room_right=0.0, robot="nxtrike"))
+    why = tool.why_not((1, 2, 3, 1), act, None)
+    assert why.startswith("gets past column 0 on lanes 3.25, 3.5; at column 1:")
+    assert "between the obstacles of columns 0 and 1: closer than sqrt(5)" in why
+    assert tool.why_not((1, 3, 0, 2), act, None) == "a route exists"
+    # the strategy declares the room the report assumes
+    text = (path.parents[1] / "strategies" / "l_course.etr").read_text(encoding="utf-8")
+    assert "board_width=300 mm, board_gap=150 mm, room_left=400 mm" in text

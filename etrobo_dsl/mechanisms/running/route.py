@@ -224,12 +224,14 @@ class _Plan:
         return False
 
     def outside(self, x: float, y: float, h: float) -> bool:
-        """With ``room``: does a corner of the body at (x, y, h) reach past the mat
-        declared beside the grid?"""
+        """Does a corner of the body at (x, y, h) reach past the mat declared beside the
+        grid? Only a side with room is checked: on a side without, the lanes stay
+        inside the grid and a bend's corners may swing past its edge, as without room."""
         if self.room is None:
             return False
         c, s = math.cos(h), math.sin(h)
-        lo, hi = -self.room[0] - 1e-9, self.n + self.room[1] + 1e-9
+        lo = -self.room[0] - 1e-9 if self.room[0] > 0.0 else -math.inf
+        hi = self.n + self.room[1] + 1e-9 if self.room[1] > 0.0 else math.inf
         for a in (-self.rear, self.front):
             for l in (-self.hw, self.hw):
                 if not lo <= y + a * s + l * c <= hi:
@@ -330,49 +332,48 @@ class _Plan:
         return None
 
     def moves(self, k: int, y: float, earliest: float, exit_y: float,
-              why: list[str] | None = None) -> Iterator[tuple[float, float, tuple[_Bend, ...]]]:
+              why: list[tuple[object, ...]] | None = None
+              ) -> Iterator[tuple[float, float, tuple[_Bend, ...]]]:
         """The clear ways past column ``k`` (``k == n``: onto the exit line) from lateral
-        ``y``, its body free from ``earliest`` on: (lateral, next earliest, bends);
-        ``why`` collects the reasons of the ways refused."""
+        ``y``, its body free from ``earliest`` on: (lateral, next earliest, bends).
+        ``why`` collects the ways refused: ("beside", side), ("between", k - 1, k),
+        ("blocked", lane), ("side-step", from, to), ("exit late",), ("exit blocked",)."""
         n = self.n
         note = why.append if why is not None else (lambda _reason: None)
         if k < n:  # positions that can pass column k's obstacle at all, within reach
             oy = self.centres[k][1]
             targets = tuple(v for v in self.lateral if abs(v - oy) >= self.side
                             and abs(v - y) <= MAX_SIDESTEP_CELLS)
-            if why is not None:
-                if oy - self.side < self.lateral[0] - 1e-9:
-                    note(f"passing column {k}'s obstacle on its left needs mat beside the grid")
-                if oy + self.side > self.lateral[-1] + 1e-9:
-                    note(f"passing column {k}'s obstacle on its right needs mat beside the grid")
+            if oy - self.side < self.lateral[0] - 1e-9:
+                note(("beside", "left"))
+            if oy + self.side > self.lateral[-1] + 1e-9:
+                note(("beside", "right"))
         else:
             targets = (exit_y,)
         for y1 in targets:
             if 1 <= k < n and y1 != y:
                 a, b = self.centres[k - 1], self.centres[k]
                 if (y - a[1]) * (y1 - b[1]) < 0 and not passable(a, b):
-                    note(f"between columns {k - 1} and {k}: closer than sqrt(5)")
+                    note(("between", k - 1, k))  # closer than sqrt(5)
                     continue
             if y1 == y:
                 if k < n and not self.straight_clear(earliest, k + 0.5, y):
-                    note(f"column {k}'s obstacle is in the way of lane {y:g}")
+                    note(("blocked", y))
                     continue
                 nxt, bend = earliest, ()
             else:
                 angle = BEND_ANGLE_DEG if k < n else self.exit_angle
                 start = self.place(earliest, y, y1, k + 0.5 if k < n else n + 1.0, angle)
                 if start is None:
-                    note(f"no clear side-step {y:g} -> {y1:g} "
-                         + (f"before column {k}" if k < n else "onto the exit line")
-                         + (" (the board's side, an obstacle)" if self.board is not None else " (an obstacle)"))
+                    note(("side-step", y, y1))
                     continue
                 nxt = start + bend_shape(y1 - y, max_angle_deg=angle)[2]
                 if k == n and nxt > n + EXIT_CELLS + 1e-9:
-                    note("the exit line is reached too late")
+                    note(("exit late",))  # on the exit line within EXIT_CELLS of the far side
                     continue
                 bend = ((start, y, y1, angle),)
             if k == n and self.hits(n + EXIT_CELLS, y1, 0.0):
-                note("the exit line's end is blocked")
+                note(("exit blocked",))
                 continue
             yield y1, nxt, bend
 
