@@ -10,8 +10,10 @@ The defaults are ``strategies/l_course.etr``'s call: the barcode board 300 mm wi
 its far end 150 mm before the grid, 400 mm of mat beside the grid's left side, the
 robot ``nxtrike``. A layout with no route is explained from the search itself: the
 last column some route gets past, and why every way past the next one is refused.
-``--sim`` runs the strategy once per layout under nominal conditions (the course's
-layout replaced) on ``--workers`` processes and prints each run's area II and parking.
+``--sim`` runs the strategy on each layout (the course's layout replaced), under
+nominal conditions or, with ``--seeds N --randomize KEYS``, at seeds 0..N-1 with those
+keys randomized (never the layout), on ``--workers`` processes, and prints area II's
+and the parking's outcome.
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ def _reasons(why: list[tuple[object, ...]], target: str) -> str:
     """The refusals ``_Plan.moves`` noted, grouped into a sentence each."""
     out: dict[str, None] = {}
     steps: dict[object, list[object]] = {}
-    blocked: list[object] = []
+    blocked: dict[object, list[object]] = {}
     for reason in why:
         kind = reason[0]
         if kind == "beside":
@@ -57,18 +59,18 @@ def _reasons(why: list[tuple[object, ...]], target: str) -> str:
             out[f"passing between the obstacles of columns {reason[1]} and {reason[2]}: "
                 "closer than sqrt(5)"] = None
         elif kind == "blocked":
-            blocked.append(reason[1])
+            what = "the board's side" if reason[2] is None else f"column {reason[2]}'s obstacle"
+            blocked.setdefault(what, []).append(reason[1])
         elif kind == "side-step":
             steps.setdefault(reason[1], []).append(reason[2])
         else:
             out["the exit line is reached too late" if kind == "exit late"
                 else "the exit line's end is blocked"] = None
-    if blocked:
-        out[f"straight on lane {', '.join(f'{v:g}' for v in dict.fromkeys(blocked))}: "
-            "an obstacle"] = None
+    for what, lanes in blocked.items():
+        out[f"straight on lane {', '.join(f'{v:g}' for v in dict.fromkeys(lanes))}: {what}"] = None
     for y, to in steps.items():
         out[f"side-steps {y:g} -> {', '.join(f'{v:g}' for v in dict.fromkeys(to))}: an obstacle, "
-            "the board's side or the mat's end beside the grid"] = None
+            "the board's side or the end of the mat declared beside the grid"] = None
     return "; ".join(out)
 
 
@@ -103,16 +105,16 @@ def classify(act: PlanRoute) -> dict[tuple[int, ...], str]:
     return out
 
 
-def simulate_layout(layout: tuple[int, ...]) -> tuple[tuple[int, ...], dict[str, object]]:
+def simulate_layout(job: tuple[tuple[int, ...], int, str]) -> dict[str, object]:
     from etrobo_dsl.simulate import simulate
 
+    layout, seed, randomize = job
     text = COURSE.read_text(encoding="utf-8").replace(
         "layout: [1, 3, 0, 2]", f"layout: [{', '.join(map(str, layout))}]", 1)
     with tempfile.TemporaryDirectory() as tmp:
         course = Path(tmp) / "L.yaml"
         course.write_text(text, encoding="utf-8")
-        out = simulate(STRATEGY, course=str(course))
-    return layout, out
+        return simulate(STRATEGY, course=str(course), seed=seed, randomize=randomize)
 
 
 def main() -> int:
@@ -123,6 +125,9 @@ def main() -> int:
     ap.add_argument("--room-right", type=float, default=0.0, help="mm beside its right side")
     ap.add_argument("--robot", default="nxtrike")
     ap.add_argument("--sim", choices=("listed", "all"), help="simulate the L strategy on these layouts")
+    ap.add_argument("--seeds", type=int, default=1, help="runs per layout (seeds 0..N-1)")
+    ap.add_argument("--randomize", default="",
+                    help="keys to randomize in those runs (battery,light,noise,motor,pose); not layout")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     act = planner(args)
@@ -139,28 +144,32 @@ def main() -> int:
     listed = [lay for lay, kind in kinds.items() if kind != "inside"]
     room = tuple(v / CELL_MM for v in act.room_mm)
     for layout in listed:
-        print(f"  {layout}  {kinds[layout]}\n      inside the grid: {why_not(layout, act, None)}")
+        inside = why_not(layout, act, None)
+        print(f"  {layout}  {kinds[layout]}\n      inside the grid: {inside}")
         if kinds[layout] == "no route" and max(room) > 0:
-            print(f"      beside it: {why_not(layout, act, room)}")
+            beside = why_not(layout, act, room)
+            print(f"      beside it: {'the same' if beside == inside else beside}")
     if args.sim:
+        keys = ",".join(k for k in args.randomize.split(",") if k.strip() and k.strip() != "layout")
         todo = LAYOUTS if args.sim == "all" else listed
+        jobs = [(layout, seed, keys) for layout in todo for seed in range(max(1, args.seeds))]
         t0 = time.perf_counter()
         with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
-            runs = dict(pool.map(simulate_layout, todo))
-        cleared = {name: 0 for name in ("area_2", "right_angle_parking")}
-        print(f"simulated {STRATEGY.relative_to(ROOT)} on {len(todo)} layouts, nominal conditions:")
-        for layout in todo:
-            out = runs[layout]
+            runs = list(pool.map(simulate_layout, jobs))
+        names = ("area_2", "right_angle_parking")
+        cleared = dict.fromkeys(names, 0)
+        how = f"seeds 0..{args.seeds - 1}, randomized {keys}" if keys else "nominal conditions"
+        print(f"simulated {STRATEGY.relative_to(ROOT)} on {len(todo)} layouts, {len(jobs)} runs ({how}):")
+        for (layout, seed, _), out in zip(jobs, runs):
             secs = {s["name"]: s for s in out["sections"] if s.get("kind") == "difficult"}
-            marks = []
-            for name in cleared:
-                ok = bool(secs.get(name, {}).get("cleared"))
-                cleared[name] += ok
-                marks.append(f"{name} {'cleared' if ok else secs.get(name, {}).get('why', '-')}")
-            if args.sim == "listed" or not all(secs.get(n, {}).get("cleared") for n in cleared):
-                print(f"  {layout}  {kinds[layout]:<8}  " + "; ".join(marks))
+            ok = {name: bool(secs.get(name, {}).get("cleared")) for name in names}
+            for name in names:
+                cleared[name] += ok[name]
+            if args.sim == "listed" or not all(ok.values()):
+                print(f"  {layout} seed {seed}  {kinds[layout]:<8}  " + "; ".join(
+                    f"{name} {'cleared' if ok[name] else secs.get(name, {}).get('why', '-')}" for name in names))
         for name, n in cleared.items():
-            print(f"  {name:<20} {n:>3}/{len(todo)}")
+            print(f"  {name:<20} {n:>3}/{len(jobs)}")
         print(f"  ({time.perf_counter() - t0:.0f} s on {args.workers} workers)")
     return 0
 

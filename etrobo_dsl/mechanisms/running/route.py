@@ -289,16 +289,21 @@ class _Plan:
     def _straight_clear(self, x0: float, x1: float, y: float) -> bool:
         if self.off_board(x0, y, 0.0):
             return False  # a lane off the middle while a wheel is still on the board
+        return self.blocker(x0, x1, y) is None
+
+    def blocker(self, x0: float, x1: float, y: float) -> int | None:
+        """The first column whose obstacle the body driving straight along lateral ``y``
+        from x0 to x1 would touch, or None."""
         hw, c2 = self.hw, self.clear2
-        for ox, oy in self.centres:
+        for j, (ox, oy) in enumerate(self.centres):
             e = abs(oy - y) - hw
             e = e if e > 0.0 else 0.0
             if e * e >= c2:
                 continue
             m = math.sqrt(c2 - e * e)
             if x0 - self.rear - m < ox < x1 + self.front + m:
-                return False
-        return True
+                return j
+        return None
 
     def bend_clear(self, earliest: float, x0: float, y0: float, y1: float, until: float,
                    angle: float = BEND_ANGLE_DEG) -> bool:
@@ -337,7 +342,8 @@ class _Plan:
         """The clear ways past column ``k`` (``k == n``: onto the exit line) from lateral
         ``y``, its body free from ``earliest`` on: (lateral, next earliest, bends).
         ``why`` collects the ways refused: ("beside", side), ("between", k - 1, k),
-        ("blocked", lane), ("side-step", from, to), ("exit late",), ("exit blocked",)."""
+        ("blocked", lane, column or None: the board), ("side-step", from, to),
+        ("exit late",), ("exit blocked",)."""
         n = self.n
         note = why.append if why is not None else (lambda _reason: None)
         if k < n:  # positions that can pass column k's obstacle at all, within reach
@@ -358,7 +364,7 @@ class _Plan:
                     continue
             if y1 == y:
                 if k < n and not self.straight_clear(earliest, k + 0.5, y):
-                    note(("blocked", y))
+                    note(("blocked", y, self.blocker(earliest, k + 0.5, y)))
                     continue
                 nxt, bend = earliest, ()
             else:
