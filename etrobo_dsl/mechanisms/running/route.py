@@ -356,6 +356,7 @@ class _Plan:
                 note(("beside", "right"))
         else:
             targets = (exit_y,)
+        bend: tuple[_Bend, ...]
         for y1 in targets:
             if 1 <= k < n and y1 != y:
                 a, b = self.centres[k - 1], self.centres[k]
