@@ -175,4 +175,8 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    try:
+        raise SystemExit(main())
+    except BrokenPipeError:  # the reader (head, less) stopped early: nothing to say
+        sys.stderr.close()
+        raise SystemExit(0)

@@ -56,7 +56,7 @@ def synthetic_trace(ticks: int = 15_000, *, period_s: float = 0.004, seed: int =
 @pytest.fixture(scope="session")
 def sim_traces(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """Real runs of the seed L strategy: nominal, a randomized one that completes, and
-    a randomized one that fails (trial 3 of ``trials -n 30``: a layout with no route, stalled
+    a randomized one that fails (trial 1 of ``trials -n 30``: a layout with no route, stalled
     against an obstacle until the time limit)."""
     from etrobo_dsl.sim import RANDOMIZE_KEYS
     from etrobo_dsl.simulate import simulate
@@ -65,7 +65,7 @@ def sim_traces(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     folder = tmp_path_factory.mktemp("sim_traces")
     out = {}
     for name, seed, rand in (("nominal", 0, ()), ("good", trial_seed(0, 0), tuple(RANDOMIZE_KEYS)),
-                             ("failed", trial_seed(0, 3), tuple(RANDOMIZE_KEYS))):
+                             ("failed", trial_seed(0, 1), tuple(RANDOMIZE_KEYS))):
         path = folder / f"{name}.npz"
         simulate(ROOT / "strategies" / "l_course.etr", seed=seed, randomize=rand, trace_path=str(path))
         out[name] = path

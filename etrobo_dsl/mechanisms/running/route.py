@@ -30,7 +30,8 @@ The seed's rules [interpreted, docs/facts.md "The seed's experiments"]:
   (``room_left``/``room_right``: how far beyond the grid's side the body may reach),
   the lanes extend onto that mat and the exit bend may turn up to
   ``EXIT_BEND_ANGLE_DEG`` (across the far side, then onto the exit line); every pose
-  keeps the body's corners on the declared mat; ``Route.beside`` says so;
+  keeps the body's corners on the declared mat (a side without room keeps its lanes
+  inside the grid); ``Route.beside`` says so;
 * the first two columns are trusted (read first, least odometry drift); when no route
   exists the layout is taken as misread and column 1 is corrected first (the seed), by
   the fewest bit flips, then columns 3 and 2; ``Route.corrected`` says so.
