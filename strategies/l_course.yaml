@@ -83,9 +83,14 @@ plan:
     do: line_trace(edge=left, profile=curve)
     until: course_distance >= 3900 mm
     req: [REQ02-06, REQ02-09]
-  # the sharp-curve profile's lower speed (65 %) to slow down before the bridge
+  # the sharp-curve profile's lower speed (65 %) to slow down before the bridge. The
+  # grey marker at s 4800..4840 (L.yaml) comes 35 mm after the curve, where the robot
+  # still heads ~10 deg left of the line: read as the edge (the calibration's 50 %),
+  # the trace went straight across it, came off on the white right of the line and
+  # circled (1/120 at seed 3000, simulated); at 70 % it reads as the line, and the trace
+  # keeps turning left over it (as past the r 250 curve and the parking curve)
   - section: to_bridge
-    do: line_trace(edge=left, profile=sharp)
+    do: line_trace(edge=left, profile=sharp, threshold=70 %)
     until: course_distance >= 4700 mm
     budget: 15 s
     req: [REQ02-06, REQ02-09]
@@ -245,9 +250,13 @@ machines:
     states:
       # the left curve r 250 (s 6041..6434) is at the limit of what the sensor, 230 mm
       # ahead of the rear axle, can follow: a stiffer, slower profile on the curve's outer
-      # (right) edge, which also catches the overshoot at the curve's exit
+      # (right) edge, which also catches the overshoot at the curve's exit. The grey marker
+      # at s 6500..6540 (L.yaml) comes 66 mm after the curve, where the robot still heads
+      # ~30 deg left of the line: at the calibration's 50 % the grey read as white, the
+      # trace kept turning left across the line onto its inner side and circled there
+      # (trial 11 of seed 1000, 17 of seed 2000, simulated); at 70 % it reads as the line
       to_curve:
-        do: line_trace(edge=right, profile=tight)
+        do: line_trace(edge=right, profile=tight, threshold=70 %)
         transitions:
           - when: course_distance >= 6450 mm
             goto: approach
@@ -376,9 +385,9 @@ machines:
       # (s 10952..11423) turns the robot 90 deg: re-anchor in its middle, at odometry heading
       # -45 deg (rear axle at s ~11250), where the heading changes a degree every 5 mm (the
       # seed's -85 deg, at the curve's end, is ~20 mm a degree: with the motor time constant
-      # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). The robustness
-      # windows of -45 deg (-60 .. -43.5) and of bridge_trace (595 .. 725 mm) end where this
-      # trace loses the curve's line in 2 of 10 runs (simulated), not at their own limits
+      # at 0.04 s instead of 0.06 s the turn moved ~150 mm, out of the space). Its robustness
+      # window is -60 .. -34.5 deg (10 trials a probe, seed 4, simulated); it was -60 .. -43.5
+      # while the trace past the curve lost the line on the grey marker (exit_curve)
       approach:
         # the slow, damped board profile: `slow` lost the curve's inner edge in some runs,
         # and `tight` (30 %) let the sensor cut across the line at the curve's exit, onto
@@ -389,9 +398,15 @@ machines:
             goto: exit_curve
             effect: [reanchor(course_distance=11250 mm)]
         req: [REQ01-20]
-      # the board profile to the curve's end (as before the hardening)
+      # the board profile to the curve's end. The grey marker at s 11500..11540 (L.yaml: 40 mm
+      # wide, half way between black and white) lies just past the curve, where the robot
+      # still heads ~30 deg left of the line (its sensor is 230 mm ahead of the rear axle):
+      # with the threshold at the calibration's 50 % the grey read as the edge, the trace
+      # went straight on across it and left it on the white right of the line, then turned
+      # away and circled (2/120 at seed 3000, ~1/30 at seeds 1000 and 5000, simulated).
+      # At 70 % the grey reads as the line, so the trace keeps turning left over it
       exit_curve:
-        do: line_trace(edge=left, profile=board)
+        do: line_trace(edge=left, profile=board, threshold=70 %)
         transitions:
           - when: course_distance >= 11690 mm
             goto: to_space
