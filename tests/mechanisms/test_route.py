@@ -197,3 +197,20 @@ def test_a_trailing_caster_is_part_of_the_body() -> None:
         assert not any(_body_hits(x, y, h, route.layout, 110.0, 90.0) for x, y, h in path), layout
         changed += route.legs != plan_route(layout, "right", 90.0).legs
     assert changed > 0
+
+
+@pytest.mark.parametrize("layout,board", [((1, 3, 0, 2), L_BOARD), ((0, 1, 2, 3), None), ((2, 2, 1, 0), L_BOARD)])
+def test_bend_check_answers_as_every_pose_does(layout: tuple[int, ...], board: Board | None) -> None:
+    """The bend check asks only the obstacles near the bend's box and the board before
+    its end, the last blocking pose first: the answer is that of every pose asked."""
+    from etrobo_dsl.mechanisms.running.route import _Plan
+    plan = _Plan(layout, OVERHANG_MM / CELL_MM, board=board)
+    blocked = 0
+    for y0, y1 in [(2.0, 2.75), (2.0, 1.0), (3.25, 2.25), (1.5, 3.0), (0.5, 0.75)]:
+        for i in range(-25, 50):
+            x0 = i * 0.1
+            every = any(plan.hits(x0 + dx, y0 + dy, h) or plan.off_board(x0 + dx, y0 + dy, h)
+                        for dx, dy, h in plan.bend_poses(y1 - y0))
+            assert plan.bend_blocked(x0, y0, y1) == every, (x0, y0, y1)
+            blocked += every
+    assert 0 < blocked < 5 * 75  # both answers were asked for

@@ -140,6 +140,20 @@ def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
     return math.degrees(a), straight, 2.0 * radius * math.sin(a) + straight * math.cos(a)
 
 
+class _Shape:
+    """One S-bend shape for :class:`_Plan`: its poses as (dx, dy, cos, sin) from its
+    start, their box, how far forward it ends, and the pose that last blocked it."""
+
+    __slots__ = ("frames", "lo_x", "hi_x", "lo_y", "hi_y", "forward", "last")
+
+    def __init__(self, poses: list[tuple[float, float, float]], forward: float) -> None:
+        self.frames = [(dx, dy, math.cos(hd), math.sin(hd)) for dx, dy, hd in poses]
+        xs, ys = [p[0] for p in poses], [p[1] for p in poses]
+        self.lo_x, self.hi_x, self.lo_y, self.hi_y = min(xs), max(xs), min(ys), max(ys)
+        self.forward = forward
+        self.last = -1
+
+
 class _Plan:
     """Places the S-bends of lane sequences and checks the body clears every obstacle.
 
@@ -164,6 +178,8 @@ class _Plan:
         self.clear2 = clear * clear
         body = math.hypot(max(overhang, rear), self.hw)
         self.reach = (body + clear) ** 2
+        # the bounding circle's radius, a little more: the box test only ever says "maybe"
+        self._reach_r = math.sqrt(self.reach) + 1e-6
         self.side = self.hw + clear  # closest lateral distance that passes an obstacle
         self._bends: dict[float, list[tuple[float, float, float]]] = {}
         self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
@@ -174,6 +190,7 @@ class _Plan:
         # the search asks the same pure questions many times: answers kept per plan
         self._straight: dict[tuple[float, float, float], bool] = {}
         self._bend: dict[tuple[float, float, float], bool] = {}
+        self._shapes: dict[tuple[float, float], _Shape] = {}
         if board is not None:  # the wheels (cells from the rear axle) and the board's end
             self._wheels = tuple((ahead / CELL_MM, left / CELL_MM) for ahead, left in (
                 (board.wheelbase_mm, 0.0), (0.0, board.tread_mm / 2.0), (0.0, -board.tread_mm / 2.0)))
@@ -186,8 +203,11 @@ class _Plan:
         """Does a wheel at rear-axle pose (x, y, h) leave the start board by its side?"""
         if self.board is None or x >= self._past:
             return False
+        return self._off_board(x, y, math.cos(h), math.sin(h))
+
+    def _off_board(self, x: float, y: float, c: float, s: float) -> bool:
+        """:meth:`off_board` for a heading given by its cosine and sine, board known."""
         end, mid, half = self._end, self.n / 2.0, self._half
-        c, s = math.cos(h), math.sin(h)
         for a, l in self._wheels:
             wx, wy = x + a * c - l * s, y + a * s + l * c
             if wx < end and abs(wy - mid) > half + 1e-9:
@@ -196,18 +216,65 @@ class _Plan:
 
     def hits(self, x: float, y: float, h: float) -> bool:
         """Does the body at rear-axle pose (x, y, heading h rad, + right) touch an obstacle?"""
-        c, s = math.cos(h), math.sin(h)
-        reach = self.reach
-        for ox, oy in self.centres:
+        return self._hits(x, y, math.cos(h), math.sin(h), self.centres)
+
+    def _hits(self, x: float, y: float, c: float, s: float,
+              centres: Sequence[tuple[float, float]]) -> bool:
+        """:meth:`hits` for a heading given by its cosine and sine, against ``centres``."""
+        reach, rear, front, hw = self.reach, self.rear, self.front, self.hw
+        for ox, oy in centres:
             dx, dy = ox - x, oy - y
             if dx * dx + dy * dy > reach:
                 continue  # outside the body's bounding circle
             ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
-            px = -self.rear if ax < -self.rear else (self.front if ax > self.front else ax)
-            py = -self.hw if ay < -self.hw else (self.hw if ay > self.hw else ay)
+            px = -rear if ax < -rear else (front if ax > front else ax)
+            py = -hw if ay < -hw else (hw if ay > hw else ay)
             if (ax - px) ** 2 + (ay - py) ** 2 < self.clear2:
                 return True
         return False
+
+    def bend_blocked(self, x0: float, y0: float, y1: float) -> bool:
+        """Does a pose along the S-bend from (x0, y0) to lateral y1 touch an obstacle or
+        put a wheel off the board's side (:meth:`hits`, :meth:`off_board` at each pose)?
+
+        The same answer as asking every pose, with less work: the bend's poses lie in a
+        box (kept per shape with each pose's cosine and sine), so only the obstacles
+        whose bounding circle can reach that box are asked about, the board only for
+        poses before its end, and first the pose that blocked this shape last time."""
+        shape = self._shape(y0, y1)
+        r = self._reach_r
+        lo_x, hi_x = x0 + shape.lo_x - r, x0 + shape.hi_x + r
+        lo_y, hi_y = y0 + shape.lo_y - r, y0 + shape.hi_y + r
+        near = [p for p in self.centres if lo_x <= p[0] <= hi_x and lo_y <= p[1] <= hi_y]
+        board = self.board is not None and x0 + shape.lo_x < self._past + 1e-6
+        if not near and not board:
+            return False
+        past = self._past if board else -math.inf
+        frames = shape.frames
+        last = shape.last
+        if last >= 0 and self._pose_blocked(x0, y0, frames[last], near, past):
+            return True  # neighbouring candidates are mostly blocked by the same pose
+        for i, frame in enumerate(frames):
+            if i != last and self._pose_blocked(x0, y0, frame, near, past):
+                shape.last = i
+                return True
+        return False
+
+    def _pose_blocked(self, x0: float, y0: float, frame: tuple[float, float, float, float],
+                      near: list[tuple[float, float]], past: float) -> bool:
+        dx, dy, c, s = frame
+        x, y = x0 + dx, y0 + dy
+        if near and self._hits(x, y, c, s, near):
+            return True
+        return x < past and self._off_board(x, y, c, s)
+
+    def _shape(self, y0: float, y1: float) -> "_Shape":
+        """The S-bend from lateral y0 to y1, kept per (y0, y1) pair."""
+        key = (y0, y1)
+        found = self._shapes.get(key)
+        if found is None:
+            found = self._shapes[key] = _Shape(self.bend_poses(y1 - y0), bend_shape(y1 - y0)[2])
+        return found
 
     def bend_poses(self, h: float) -> list[tuple[float, float, float]]:
         """Rear-axle poses along an S-bend moving ``h`` sideways, relative to its start."""
@@ -264,12 +331,10 @@ class _Plan:
         key = (x0, y0, y1)
         clear = self._bend.get(key)
         if clear is None:
-            clear = self._bend[key] = not any(
-                self.hits(x0 + dx, y0 + dy, h) or self.off_board(x0 + dx, y0 + dy, h)
-                for dx, dy, h in self.bend_poses(y1 - y0))
+            clear = self._bend[key] = not self.bend_blocked(x0, y0, y1)
         if not clear:
             return False
-        end = x0 + bend_shape(y1 - y0)[2]
+        end = x0 + self._shape(y0, y1).forward
         return end >= until or self.straight_clear(end, until, y1)
 
     def place(self, earliest: float, y0: float, y1: float, limit: float) -> float | None:
