@@ -23,7 +23,8 @@ from __future__ import annotations
 
 #: the modules compiled, as paths from the repository root (the physics step, the
 #: simulator's port, world queries, terrain, scoring and geometry; the front end and the
-#: controllers; the line trace and the route planner; the plan and machine runners)
+#: controllers; the plan and machine runners and the strategy's compiled conditions; every
+#: detector and every running action but the user's: none is a base class outside this list)
 MODULES = (
     "etrobo_dsl/sim/physics.py",
     "etrobo_dsl/sim/simulator.py",
@@ -41,6 +42,29 @@ MODULES = (
     "etrobo_dsl/mechanisms/running/route.py",
     "etrobo_dsl/runtime/course.py",
     "etrobo_dsl/runtime/engine.py",
+    "etrobo_dsl/mechanisms/detection/distance.py",
+    "etrobo_dsl/mechanisms/detection/over_travel.py",
+    "etrobo_dsl/mechanisms/detection/line.py",
+    "etrobo_dsl/mechanisms/detection/wheel_stall.py",
+    "etrobo_dsl/mechanisms/detection/sonar.py",
+    "etrobo_dsl/mechanisms/detection/t_junction.py",
+    "etrobo_dsl/mechanisms/detection/grey_marker.py",
+    "etrobo_dsl/mechanisms/running/follow_route.py",
+    "etrobo_dsl/runtime/evaluate.py",
+    "etrobo_dsl/mechanisms/running/common.py",
+    "etrobo_dsl/mechanisms/running/circle_turn.py",
+    "etrobo_dsl/mechanisms/running/climb_step.py",
+    "etrobo_dsl/mechanisms/running/drive.py",
+    "etrobo_dsl/mechanisms/running/escape.py",
+    "etrobo_dsl/mechanisms/running/read_barcode.py",
+    "etrobo_dsl/mechanisms/running/reanchor.py",
+    "etrobo_dsl/mechanisms/running/search_line.py",
+    "etrobo_dsl/mechanisms/running/stop.py",
+    "etrobo_dsl/mechanisms/running/straight.py",
+    "etrobo_dsl/mechanisms/running/turn.py",
+    "etrobo_dsl/mechanisms/running/wait.py",
+    "etrobo_dsl/mechanisms/detection/barcode.py",
+    "etrobo_dsl/mechanisms/args.py",
 )
 #: the shared library mypyc builds beside them (one per group of modules)
 GROUP = "etrobo_dsl._compiled"

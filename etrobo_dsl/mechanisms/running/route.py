@@ -142,16 +142,15 @@ def bend_shape(h: float, radius: float = BEND_RADIUS_CELLS,
 
 class _Shape:
     """One S-bend shape for :class:`_Plan`: its poses as (dx, dy, cos, sin) from its
-    start, their box, how far forward it ends, and the pose that last blocked it."""
+    start (the one that last blocked it first), their box, how far forward it ends."""
 
-    __slots__ = ("frames", "lo_x", "hi_x", "lo_y", "hi_y", "forward", "last")
+    __slots__ = ("frames", "lo_x", "hi_x", "lo_y", "hi_y", "forward")
 
     def __init__(self, poses: list[tuple[float, float, float]], forward: float) -> None:
         self.frames = [(dx, dy, math.cos(hd), math.sin(hd)) for dx, dy, hd in poses]
         xs, ys = [p[0] for p in poses], [p[1] for p in poses]
         self.lo_x, self.hi_x, self.lo_y, self.hi_y = min(xs), max(xs), min(ys), max(ys)
         self.forward = forward
-        self.last = -1
 
 
 class _Plan:
@@ -240,7 +239,7 @@ class _Plan:
         The same answer as asking every pose, with less work: the bend's poses lie in a
         box (kept per shape with each pose's cosine and sine), so only the obstacles
         whose bounding circle can reach that box are asked about, the board only for
-        poses before its end, and first the pose that blocked this shape last time."""
+        poses before its end, and first the pose that blocked this shape last."""
         shape = self._shape(y0, y1)
         r = self._reach_r
         lo_x, hi_x = x0 + shape.lo_x - r, x0 + shape.hi_x + r
@@ -251,22 +250,13 @@ class _Plan:
             return False
         past = self._past if board else -math.inf
         frames = shape.frames
-        last = shape.last
-        if last >= 0 and self._pose_blocked(x0, y0, frames[last], near, past):
-            return True  # neighbouring candidates are mostly blocked by the same pose
-        for i, frame in enumerate(frames):
-            if i != last and self._pose_blocked(x0, y0, frame, near, past):
-                shape.last = i
+        for i, (dx, dy, c, s) in enumerate(frames):
+            x, y = x0 + dx, y0 + dy
+            if (near and self._hits(x, y, c, s, near)) or (x < past and self._off_board(x, y, c, s)):
+                if i:  # neighbouring candidates are mostly blocked by the same pose: ask it first
+                    frames.insert(0, frames.pop(i))
                 return True
         return False
-
-    def _pose_blocked(self, x0: float, y0: float, frame: tuple[float, float, float, float],
-                      near: list[tuple[float, float]], past: float) -> bool:
-        dx, dy, c, s = frame
-        x, y = x0 + dx, y0 + dy
-        if near and self._hits(x, y, c, s, near):
-            return True
-        return x < past and self._off_board(x, y, c, s)
 
     def _shape(self, y0: float, y1: float) -> "_Shape":
         """The S-bend from lateral y0 to y1, kept per (y0, y1) pair."""
