@@ -273,3 +273,23 @@ def test_the_layout_report_says_why_a_layout_has_no_route() -> None:
     # the strategy declares the room the report assumes
     text = (path.parents[1] / "strategies" / "l_course.etr").read_text(encoding="utf-8")
     assert "board_width=300 mm, board_gap=150 mm, room_left=400 mm" in text
+
+
+@pytest.mark.parametrize("angle", [60.0, 90.0])  # BEND_ANGLE_DEG, EXIT_BEND_ANGLE_DEG
+@pytest.mark.parametrize("layout,board", [((1, 3, 0, 2), L_BOARD), ((0, 1, 2, 3), None), ((2, 2, 1, 0), L_BOARD)])
+def test_bend_check_answers_as_every_pose_does(layout: tuple[int, ...], board: Board | None,
+                                               angle: float) -> None:
+    """The bend check asks only the obstacles near the bend's box and the board before
+    its end, the last blocking pose first: the answer is that of every pose asked, for
+    the usual bends and the exit's bend of up to 90 deg beside the grid."""
+    from etrobo_dsl.mechanisms.running.route import _Plan
+    plan = _Plan(layout, OVERHANG_MM / CELL_MM, board=board)
+    blocked = 0
+    for y0, y1 in [(2.0, 2.75), (2.0, 1.0), (3.25, 2.25), (1.5, 3.0), (0.5, 0.75)]:
+        for i in range(-25, 50):
+            x0 = i * 0.1
+            every = any(plan.hits(x0 + dx, y0 + dy, h) or plan.off_board(x0 + dx, y0 + dy, h)
+                        for dx, dy, h in plan.bend_poses(y1 - y0, angle))
+            assert plan.bend_blocked(x0, y0, y1, angle) == every, (x0, y0, y1)
+            blocked += every
+    assert 0 < blocked < 5 * 75  # both answers were asked for

@@ -160,6 +160,19 @@ _Bend = tuple[float, float, float, float]
 _Found = tuple[tuple[float, float], tuple[float, ...], tuple[_Bend, ...]]
 
 
+class _Shape:
+    """One S-bend shape for :class:`_Plan`: its poses as (dx, dy, cos, sin) from its
+    start (the one that last blocked it first), their box, how far forward it ends."""
+
+    __slots__ = ("frames", "lo_x", "hi_x", "lo_y", "hi_y", "forward")
+
+    def __init__(self, poses: list[tuple[float, float, float]], forward: float) -> None:
+        self.frames = [(dx, dy, math.cos(hd), math.sin(hd)) for dx, dy, hd in poses]
+        xs, ys = [p[0] for p in poses], [p[1] for p in poses]
+        self.lo_x, self.hi_x, self.lo_y, self.hi_y = min(xs), max(xs), min(ys), max(ys)
+        self.forward = forward
+
+
 class _Plan:
     """Places the S-bends of lane sequences and checks the body clears every obstacle.
 
@@ -189,6 +202,8 @@ class _Plan:
         self.clear2 = clear * clear
         body = math.hypot(max(overhang, rear), self.hw)
         self.reach = (body + clear) ** 2
+        # the bounding circle's radius, a little more: the box test only ever says "maybe"
+        self._reach_r = math.sqrt(self.reach) + 1e-6
         self.side = self.hw + clear  # closest lateral distance that passes an obstacle
         self._bends: dict[tuple[float, float], list[tuple[float, float, float]]] = {}
         self.centres = [(j + 0.5, row + 0.5) for j, row in enumerate(self.layout)]
@@ -204,6 +219,7 @@ class _Plan:
         # the search asks the same pure questions many times: answers kept per plan
         self._straight: dict[tuple[float, float, float], bool] = {}
         self._bend: dict[tuple[float, float, float, float], bool] = {}
+        self._shapes: dict[tuple[float, float, float], _Shape] = {}
         if board is not None:  # the wheels (cells from the rear axle) and the board's end
             self._wheels = tuple((ahead / CELL_MM, left / CELL_MM) for ahead, left in (
                 (board.wheelbase_mm, 0.0), (0.0, board.tread_mm / 2.0), (0.0, -board.tread_mm / 2.0)))
@@ -216,8 +232,11 @@ class _Plan:
         """Does a wheel at rear-axle pose (x, y, h) leave the start board by its side?"""
         if self.board is None or x >= self._past:
             return False
+        return self._off_board(x, y, math.cos(h), math.sin(h))
+
+    def _off_board(self, x: float, y: float, c: float, s: float) -> bool:
+        """:meth:`off_board` for a heading given by its cosine and sine, board known."""
         end, mid, half = self._end, self.n / 2.0, self._half
-        c, s = math.cos(h), math.sin(h)
         for a, l in self._wheels:
             wx, wy = x + a * c - l * s, y + a * s + l * c
             if wx < end and abs(wy - mid) > half + 1e-9:
@@ -241,18 +260,58 @@ class _Plan:
 
     def hits(self, x: float, y: float, h: float) -> bool:
         """Does the body at rear-axle pose (x, y, heading h rad, + right) touch an obstacle?"""
-        c, s = math.cos(h), math.sin(h)
-        reach = self.reach
-        for ox, oy in self.centres:
+        return self._hits(x, y, math.cos(h), math.sin(h), self.centres)
+
+    def _hits(self, x: float, y: float, c: float, s: float,
+              centres: Sequence[tuple[float, float]]) -> bool:
+        """:meth:`hits` for a heading given by its cosine and sine, against ``centres``."""
+        reach, rear, front, hw = self.reach, self.rear, self.front, self.hw
+        for ox, oy in centres:
             dx, dy = ox - x, oy - y
             if dx * dx + dy * dy > reach:
                 continue  # outside the body's bounding circle
             ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
-            px = -self.rear if ax < -self.rear else (self.front if ax > self.front else ax)
-            py = -self.hw if ay < -self.hw else (self.hw if ay > self.hw else ay)
+            px = -rear if ax < -rear else (front if ax > front else ax)
+            py = -hw if ay < -hw else (hw if ay > hw else ay)
             if (ax - px) ** 2 + (ay - py) ** 2 < self.clear2:
                 return True
         return False
+
+    def bend_blocked(self, x0: float, y0: float, y1: float, angle: float = BEND_ANGLE_DEG) -> bool:
+        """Does a pose along the S-bend from (x0, y0) to lateral y1 touch an obstacle or
+        put a wheel off the board's side (:meth:`hits`, :meth:`off_board` at each pose)?
+
+        The same answer as asking every pose, with less work: the bend's poses lie in a
+        box (kept per shape with each pose's cosine and sine), so only the obstacles
+        whose bounding circle can reach that box are asked about, the board only for
+        poses before its end, and first the pose that blocked this shape last."""
+        shape = self._shape(y0, y1, angle)
+        r = self._reach_r
+        lo_x, hi_x = x0 + shape.lo_x - r, x0 + shape.hi_x + r
+        lo_y, hi_y = y0 + shape.lo_y - r, y0 + shape.hi_y + r
+        near = [p for p in self.centres if lo_x <= p[0] <= hi_x and lo_y <= p[1] <= hi_y]
+        board = self.board is not None and x0 + shape.lo_x < self._past + 1e-6
+        if not near and not board:
+            return False
+        past = self._past if board else -math.inf
+        frames = shape.frames
+        for i, (dx, dy, c, s) in enumerate(frames):
+            x, y = x0 + dx, y0 + dy
+            if (near and self._hits(x, y, c, s, near)) or (x < past and self._off_board(x, y, c, s)):
+                if i:  # neighbouring candidates are mostly blocked by the same pose: ask it first
+                    frames.insert(0, frames.pop(i))
+                return True
+        return False
+
+    def _shape(self, y0: float, y1: float, angle: float = BEND_ANGLE_DEG) -> "_Shape":
+        """The S-bend from lateral y0 to y1 (arcs of at most ``angle``), kept per
+        (y0, y1, angle)."""
+        key = (y0, y1, angle)
+        found = self._shapes.get(key)
+        if found is None:
+            found = self._shapes[key] = _Shape(self.bend_poses(y1 - y0, angle),
+                                               bend_shape(y1 - y0, max_angle_deg=angle)[2])
+        return found
 
     def bend_poses(self, h: float, max_angle: float = BEND_ANGLE_DEG) -> list[tuple[float, float, float]]:
         """Rear-axle poses along an S-bend moving ``h`` sideways, relative to its start."""
@@ -316,13 +375,12 @@ class _Plan:
         key = (x0, y0, y1, angle)
         clear = self._bend.get(key)
         if clear is None:
-            clear = self._bend[key] = not any(
-                self.hits(x0 + dx, y0 + dy, h) or self.off_board(x0 + dx, y0 + dy, h)
-                or self.outside(x0 + dx, y0 + dy, h)
-                for dx, dy, h in self.bend_poses(y1 - y0, angle))
+            clear = self._bend[key] = not self.bend_blocked(x0, y0, y1, angle) and not (
+                self.room is not None and any(self.outside(x0 + dx, y0 + dy, h)
+                                              for dx, dy, h in self.bend_poses(y1 - y0, angle)))
         if not clear:
             return False
-        end = x0 + bend_shape(y1 - y0, max_angle_deg=angle)[2]
+        end = x0 + self._shape(y0, y1, angle).forward
         return end >= until or self.straight_clear(end, until, y1)
 
     def place(self, earliest: float, y0: float, y1: float, limit: float,
