@@ -208,6 +208,8 @@ def test_output_dash_is_standard_output(tmp_path: Path, capsys: pytest.CaptureFi
 
 _KILL_WHILE_WRITING = """
 import os, signal, sys
+# a process started from a terminal: a parent's ignored SIGHUP (nohup) is not inherited
+signal.signal(signal.{signal}, signal.SIG_DFL) if signal.{signal} != signal.SIGKILL else None
 {prepare}
 from etrobo_dsl.fileio import atomic_output
 with atomic_output(sys.argv[1], "plot") as tmp:
