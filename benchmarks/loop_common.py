@@ -83,7 +83,12 @@ class Run:
         return bind(self.strategy, robot=self.robot, check=False)
 
     def closed_loop(self) -> float:
-        """CPU seconds of one closed-loop run (set-up excluded)."""
+        """CPU seconds of one closed-loop run (set-up excluded), as a ``sim`` process
+        runs it: the routes a process keeps planned are forgotten first, so every
+        repeat plans area II again."""
+        from etrobo_dsl.mechanisms.running import route
+
+        route._PLANNED.clear()
         sim, prog = self.simulator(), self.program()
         t0 = CLOCK()
         prog.run(sim, time_limit_s=self.limit_s)
