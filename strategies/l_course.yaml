@@ -108,7 +108,7 @@ plan:
   # 1000, and with the motor time constant at 0.08 s, simulated): `pickup` finds it
   # again (a right turn of 45 deg: the robot may cross the line 30 deg off and turn
   # right to follow it, the exit line itself bends left)
-  - run: pickup(length=500 mm, turn=45 deg)
+  - run: pickup(length=500 mm, turn=45 deg, slack=80 deg)
     as: rejoin
     req: [REQ02-08, REQ02-09]
   # the goal gate at s 10300
@@ -130,10 +130,19 @@ machines:
   # line-return swing, left first, brings the sensor back across it from its right side,
   # onto the black and heading for the left edge again: 80 deg, the steering limit (with
   # the motor time constant at 0.08 s, 60 deg missed the line in 8/30 runs, 80 in 2/30).
+  # The swing ends up to 80 deg left of the line, so the trace after it (`resume`) may
+  # turn right by that much more to follow it: with the same `turn` it went back into the
+  # search, seven times after area II in trial 10 of seed 1000, and the parking began only
+  # past its curve (simulated): `resume` allows `turn + slack`, 80 deg more after area II.
+  # At the start the slack stays 0: with 80 deg there the trace after the swing drove off
+  # the mat's near edge in 4 of 90 runs (seeds 1000, 5000, 9000, simulated). A swing that
+  # does not find the line within one back-and-forth tries once more right first, then
+  # the trace goes on.
   pickup:
     params:
       length: 250 mm
       turn: 30 deg
+      slack: 0 deg
     req: [REQ02-09]
     initial: trace
     states:
@@ -148,10 +157,25 @@ machines:
         do: search_line(swing=80 deg, first=left)
         transitions:
           - when: done
-            goto: trace
+            goto: resume
+        timeout:  # not found within one back-and-forth
+          after: 6 s
+          goto: other_way
+      other_way:
+        do: search_line(swing=80 deg, first=right)
+        transitions:
+          - when: done
+            goto: resume
         timeout:  # not found within one back-and-forth: trace on
           after: 6 s
-          goto: trace
+          goto: resume
+      resume:
+        do: line_trace(edge=left, profile=gentle)
+        transitions:
+          - when: distance >= length
+            goto: finish
+          - when: heading >= turn + slack
+            goto: search
       finish: final
   # Line return, the reusable sub-machine (used after the bridge and after area II):
   # swing left and right until the line is seen.

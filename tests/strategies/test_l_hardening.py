@@ -81,3 +81,22 @@ def test_a_grey_marker_after_a_curve_reads_as_the_line(base_seed: int, trial: in
     assert r["failure"] is None, r["failure"]
     parking = _section(r, "right_angle_parking")
     assert parking["cleared"], parking.get("why")
+
+
+@pytest.mark.parametrize("base_seed, trial", [(1000, 10), (3000, 79)])
+def test_the_line_search_after_area_2_does_not_loop(base_seed: int, trial: int) -> None:
+    """Whole randomized runs whose ``rejoin`` looped before the fix: its 80 deg left swing
+    found the line, and the trace after it, turning right to follow, went straight back
+    into the search (seed 1000 trial 10: seven searches, the parking began past its
+    curve; seed 3000 trial 79: the swing lost the line and the run ended at the time
+    limit). The trace after a swing allows for the swing, and a swing that misses tries
+    right first once."""
+    from etrobo_dsl.trials.spec import trial_seed
+
+    r = simulate(L, seed=trial_seed(base_seed, trial), randomize="all", events=True)
+    searches = [e["name"] for e in r["events"] if e["kind"] == "transition"
+                and e["name"].startswith("rejoin/") and e["name"].endswith("-> search")]
+    assert len(searches) <= 3, searches  # seven at seed 1000 trial 10 before
+    assert r["failure"] is None, r["failure"]
+    parking = _section(r, "right_angle_parking")
+    assert parking["cleared"], parking.get("why")
