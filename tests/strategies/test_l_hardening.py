@@ -9,7 +9,9 @@
   straight across it and off the line's right side; it now reads as the line;
 - the grey marker just past the r 250 curve: read as white, the right-edge trace turned
   left across the line and circled inside the curve; it now reads as the line too (and
-  past the first curve, before the bridge).
+  past the first curve, before the bridge);
+- the line search after area II: the trace after its left swing needed a right turn
+  past the one that starts the search, and went back into it again and again.
 """
 
 from __future__ import annotations
@@ -88,9 +90,9 @@ def test_the_line_search_after_area_2_does_not_loop(base_seed: int, trial: int) 
     """Whole randomized runs whose ``rejoin`` looped before the fix: its 80 deg left swing
     found the line, and the trace after it, turning right to follow, went straight back
     into the search (seed 1000 trial 10: seven searches, the parking began past its
-    curve; seed 3000 trial 79: the swing lost the line and the run ended at the time
-    limit). The trace after a swing allows for the swing, and a swing that misses tries
-    right first once."""
+    curve; seed 3000 trial 79: 17 searches, and the run ended at the time limit). The
+    trace after a swing allows for the swing, and a swing that misses tries right first
+    once."""
     from etrobo_dsl.trials.spec import trial_seed
 
     r = simulate(L, seed=trial_seed(base_seed, trial), randomize="all", events=True)
