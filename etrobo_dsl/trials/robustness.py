@@ -163,6 +163,8 @@ def select(items: Sequence[Item], wanted: Sequence[str]) -> list[Item]:
 
 
 def format_value(value: float, unit: str | None) -> str:
+    if abs(value) < 1e-9:  # a step back to zero leaves a rounding error: 6 - 0.6 * 10
+        value = 0.0
     text = f"{value:.12g}"
     if "e" in text:
         text = f"{value:.12f}".rstrip("0").rstrip(".")

@@ -259,3 +259,9 @@ def test_every_item_at_its_value_is_the_nominal_run_but_a_set_param(tmp_path: Pa
     assert prober._setting(Item("lap_end", "param", 6050.0, "mm"), 6050.0)[1] == [("lap_end", "6050mm")]
     assert prober._setting(Item("robot:motor.time_constant_s", "robot", 0.06, None), 0.07)[2] == (
         ("motor.time_constant_s", 0.07),)
+
+
+def test_a_step_back_to_zero_is_written_as_zero_not_minus_zero() -> None:
+    value = 6.0 - 0.6 * 10  # -8.9e-16: what the search computes for a 6 s literal
+    assert format_value(value, "s") == "0 s"
+    assert format_value(-0.0, "mm") == "0 mm" and format_value(0.25, "s") == "0.25 s"
