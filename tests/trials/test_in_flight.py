@@ -39,5 +39,8 @@ def test_trials_are_taken_two_per_worker_at_a_time(kind: str) -> None:
         got: list[dict[str, Any]] = [next(records) for _ in range(5)]
         records.close()  # the caller stops reading: the rest is never generated
     assert len({r["trial"] for r in got}) == 5
-    # 2 per worker in flight, one more handed out as each of the five came back
-    assert pulled[0] <= 2 * engine.workers + 5, pulled[0]
+    # 2 per worker in flight, one more handed out as each of the five came back; on
+    # Dask a task can end before its record (sent as an event) arrives: it is no
+    # longer in flight, so one more per such task may be out (at most the tasks in flight)
+    waiting = 2 * engine.workers if kind == "dask" else 0
+    assert pulled[0] <= 2 * engine.workers + 5 + waiting, pulled[0]
