@@ -9,8 +9,11 @@
 2. ``--n`` trials of a stand-in trial function (4 ms of CPU, a 2 KB record) through
    ``run_trials`` on the Dask engine: wall and client CPU time, the tasks sent, and
    the client's traced Python memory (``tracemalloc``, after a collection) and RSS
-   at the first record and at 25/50/75/100 % of the records (target: flat, under 1 MB
-   per 1,000 trials from 25 % on, as ``bench_scaleout.py`` says).
+   at the first record and at every tenth of the records. Target: flat, as
+   ``memory_flat.py`` defines it (the traced memory's fitted slope after the first 25 %
+   below a tenth of what keeping every record would add). ``--leak`` keeps every
+   record in the client, which that check must report as NOT met. ``--idle-s 0``
+   skips part 1.
 
 Needs the ``[cluster]`` extra. The trial function is defined here, so the worker
 processes receive it by value.
@@ -72,22 +75,29 @@ def idle_share(defaults: bool, seconds: float, workers: int) -> float:
         dask_batches.DASK_SETTINGS.update(saved)
 
 
-def streamed(n: int, workers: int) -> None:
+def streamed(n: int, workers: int, leak: bool = False) -> bool:
+    """Part 2; True when the client's memory stayed flat."""
     from etrobo_dsl.trials import dask_batches, make_trials, run_trials
     from etrobo_dsl.trials.executor import DaskExecutor
+    from memory_flat import leak_mb_per_1000, verdict
 
     trials = make_trials(ROOT / "strategies" / "r_course.etr", n)
-    due = {1, n // 4, n // 2, 3 * n // 4, n}
-    marks: list[tuple[int, float, float]] = []
+    due = {1, *(max(1, k * n // 10) for k in range(1, 11))}
+    traced: list[tuple[int, float]] = []
+    rss: list[tuple[int, float]] = []
     tasks = [0]
     real = dask_batches.run_batch
+    kept: list[dict[str, Any]] = []  # --leak: every record, kept in the client
     count = [0]
 
     def on_record(record: dict[str, Any]) -> None:
         count[0] += 1
+        if leak or not kept:
+            kept.append(record)
         if count[0] in due:
             gc.collect()
-            marks.append((count[0], tracemalloc.get_traced_memory()[0] / 1e6, rss_mb()))
+            traced.append((count[0], tracemalloc.get_traced_memory()[0] / 1e6))
+            rss.append((count[0], rss_mb()))
 
     with DaskExecutor(workers=workers) as engine:
         submit = engine._client.submit
@@ -102,14 +112,11 @@ def streamed(n: int, workers: int) -> None:
         run_trials(trials, fn=standin_trial, executor=engine, on_record=on_record)
         wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
         tracemalloc.stop()
-    print(f"{n} stand-in trials on {workers} workers: {wall:.1f} s wall, client process {cpu:.1f} s CPU, "
+    print(f"{n} stand-in trials on {workers} workers{' (--leak: every record kept)' if leak else ''}: "
+          f"{wall:.1f} s wall, client process {cpu:.1f} s CPU, "
           f"{tasks[0]} tasks ({n / max(1, tasks[0]):.1f} trials a task)")
-    for done, traced, rss in marks:
-        print(f"  after {done:>5} records: traced {traced:6.2f} MB, RSS {rss:6.1f} MB")
-    first = [m for m in marks if m[0] >= n // 4]
-    grown = (first[-1][1] - first[0][1]) / (first[-1][0] - first[0][0]) * 1000 if len(first) > 1 else 0.0
-    print(f"client memory from 25 % to 100 %: {grown:+.2f} MB per 1,000 trials "
-          f"(flat, as bench_scaleout.py: < 1 MB per 1,000): {'met' if grown < 1.0 else 'NOT met'}")
+    print("  RSS MB at each tenth: " + ", ".join(f"{d}: {m:.1f}" for d, m in rss))
+    return verdict("traced", [("stand-in run", traced)], leak_mb_per_1000(kept[0]))
 
 
 def main() -> int:
@@ -117,6 +124,7 @@ def main() -> int:
     ap.add_argument("--idle-s", type=float, default=30.0)
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--leak", action="store_true", help="keep every record in the client (must be NOT met)")
     args = ap.parse_args()
     try:
         import distributed  # noqa: F401
@@ -124,12 +132,12 @@ def main() -> int:
         print("the Dask engine is not installed: pip install -e '.[cluster]' (nothing measured)")
         return 1
     print(f"{os.cpu_count()} cores; load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
-    for defaults in (True, False):
+    for defaults in (True, False) if args.idle_s > 0 else ():
         share = idle_share(defaults, args.idle_s, args.workers)
         label = "Dask's default settings" if defaults else "the engine's settings"
         print(f"idle local cluster, {args.workers} workers, {label}: {100 * share:.1f} % of a core", flush=True)
-    streamed(args.n, args.workers)
-    return 0
+    flat = streamed(args.n, args.workers, args.leak)
+    return 0 if flat else 1
 
 
 if __name__ == "__main__":

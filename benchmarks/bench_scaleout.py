@@ -12,12 +12,18 @@ in a new process:
 
 While 2 and 3 run, the client process's resident memory (``VmRSS``) is sampled every
 0.5 s. Prints: trials per second of each run, the Dask/local throughput ratio (target:
-within 15 %), the client's RSS at the start and end of each Dask run and its growth per
-1,000 trials (target: flat, i.e. records streamed to the file and nothing kept per
-trial), and whether the resumed file holds every trial exactly once with records equal
+within 15 %), the client's RSS samples in each Dask run and its growth per 1,000 trials
+(target: flat, i.e. records streamed to the file and nothing kept per trial, as
+``memory_flat.py`` defines it: the fitted slope after each run's first 25 % below a
+tenth of what keeping every record would add, measured on the local pool's records),
+and whether the resumed file holds every trial exactly once with records equal
 to the local pool's. Throughput is wall time (the workers are other processes); on a
 shared machine it measures the neighbours too, so the CPU seconds of each run (the
 process and its reaped children) are printed beside it.
+
+``--leak`` runs the Dask client with every record kept (``run_trials(keep_records=True)``),
+which the memory check must report as NOT met; with a small ``--n`` it shows the check
+can fail without the hour the default size takes.
 """
 
 from __future__ import annotations
@@ -34,8 +40,18 @@ import time
 from pathlib import Path
 from typing import Any
 
+from memory_flat import leak_mb_per_1000, verdict
+
 ROOT = Path(__file__).resolve().parents[1]
 CLI = [sys.executable, "-m", "etrobo_dsl", "trials"]
+# --leak: the same CLI, with run_trials keeping every record in the client
+LEAKY_CLI = [sys.executable, "-c", (
+    "import sys\n"
+    "import etrobo_dsl.trials.runner as runner\n"
+    "real = runner.run_trials\n"
+    "runner.run_trials = lambda *a, **k: real(*a, **{**k, 'keep_records': True})\n"
+    "from etrobo_dsl.cli.main import main\n"
+    "raise SystemExit(main(sys.argv[1:]))\n"), "trials"]
 
 
 def rss_mb(pid: int) -> float | None:
@@ -62,12 +78,12 @@ def children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def run(argv: list[str], out: Path, n: int, kill_at: int | None = None
-        ) -> dict[str, Any]:
+def run(argv: list[str], out: Path, n: int, kill_at: int | None = None,
+        cli: list[str] = CLI) -> dict[str, Any]:
     """Run one ``trials`` command; sample its RSS; kill it at ``kill_at`` records."""
     cpu0, t0 = children_cpu(), time.perf_counter()
     start_lines = lines(out)
-    proc = subprocess.Popen(CLI + argv + ["--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+    proc = subprocess.Popen(cli + argv + ["--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, start_new_session=True)
     samples: list[tuple[int, float]] = []  # (records this run wrote, client RSS MB)
     killed = False
@@ -114,24 +130,13 @@ def records(path: Path) -> dict[str, dict[str, Any]]:
     return out
 
 
-def growth(samples: list[tuple[int, float]]) -> tuple[float, float, float]:
-    """(RSS at the first record, peak RSS, MB per 1,000 records after the first 10 %
-    of the run's records): start-up (imports, the cluster) is not growth."""
-    samples = [s for s in samples if s[0] >= 1]
-    if not samples:
-        return 0.0, 0.0, 0.0
-    last_done = samples[-1][0]
-    steady = [s for s in samples if s[0] >= 0.1 * last_done] or samples
-    (d0, m0), (d1, m1) = steady[0], steady[-1]
-    slope = (m1 - m0) / (d1 - d0) * 1000.0 if d1 > d0 else 0.0
-    return samples[0][1], max(m for _, m in samples), slope
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("strategy", nargs="?", default=str(ROOT / "strategies" / "r_course.etr"))
     ap.add_argument("--n", type=int, default=2000, help="trials (default 2000)")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--leak", action="store_true",
+                    help="keep every record in the Dask client (the memory check must say NOT met)")
     args = ap.parse_args(argv)
     try:
         import distributed  # noqa: F401
@@ -147,17 +152,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  local pool        : {local['ran']} trials in {local['wall']:.1f} s wall "
           f"({local['ran'] / local['wall']:.2f} trials/s), {local['cpu']:.1f} s CPU", flush=True)
     dask_out = work / "dask.jsonl"
-    first = run(common + ["--engine", "dask"], dask_out, args.n, kill_at=args.n // 2)
+    cli = LEAKY_CLI if args.leak else CLI
+    first = run(common + ["--engine", "dask"], dask_out, args.n, kill_at=args.n // 2, cli=cli)
     print(f"  dask, killed      : {first['ran']} trials in {first['wall']:.1f} s wall "
           f"({first['ran'] / first['wall']:.2f} trials/s), {first['cpu']:.1f} s CPU, "
           f"killed: {first['killed']}", flush=True)
-    second = run(common + ["--engine", "dask", "--resume"], dask_out, args.n)
+    second = run(common + ["--engine", "dask", "--resume"], dask_out, args.n, cli=cli)
     print(f"  dask, --resume    : {second['ran']} more trials in {second['wall']:.1f} s wall "
           f"({second['ran'] / second['wall']:.2f} trials/s), {second['cpu']:.1f} s CPU", flush=True)
-    for label, r in (("dask, killed", first), ("dask, --resume", second)):
-        a, peak, slope = growth(r["samples"])
-        print(f"  client RSS {label:<15}: start {a:.0f} MB, peak {peak:.0f} MB, "
-              f"{slope:+.2f} MB per 1,000 trials after the first 10 %")
     quarters = []  # the client's RSS when the file held 25/50/75/100 % of the trials
     for part, (r, offset) in ((1, (first, 0)), (2, (first, 0)), (3, (second, first["ran"])),
                               (4, (second, first["ran"]))):
@@ -171,14 +173,15 @@ def main(argv: list[str] | None = None) -> int:
     dask_rate = (first["ran"] + second["ran"]) / (first["wall"] + second["wall"])
     local_rate = local["ran"] / local["wall"]
     ratio = dask_rate / local_rate
-    slope = max(growth(first["samples"])[2], growth(second["samples"])[2])
     print(f"throughput dask / local pool: {ratio:.2f} (target >= 0.85): {'met' if ratio >= 0.85 else 'NOT met'}")
-    print(f"client memory flat (< 1 MB per 1,000 trials): {'met' if slope < 1.0 else 'NOT met'} "
-          f"({slope:+.2f} MB per 1,000)")
+    with open(work / "local.jsonl", encoding="utf-8") as fh:  # a whole record, as the client holds it
+        one = json.loads(fh.readline() or "{}")
+    flat = verdict("RSS", [("dask, killed", first["samples"]), ("dask, --resume", second["samples"])],
+                   leak_mb_per_1000(one))
     print(f"resume after a kill at half way: {len(got)} of {args.n} trials, each once; "
           f"records equal to the local pool's: {same}: {'met' if same else 'NOT met'}")
     print(f"(files in {work})")
-    return 0 if same else 1
+    return 0 if same and flat else 1
 
 
 if __name__ == "__main__":
