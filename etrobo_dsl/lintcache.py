@@ -27,7 +27,9 @@ with errors is linted every time, so its findings print as ``lint`` prints them.
 stored entry is a checked JSON file (:mod:`etrobo_dsl.cachefile`: header with the
 format, key, size and SHA-256 of the body) whose IR and findings are rebuilt field by
 field (:mod:`etrobo_dsl.ircodec`); anything damaged, foreign or out of date is ignored
-and rewritten, never trusted. This module imports neither the linter nor the
+and rewritten, never trusted. The folder is bounded (:data:`MAX_ENTRIES`,
+:data:`MAX_CACHE_BYTES`): each write removes the least recently used entries beyond
+that (:mod:`etrobo_dsl.cacheprune`). This module imports neither the linter nor the
 simulator.
 """
 
@@ -40,7 +42,7 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
-from etrobo_dsl import __version__, cachefile, ircodec
+from etrobo_dsl import __version__, cachefile, cacheprune, ircodec
 from etrobo_dsl.diagnostics import LintReport
 from etrobo_dsl.fileio import cache_dir, input_problem, read_input_bytes
 from etrobo_dsl.locate import is_path, strategy_course, strategy_robot
@@ -55,6 +57,10 @@ MAX_DEP_BYTES = 16 << 20
 DEFAULT_ROBOT = "nxtrike"
 #: strategy files the loader reads (others are refused by the linter, never cached)
 SUFFIXES = (".etr", ".yaml", ".yml")
+#: the folder keeps at most this many entries (~50 KB each for the seed strategies),
+#: in at most this many bytes: after each write the least recently used go
+MAX_ENTRIES = 256
+MAX_CACHE_BYTES = 64 << 20
 
 def _plugins() -> list[str]:
     """The primitives installed packages register, as text (the built-in ones are part
@@ -157,7 +163,10 @@ class Probe:
                 "diagnostics": ircodec.encode_diagnostics(report.diagnostics)}
         if len(json.dumps(body)) > MAX_ENTRY_BYTES:
             return False
-        return cachefile.save(self.file, FORMAT, self.key, body)
+        if not cachefile.save(self.file, FORMAT, self.key, body):
+            return False
+        cacheprune.prune(self.file.parent, self.file, "*.json", MAX_ENTRIES, MAX_CACHE_BYTES)
+        return True
 
 
 def probe(path: str, overrides: Sequence[str] = (), *, robot: str | None = None,
