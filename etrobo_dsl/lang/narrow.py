@@ -12,7 +12,8 @@ state's timeout, or a param's name on its declaration line. The report still mea
 the item and prints its window, but shows it as narrow (explained) instead of
 knife-edge, and ``--strict`` passes it; an explanation on an item whose margin reaches
 the threshold is stale (a warning in the report), and so is one that names nothing on
-its line. Both syntaxes use ``#`` comments, so one scanner serves .etr and YAML.
+its line. Both syntaxes use ``#`` comments: :func:`etrobo_dsl.lang.directives.directives`
+finds them, as it finds the linter's ``# etrobo: ignore[...]``.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Iterator, Sequence
 
 from etrobo_dsl.ir import Arg, Binary, Call, Name, Number, Strategy, Timeout, Unary
+from etrobo_dsl.lang.directives import directives
 
 #: the comment; the reason is the rest of the comment (a leading dash or colon is dropped)
 _COMMENT = re.compile(r"#\s*etrobo:\s*narrow\b(?:\[([^\]]*)\])?(.*)$")
@@ -43,14 +45,7 @@ def find_explanations(source: str, path: str = "") -> tuple[list[Explanation], l
     (located ``PATH:LINE``, or ``line LINE`` without a path)."""
     found: list[Explanation] = []
     bad: list[str] = []
-    if "narrow" not in source:
-        return found, bad
-    for number, text in enumerate(source.splitlines(), start=1):
-        if "narrow" not in text:
-            continue
-        m = _COMMENT.search(text)
-        if m is None:
-            continue
+    for number, m in directives(source, _COMMENT):  # at most one a line: the reason runs to its end
         names = tuple(n.strip() for n in (m.group(1) or "").split(",") if n.strip())
         reason = m.group(2).strip().lstrip(_LEAD).strip()
         if not names or not reason:

@@ -1,6 +1,7 @@
 """Inline suppression comments: ``# etrobo: ignore[CODES]`` and ``ignore-file[CODES]``.
 
-Both syntaxes use ``#`` comments, so one scanner serves .etr and YAML files.
+Both syntaxes use ``#`` comments: :func:`etrobo_dsl.lang.directives.directives` finds
+them, as it finds the robustness report's ``# etrobo: narrow[...]``.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ import re
 from dataclasses import dataclass
 
 from etrobo_dsl.diagnostics import Diagnostic
+from etrobo_dsl.lang.directives import directives
 
 _COMMENT = re.compile(r"#\s*etrobo:\s*(ignore-file|ignore)\[([^\]]*)\]")
 
@@ -23,16 +25,10 @@ class Suppression:
 
 
 def find_suppressions(source: str) -> list[Suppression]:
-    if "etrobo:" not in source:
-        return []
     found: list[Suppression] = []
-    for number, line in enumerate(source.splitlines(), start=1):
-        if "etrobo:" not in line:
-            continue
-        for m in _COMMENT.finditer(line):
-            codes = tuple(c.strip() for c in m.group(2).split(",") if c.strip())
-            found.append(Suppression(number, m.start() + 1, m.end() + 1, codes,
-                                     m.group(1) == "ignore-file"))
+    for number, m in directives(source, _COMMENT):
+        codes = tuple(c.strip() for c in m.group(2).split(",") if c.strip())
+        found.append(Suppression(number, m.start() + 1, m.end() + 1, codes, m.group(1) == "ignore-file"))
     return found
 
 
