@@ -121,13 +121,11 @@ def load_run_log(path: str | Path, robot: RobotProfile) -> Trace:
 
 def _read_records(p: Path, devices: list[tuple[str, str]], records: int) -> np.ndarray:
     """The records as one row of bytes each, through the library's reader."""
-    try:
-        from etrobo_python.log import LogReader
-    except ImportError:
-        raise UsageError("reading an etrobo-python run log needs the etrobo-python library",
-                         hint="pip install 'etrobo-dsl[etrobo]'") from None
+    from etrobo_dsl.devices.etrobo import import_etrobo_python
+
+    log = import_etrobo_python("etrobo_python.log", need="reading an etrobo-python run log", error=UsageError)
     rows = bytearray()
-    with LogReader(p) as reader:
+    with log.LogReader(p) as reader:
         if [tuple(d) for d in reader.get_devices()] != devices:
             raise UsageError(f"{p}:byte 2: the library reads another device list than the header's")
         for record in reader:

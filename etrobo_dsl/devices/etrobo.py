@@ -27,6 +27,7 @@ on by whole periods); a peer that breaks the protocol, or that skips more than
 
 from __future__ import annotations
 
+import importlib
 import queue
 import threading
 from typing import Any
@@ -34,7 +35,7 @@ from typing import Any
 from etrobo_dsl.devices.config import device_config
 from etrobo_dsl.devices.hardware import motor_power
 from etrobo_dsl.devices.port import Reading, Surface
-from etrobo_dsl.errors import DeviceError
+from etrobo_dsl.errors import DeviceError, EtroboError
 from etrobo_dsl.robot import RobotProfile
 
 BACKENDS = ("simulator", "raspike_art", "raspike")
@@ -61,13 +62,15 @@ def sonar_cm_of(distance: Any, in_mm: bool, nothing_mm: float) -> Any:
     return np.where((distance >= nothing_mm) | (distance < 0), 255.0, distance / 10.0)
 
 
-def import_etrobo_python() -> Any:
+def import_etrobo_python(module: str = "etrobo_python", *, need: str = "the etrobo-python backend",
+                         error: type[EtroboError] = DeviceError) -> Any:
+    """``module`` of the etrobo-python library (the one place the package imports it
+    first: this backend and :mod:`etrobo_dsl.runlog`); without the library, ``error``
+    (exit 2) saying that ``need`` needs it and how to install it."""
     try:
-        import etrobo_python
+        return importlib.import_module(module)
     except ImportError:
-        raise DeviceError("the etrobo-python backend needs the etrobo-python library",
-                          hint="pip install 'etrobo-dsl[etrobo]'") from None
-    return etrobo_python
+        raise error(f"{need} needs the etrobo-python library", hint="pip install 'etrobo-dsl[etrobo]'") from None
 
 
 class EtroboPythonDevice:
