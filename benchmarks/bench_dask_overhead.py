@@ -33,6 +33,8 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from memory_flat import dask_missing, leak_mb_per_1000, rss_mb, verdict  # noqa: E402
+
 
 def standin_trial(trial: Any) -> dict[str, Any]:
     """4 ms of CPU and a record of about 2 KB (the shape of a simulator record)."""
@@ -42,13 +44,6 @@ def standin_trial(trial: Any) -> dict[str, Any]:
     return {"completed": True, "result_time_s": float(trial.index),
             "sections": [{"name": f"s{i}", "kind": "plan", "cleared": True, "t": i * 0.5, "why": "x" * 40}
                          for i in range(30)]}
-
-
-def rss_mb() -> float:
-    for line in Path("/proc/self/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1]) / 1024.0
-    return 0.0
 
 
 def idle_share(defaults: bool, seconds: float, workers: int) -> float:
@@ -79,7 +74,6 @@ def streamed(n: int, workers: int, leak: bool = False) -> bool:
     """Part 2; True when the client's memory stayed flat."""
     from etrobo_dsl.trials import dask_batches, make_trials, run_trials
     from etrobo_dsl.trials.executor import DaskExecutor
-    from memory_flat import leak_mb_per_1000, verdict
 
     trials = make_trials(ROOT / "strategies" / "r_course.etr", n)
     due = {1, *(max(1, k * n // 10) for k in range(1, 11))}
@@ -97,7 +91,7 @@ def streamed(n: int, workers: int, leak: bool = False) -> bool:
         if count[0] in due:
             gc.collect()
             traced.append((count[0], tracemalloc.get_traced_memory()[0] / 1e6))
-            rss.append((count[0], rss_mb()))
+            rss.append((count[0], rss_mb() or 0.0))
 
     with DaskExecutor(workers=workers) as engine:
         submit = engine._client.submit
@@ -126,10 +120,7 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--leak", action="store_true", help="keep every record in the client (must be NOT met)")
     args = ap.parse_args()
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        print("the Dask engine is not installed: pip install -e '.[cluster]' (nothing measured)")
+    if dask_missing():
         return 1
     print(f"{os.cpu_count()} cores; load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
     for defaults in (True, False) if args.idle_s > 0 else ():

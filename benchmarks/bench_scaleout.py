@@ -40,7 +40,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from memory_flat import leak_mb_per_1000, verdict
+from memory_flat import dask_missing, leak_mb_per_1000, rss_mb, verdict
 
 ROOT = Path(__file__).resolve().parents[1]
 CLI = [sys.executable, "-m", "etrobo_dsl", "trials"]
@@ -52,17 +52,6 @@ LEAKY_CLI = [sys.executable, "-c", (
     "runner.run_trials = lambda *a, **k: real(*a, **{**k, 'keep_records': True})\n"
     "from etrobo_dsl.cli.main import main\n"
     "raise SystemExit(main(sys.argv[1:]))\n"), "trials"]
-
-
-def rss_mb(pid: int) -> float | None:
-    """Resident memory of process ``pid`` in MB (None once it is gone)."""
-    try:
-        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024.0
-    except OSError:
-        return None
-    return None
 
 
 def lines(path: Path) -> int:
@@ -138,10 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--leak", action="store_true",
                     help="keep every record in the Dask client (the memory check must say NOT met)")
     args = ap.parse_args(argv)
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        print("the Dask engine is not installed: pip install -e '.[cluster]' (nothing measured)")
+    if dask_missing():
         return 1
     work = Path(tempfile.mkdtemp(prefix="bench-scaleout-"))
     common = [args.strategy, "-n", str(args.n), "--workers", str(args.workers), "--json"]

@@ -1,4 +1,5 @@
-"""The "client memory flat" check that ``bench_scaleout.py`` and ``bench_dask_overhead.py`` share.
+"""The "client memory flat" check that ``bench_scaleout.py`` and ``bench_dask_overhead.py`` share
+(with their RSS reading and their check that the Dask engine is installed).
 
 A run's memory samples are ``(records so far, MB)``. Start-up (imports, the cluster, the
 first tasks, the allocator's first arenas) is not growth, so the samples of the first
@@ -14,10 +15,32 @@ from __future__ import annotations
 import json
 import statistics
 import tracemalloc
+from pathlib import Path
 from typing import Any, Sequence
 
 WARMUP = 0.25  # the first quarter of a run's records is its warm-up
 LEAK_SHARE = 10  # the bound: a tenth of what keeping every record would add
+
+
+def dask_missing() -> bool:
+    """True (and says so) when the ``[cluster]`` extra is not installed."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        print("the Dask engine is not installed: pip install -e '.[cluster]' (nothing measured)")
+        return True
+    return False
+
+
+def rss_mb(pid: int | str = "self") -> float | None:
+    """Resident memory of process ``pid`` in MB (None once it is gone)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
 
 
 def leak_mb_per_1000(record: dict[str, Any], copies: int = 200) -> float:
