@@ -9,8 +9,8 @@ is in ``pyproject.toml``.
 
 from __future__ import annotations
 
-import importlib.util
 import os
+import runpy
 import sys
 from pathlib import Path
 
@@ -20,17 +20,12 @@ from setuptools import setup
 def _ext_modules() -> list:
     if os.environ.get("ETROBO_DSL_COMPILE", "") != "1":
         return []
+    listing = runpy.run_path(str(Path(__file__).resolve().parent / "etrobo_dsl" / "compiled.py"))
     try:
-        from mypyc.build import mypycify
+        return listing["extensions"]()
     except ImportError:
         sys.exit("ETROBO_DSL_COMPILE=1 compiles with mypyc: pip install mypy, then "
                  "ETROBO_DSL_COMPILE=1 pip install --no-build-isolation .")
-    spec = importlib.util.spec_from_file_location(
-        "_etrobo_compiled", Path(__file__).resolve().parent / "etrobo_dsl" / "compiled.py")
-    assert spec is not None and spec.loader is not None
-    listing = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(listing)
-    return mypycify(list(listing.MODULES), group_name=listing.GROUP, opt_level="3")
 
 
 setup(ext_modules=_ext_modules())

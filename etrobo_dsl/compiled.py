@@ -21,6 +21,8 @@ This file imports nothing from the package: ``setup.py`` reads ``MODULES`` from 
 
 from __future__ import annotations
 
+from typing import Any
+
 #: the modules compiled, as paths from the repository root (the physics step, the
 #: simulator's port, world queries, terrain, scoring and geometry; the front end and the
 #: controllers; the plan and machine runners and the strategy's compiled conditions; every
@@ -96,3 +98,12 @@ def describe() -> str:
     if n == 0:
         return "build: pure Python"
     return f"build: compiled (mypyc), {n} of {len(MODULES)} hot modules"
+
+
+def extensions(**options: Any) -> list[Any]:
+    """The mypyc extensions of :data:`MODULES` (needs mypy): what ``setup.py`` and
+    ``tools/build_compiled.py`` build, each running this file by path (``runpy``), so the
+    list and the compiler's settings live here only. ``options`` go to ``mypycify``."""
+    from mypyc.build import mypycify
+
+    return list(mypycify(list(MODULES), group_name=GROUP, opt_level="3", **options))

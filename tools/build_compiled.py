@@ -17,25 +17,23 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib.machinery
-import importlib.util
 import io
 import os
+import runpy
 import shutil
 import sys
 import sysconfig
 import tempfile
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _modules(root: Path) -> tuple[tuple[str, ...], str]:
-    """MODULES and GROUP from ``root``'s ``etrobo_dsl/compiled.py`` (without importing the package)."""
-    spec = importlib.util.spec_from_file_location("_etrobo_compiled", root / "etrobo_dsl" / "compiled.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return tuple(mod.MODULES), str(mod.GROUP)
+def _listing(root: Path) -> dict[str, Any]:
+    """``root``'s ``etrobo_dsl/compiled.py``, run by path (without importing the package):
+    its ``MODULES`` and ``extensions()``."""
+    return runpy.run_path(str(root / "etrobo_dsl" / "compiled.py"))
 
 
 def extensions(root: Path) -> list[Path]:
@@ -52,7 +50,7 @@ def compiler() -> str | None:
 
 def build(root: Path, quiet: bool = True) -> int:
     try:
-        from mypyc.build import mypycify
+        import mypyc.build  # noqa: F401 - compiled.extensions() uses it
         from setuptools import setup
     except ImportError as exc:
         print(f"build_compiled: needs mypy and setuptools ({exc}): pip install -e '.[test]'", file=sys.stderr)
@@ -61,15 +59,14 @@ def build(root: Path, quiet: bool = True) -> int:
         print("build_compiled: no C compiler found (sysconfig CC); the pure build is unaffected",
               file=sys.stderr)
         return 2
-    modules, group = _modules(root)
+    listing = _listing(root)
     here = os.getcwd()
     out = io.StringIO()
     with tempfile.TemporaryDirectory(prefix="etrobo-mypyc-") as tmp:
         os.chdir(root)  # mypyc names the modules by their paths from here
         try:
             with contextlib.redirect_stdout(out) if quiet else contextlib.nullcontext():
-                exts = mypycify(list(modules), group_name=group, opt_level="3",
-                                target_dir=str(Path(tmp) / "c"))  # the generated C
+                exts = listing["extensions"](target_dir=str(Path(tmp) / "c"))  # the generated C
                 setup(name="etrobo-dsl-compiled", ext_modules=exts, script_args=[
                     "-q", "build_ext", "--inplace", "-b", str(Path(tmp) / "lib"),
                     "-t", str(Path(tmp) / "tmp")])
@@ -79,7 +76,7 @@ def build(root: Path, quiet: bool = True) -> int:
             return 1
         finally:
             os.chdir(here)
-    print(f"build_compiled: {len(modules)} modules compiled under {root / 'etrobo_dsl'} "
+    print(f"build_compiled: {len(listing['MODULES'])} modules compiled under {root / 'etrobo_dsl'} "
           f"({len(extensions(root))} extensions)")
     return 0
 
