@@ -95,3 +95,18 @@ def test_sim_s_lint_cache_keeps_at_most_its_cap(tmp_path: Path, monkeypatch: pyt
     assert len(calls) == 5
     load_checked(str(strategy))  # the first: pruned, linted again
     assert len(calls) == 6 and len(_left(folder)) == 3
+
+
+def test_processes_pruning_one_folder_at_once_all_succeed(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    files = _files(tmp_path, 300)
+    code = ("import sys; from pathlib import Path; from etrobo_dsl import cacheprune\n"
+            "f = Path(sys.argv[1]); cacheprune.prune(f, f / sys.argv[2], '*.json', 10, 1 << 30)\n")
+    procs = [subprocess.Popen([sys.executable, "-c", code, str(tmp_path), files[-1].name],
+                              stderr=subprocess.PIPE, text=True) for _ in range(4)]
+    for p in procs:
+        _, err = p.communicate(timeout=60)
+        assert p.returncode == 0, err
+    assert _left(tmp_path) == sorted(p.name for p in files[-10:])  # the 10 most recently used
