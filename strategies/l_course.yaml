@@ -137,7 +137,15 @@ machines:
   # At the start the slack stays 0: with 80 deg there the trace after the swing drove off
   # the mat's near edge in 4 of 90 runs (seeds 1000, 5000, 9000, simulated). A swing that
   # does not find the line within one back-and-forth tries once more right first, then
-  # the trace goes on.
+  # the trace goes on. A swing ends the moment the sensor sees the line, still turning, the
+  # wheels at speed and the front wheel at the steering limit: with the motor time constant
+  # at 0.08 s instead of 0.06 s the robot carried on across the 20 mm line before the trace
+  # could turn it back, and the trace swung from one side to the other, into the search
+  # again and again: at the start it never settled (2 of 30 at seed 5000: off the bridge's
+  # side), after area II it found the line heading the wrong way and traced it back
+  # towards area II (4 of 30 at seed 1000, 5 at seed 5000: the time limit; simulated).
+  # The robot stops on the line first (`settle`: the wheels stop and the front wheel
+  # centres), so the trace starts at rest with the sensor on or by the line.
   pickup:
     params:
       length: 250 mm
@@ -157,7 +165,7 @@ machines:
         do: search_line(swing=80 deg, first=left)
         transitions:
           - when: done
-            goto: resume
+            goto: settle
         timeout:  # not found within one back-and-forth
           after: 6 s
           goto: other_way
@@ -165,10 +173,15 @@ machines:
         do: search_line(swing=80 deg, first=right)
         transitions:
           - when: done
-            goto: resume
+            goto: settle
         timeout:  # not found within one back-and-forth: trace on
           after: 6 s
           goto: resume
+      settle:
+        do: wait(time=300 ms)  # about four motor time constants at 0.08 s
+        transitions:
+          - when: done
+            goto: resume
       resume:
         do: line_trace(edge=left, profile=gentle)
         transitions:
