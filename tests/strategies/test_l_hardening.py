@@ -11,7 +11,10 @@
   left across the line and circled inside the curve; it now reads as the line too (and
   past the first curve, before the bridge);
 - the line search after area II: the trace after its left swing needed a right turn
-  past the one that starts the search, and went back into it again and again.
+  past the one that starts the search, and went back into it again and again;
+- a slower motor (time constant 0.08 s instead of 0.06 s): the trace right after a swing
+  overshot the line, at the start swinging from side to side all the way to the bridge,
+  after area II finding the line heading the wrong way; ``pickup`` now settles first.
 """
 
 from __future__ import annotations
@@ -102,3 +105,23 @@ def test_the_line_search_after_area_2_does_not_loop(base_seed: int, trial: int) 
     assert r["failure"] is None, r["failure"]
     parking = _section(r, "right_angle_parking")
     assert parking["cleared"], parking.get("why")
+
+
+@pytest.mark.parametrize("base_seed, trial", [(1000, 3), (5000, 27)])
+def test_a_slower_motor_settles_after_the_line_search(base_seed: int, trial: int) -> None:
+    """Whole randomized runs with the simulated motor's time constant at 0.08 s (the
+    profile says 0.06 s): before ``pickup`` stopped on the line after a swing, seed 1000
+    trial 3 found the line after area II heading back towards area II and ran out of
+    time in the parking's approach (three searches), and seed 5000 trial 27 swung from
+    side to side from the start to the bridge's side (28 searches, nothing cleared)."""
+    from etrobo_dsl.trials.spec import trial_seed
+
+    r = simulate(L, seed=trial_seed(base_seed, trial), randomize="all", events=True,
+                 robot_values={"motor.time_constant_s": 0.08})
+    searches = [e["name"] for e in r["events"] if e["kind"] in ("transition", "timeout")
+                and e["name"].endswith("-> search")]
+    assert len(searches) <= 2, searches
+    assert r["failure"] is None, r["failure"]
+    assert r["completed"]
+    for name in ("double_bridge", "area_2", "right_angle_parking"):
+        assert _section(r, name)["cleared"], (name, _section(r, name).get("why"))
