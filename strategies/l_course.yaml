@@ -138,14 +138,14 @@ machines:
   # the mat's near edge in 4 of 90 runs (seeds 1000, 5000, 9000, simulated). A swing that
   # does not find the line within one back-and-forth tries once more right first, then
   # the trace goes on. A swing ends the moment the sensor sees the line, still turning, the
-  # wheels at speed and the front wheel at the steering limit: with the motor time constant
-  # at 0.08 s instead of 0.06 s the robot carried on across the 20 mm line before the trace
-  # could turn it back, and the trace swung from one side to the other, into the search
-  # again and again: at the start it never settled (2 of 30 at seed 5000: off the bridge's
-  # side), after area II it found the line heading the wrong way and traced it back
-  # towards area II (4 of 30 at seed 1000, 5 at seed 5000: the time limit; simulated).
-  # The robot stops on the line first (`settle`: the wheels stop and the front wheel
-  # centres), so the trace starts at rest with the sensor on or by the line.
+  # front wheel at the steering limit: with the motor time constant at 0.08 s instead of
+  # 0.06 s the robot carried on across the 20 mm line before the trace turned it back, and
+  # the trace swung it from side to side, into the search again and again: at the start
+  # to the bridge's side (1 of 30 at seed 1000, 2 at 5000), after area II until it found
+  # the line heading the wrong way, back towards area II (4 of 30 at seed 1000, 5 at 5000;
+  # simulated). The robot stops first (`settle`: wheels stopped, front wheel centring),
+  # and the trace starts at rest: at 0.08 s the stop's window is 15 .. 780 ms (the search
+  # limit; 10 trials a probe, seed 4), and 0 ms fails as before.
   pickup:
     params:
       length: 250 mm
