@@ -137,7 +137,15 @@ machines:
   # At the start the slack stays 0: with 80 deg there the trace after the swing drove off
   # the mat's near edge in 4 of 90 runs (seeds 1000, 5000, 9000, simulated). A swing that
   # does not find the line within one back-and-forth tries once more right first, then
-  # the trace goes on.
+  # the trace goes on. A swing ends the moment the sensor sees the line, still turning, the
+  # front wheel at the steering limit: with the motor time constant at 0.08 s instead of
+  # 0.06 s the robot carried on across the 20 mm line before the trace turned it back, and
+  # the trace swung it from side to side, into the search again and again: at the start
+  # to the bridge's side (1 of 30 at seed 1000, 2 at 5000), after area II until it found
+  # the line heading the wrong way, back towards area II (4 of 30 at seed 1000, 5 at 5000;
+  # simulated). The robot stops first (`settle`: wheels stopped, front wheel centring),
+  # and the trace starts at rest: at 0.08 s the stop's window is 15 .. 780 ms (the search
+  # limit; 10 trials a probe, seed 4), and 0 ms fails as before.
   pickup:
     params:
       length: 250 mm
@@ -157,7 +165,7 @@ machines:
         do: search_line(swing=80 deg, first=left)
         transitions:
           - when: done
-            goto: resume
+            goto: settle
         timeout:  # not found within one back-and-forth
           after: 6 s
           goto: other_way
@@ -165,10 +173,15 @@ machines:
         do: search_line(swing=80 deg, first=right)
         transitions:
           - when: done
-            goto: resume
+            goto: settle
         timeout:  # not found within one back-and-forth: trace on
           after: 6 s
           goto: resume
+      settle:
+        do: wait(time=300 ms)  # about four motor time constants at 0.08 s
+        transitions:
+          - when: done
+            goto: resume
       resume:
         do: line_trace(edge=left, profile=gentle)
         transitions:
