@@ -63,9 +63,9 @@ def _header(fmt: int, key: str, body: bytes) -> dict[str, Any]:
     return {"format": fmt, "key": key, "size": len(body), "sha256": hashlib.sha256(body).hexdigest()}
 
 
-def load(path: str | os.PathLike[str], fmt: int, key: str, limit: int) -> Any | None:
-    """The body of the cache file at ``path`` written with ``fmt`` and ``key``, or
-    ``None`` (absent, not a regular file, too large, damaged or foreign)."""
+def load_bytes(path: str | os.PathLike[str], fmt: int, key: str, limit: int) -> bytes | None:
+    """The body of the cache file at ``path`` written with ``fmt`` and ``key``, as bytes,
+    or ``None`` (absent, not a regular file, too large, damaged or foreign)."""
     raw = read_cache_bytes(path, limit)
     if raw is None:
         return None
@@ -73,8 +73,19 @@ def load(path: str | os.PathLike[str], fmt: int, key: str, limit: int) -> Any | 
     try:
         if json.loads(head[:_HEADER_BYTES]) != _header(fmt, key, body):
             return None
-        return json.loads(body)
     except (ValueError, RecursionError):  # not JSON (UnicodeDecodeError is a ValueError)
+        return None
+    return body
+
+
+def load(path: str | os.PathLike[str], fmt: int, key: str, limit: int) -> Any | None:
+    """:func:`load_bytes`, the body parsed as JSON (``None`` when it is not JSON)."""
+    body = load_bytes(path, fmt, key, limit)
+    if body is None:
+        return None
+    try:
+        return json.loads(body)
+    except (ValueError, RecursionError):
         return None
 
 
@@ -90,9 +101,8 @@ def _clear(path: str | os.PathLike[str]) -> None:
         os.unlink(path)  # a folder there raises: then nothing is written
 
 
-def save(path: str | os.PathLike[str], fmt: int, key: str, data: Any) -> bool:
-    """Write ``data`` under ``key`` to ``path`` (atomically); ``False`` if not written."""
-    body = json.dumps(data, separators=(",", ":")).encode("utf-8")
+def save_bytes(path: str | os.PathLike[str], fmt: int, key: str, body: bytes) -> bool:
+    """Write ``body`` under ``key`` to ``path`` (atomically); ``False`` if not written."""
     header = json.dumps(_header(fmt, key, body)).encode("utf-8")
     try:
         _clear(path)
@@ -102,3 +112,44 @@ def save(path: str | os.PathLike[str], fmt: int, key: str, data: Any) -> bool:
     except (UsageError, OSError):  # a read-only cache folder: the value is simply not kept
         return False
     return True
+
+
+def save(path: str | os.PathLike[str], fmt: int, key: str, data: Any) -> bool:
+    """Write ``data`` (JSON) under ``key`` to ``path`` (atomically); ``False`` if not written."""
+    return save_bytes(path, fmt, key, json.dumps(data, separators=(",", ":")).encode("utf-8"))
+
+
+def library_stamp(name: str) -> str:
+    """A digest standing for the installed version of the library ``name`` (its
+    ``version.py``, or its ``__init__`` file's path and size when it has none), found
+    without importing it: part of the key of a value that library computed (numpy's
+    random normals, its blur), so a warm run needs no import of it. Once per process."""
+    stamp = _stamps.get(name)
+    if stamp is None:
+        stamp = _stamps[name] = _library_stamp(name)
+    return stamp
+
+
+_stamps: dict[str, str] = {}
+
+
+def _library_stamp(name: str) -> str:
+    import importlib.util
+
+    try:
+        spec = importlib.util.find_spec(name)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None or spec.origin is None:
+        return f"{name}: absent"
+    folder = os.path.dirname(spec.origin)
+    try:
+        with open(os.path.join(folder, "version.py"), "rb") as fh:
+            text = fh.read(1 << 16)
+    except OSError:
+        try:
+            st = os.stat(spec.origin)
+        except OSError:
+            return f"{name}: unreadable"
+        text = f"{spec.origin}\0{st.st_size}\0{st.st_mtime_ns}".encode()
+    return hashlib.sha256(text).hexdigest()[:32]

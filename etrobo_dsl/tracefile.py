@@ -20,9 +20,7 @@ import zlib
 from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from etrobo_dsl.errors import UsageError
 # re-exported: these lived here first and callers import them from this module
@@ -32,6 +30,9 @@ from etrobo_dsl.fileio import OutputError, atomic_output, check_output_path, inp
 COLUMNS: tuple[str, ...] = ("t_s", "x_mm", "y_mm", "heading_deg", "light_raw", "sonar_cm",
                             "left_pct", "right_pct", "steer_deg", "speed_mm_s", "label")
 FORMAT_VERSION = 1
+
+if TYPE_CHECKING:  # numpy is imported where a trace is turned into arrays, saved or read:
+    import numpy as np  # a run that records no trace (``sim`` without --trace) needs none
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,8 @@ class TraceRecorder:
 
     # -- output ------------------------------------------------------------
     def columns(self) -> dict[str, np.ndarray]:
+        import numpy as np
+
         data = np.frombuffer(self._rows, dtype=np.float64).reshape(-1, len(COLUMNS)) if len(self._rows) \
             else np.zeros((0, len(COLUMNS)))
         cols = {name: data[:, i].copy() for i, name in enumerate(COLUMNS)}
@@ -132,6 +135,8 @@ class Trace:
     def save(self, path: str | Path) -> Path:
         """Write to exactly ``path``: ``sim --trace r.trace`` makes ``r.trace``, which is
         what ``plot r.trace`` then reads (no ``.npz`` is appended)."""
+        import numpy as np
+
         p = Path(path)
         meta = {"format": "etrobo-dsl-trace", "version": FORMAT_VERSION, "meta": self.meta,
                 "labels": self.labels,
@@ -146,6 +151,8 @@ class Trace:
 
 def load_trace(path: str | Path) -> Trace:
     """Read a trace written by :meth:`TraceRecorder.save`."""
+    import numpy as np
+
     p = Path(path)
     if p.is_dir():
         raise UsageError(f"{p}: is a directory, not a trace file",
@@ -187,6 +194,8 @@ def _check_columns(p: Path, cols: dict[str, np.ndarray]) -> None:
     """Every column (the extra ones too) one-dimensional, numeric and as long as ``t_s``; labels finite
     whole numbers. A hand-made or damaged trace is refused here with the column's name,
     not deep inside the plotting code (a ragged column, a 2-D one, one of strings)."""
+    import numpy as np
+
     rows = None
     for name in (*COLUMNS, *(c for c in cols if c not in COLUMNS)):  # extra columns too
         a = cols[name]

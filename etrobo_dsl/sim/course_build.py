@@ -206,8 +206,8 @@ class _Builder:
                          Piece("straight", straight) if straight else Piece("straight", 1e-6),
                          Piece("arc", math.pi * radius, 1.0 / radius)), 10.0)
         self.draw(t, "track", loop.length_mm)
-        pts, _ = loop.samples(5.0)
-        track = tuple((float(x), float(y)) for x, y in pts[:-1])
+        pts, _ = loop.points(5.0)
+        track = tuple(pts[:-1])
         rng = t.raw("speed_range_mm_s", [250, 400])
         if (not isinstance(rng, list) or len(rng) != 2
                 or not 0 < t.number(rng[0], "speed_range_mm_s") <= t.number(rng[1], "speed_range_mm_s")):

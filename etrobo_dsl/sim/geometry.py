@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-
-import numpy as np
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -74,8 +73,9 @@ class LinePath:
                 return _advance(pose, piece, s_mm - s0)
         return self.end.local(s_mm - self.length_mm, 0.0)
 
-    def samples(self, step_mm: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-        """Points of the drawn pieces every ``step_mm`` and their course distances."""
+    def points(self, step_mm: float = 1.0) -> tuple[list[tuple[float, float]], list[float]]:
+        """Points of the drawn pieces every ``step_mm`` and their course distances, as
+        lists (no numpy: the simulator's course distance needs only these)."""
         pts: list[tuple[float, float]] = []
         ss: list[float] = []
         for (s0, pose), piece in zip(self._starts, self.pieces):
@@ -87,6 +87,13 @@ class LinePath:
                 p = _advance(pose, piece, d)
                 pts.append((p.x_mm, p.y_mm))
                 ss.append(s0 + d)
+        return pts, ss
+
+    def samples(self, step_mm: float = 1.0) -> tuple[Any, Any]:
+        """:meth:`points` as numpy arrays, ``(n, 2)`` and ``(n,)`` (for drawing)."""
+        import numpy as np
+
+        pts, ss = self.points(step_mm)
         if not pts:
             return np.zeros((0, 2)), np.zeros(0)
         return np.asarray(pts, dtype=float), np.asarray(ss, dtype=float)

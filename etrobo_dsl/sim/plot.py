@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from etrobo_dsl.errors import UsageError
 from etrobo_dsl.fileio import atomic_output, check_output_path, is_stream
-from etrobo_dsl.sim.course import Course
-from etrobo_dsl.sim.draw import draw_course
-from etrobo_dsl.tracefile import Trace
+
+if TYPE_CHECKING:  # checking an image path (``sim --plot``, before the run) needs neither
+    from etrobo_dsl.sim.course import Course
+    from etrobo_dsl.tracefile import Trace
 
 EVENT_COLOURS = {"fall": "#c0392b", "course_out": "#c0392b", "time_limit": "#c0392b",
                  "contact": "#e74c3c", "gate": "#e67e22", "wheel": "#8e44ad"}
@@ -46,6 +45,9 @@ def plot_run(trace: Trace, course: Course | None, out: str | Path, *, title: str
     """
     fmt = check_image_path(out, dpi)
     import matplotlib
+    import numpy as np
+
+    from etrobo_dsl.sim.draw import draw_course
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

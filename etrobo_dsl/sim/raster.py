@@ -5,18 +5,25 @@ blurred by the sensor's spot so a reading near an edge is the mix a real sensor 
 Rendered once per (course, barcode layout) and shared by every simulator instance;
 the drawn lines and markers are also kept on disk between runs
 (:mod:`etrobo_dsl.sim.raster_cache`), so a new process does not draw them again.
+Drawing and blurring use numpy; a course without barcodes read from that cache needs
+none (its pixels stay the ``bytes`` read, and a lookup is plain indexing).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-
-import numpy as np
+from typing import TYPE_CHECKING, Union
 
 from etrobo_dsl.sim import raster_cache
 from etrobo_dsl.sim.course import Course
 from etrobo_dsl.sim.geometry import LinePath
+
+if TYPE_CHECKING:
+    import numpy as np
+
+#: an image: drawn (a numpy array) or read from the disk cache (its pixels, row by row)
+Image = Union["np.ndarray", bytes]
 
 PIXEL_MM = 2.0
 WHITE, GREY, BLACK = 255, 128, 0  # assumption: grey markers reflect half way
@@ -45,11 +52,13 @@ class Raster:
         return WHITE
 
     def as_array(self) -> np.ndarray:
+        import numpy as np
+
         return np.frombuffer(self.data, dtype=np.uint8).reshape(self.height, self.width)
 
 
 _CACHE: dict[tuple[int, tuple[tuple[int, ...], ...], float], tuple[object, Raster]] = {}
-_BASE: dict[tuple[int, float], tuple[object, "np.ndarray | None", np.ndarray, str]] = {}
+_BASE: dict[tuple[int, float], tuple[object, "Image | None", Image, str]] = {}
 
 
 def raster_for(course: Course, spot_mm: float) -> Raster:
@@ -71,6 +80,8 @@ def raster_for(course: Course, spot_mm: float) -> Raster:
 
 
 def _disc(radius_px: float) -> tuple[np.ndarray, np.ndarray]:
+    import numpy as np
+
     r = int(math.ceil(radius_px))
     dy, dx = np.mgrid[-r:r + 1, -r:r + 1]
     keep = dx * dx + dy * dy <= radius_px * radius_px + 0.25
@@ -83,6 +94,8 @@ def _stamp(img: np.ndarray, pts: np.ndarray, radius_mm: float, value: int) -> No
     The points go in batches, so the index arrays stay small whatever the line's length
     and width (every batch paints the same value: the order does not matter).
     """
+    import numpy as np
+
     if len(pts) == 0:
         return
     dx, dy = _disc(radius_mm / PIXEL_MM)
@@ -98,6 +111,8 @@ def _stamp(img: np.ndarray, pts: np.ndarray, radius_mm: float, value: int) -> No
 
 def _fill_rect(img: np.ndarray, corners: tuple[tuple[float, float], ...], value: int) -> None:
     """Fill a convex quadrilateral (course frame corners) by testing pixel centres."""
+    import numpy as np
+
     xs = [c[0] for c in corners]
     ys = [c[1] for c in corners]
     x0 = max(0, int(min(xs) / PIXEL_MM))
@@ -127,6 +142,8 @@ def _box_blur(img: np.ndarray, k: int) -> np.ndarray:
     independent of its neighbours', so the result is the same as one pass over the
     whole image, and the temporaries stay the size of a strip, not of the mat.
     """
+    import numpy as np
+
     if k <= 1:
         return img
     out = img.astype(np.float32)
@@ -148,6 +165,8 @@ def _box_blur(img: np.ndarray, k: int) -> np.ndarray:
 
 def _to_u8(blurred: np.ndarray) -> np.ndarray:
     """Round and clip a blurred image to bytes, in place (no full-size temporaries)."""
+    import numpy as np
+
     if blurred.dtype == np.uint8:
         return blurred.copy()
     np.rint(blurred, out=blurred)
@@ -170,6 +189,8 @@ def disk_key(course: Course, spot_mm: float) -> str:
 
 def draw_base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
     """Draw the lines and grey markers (no barcodes) and blur them by the spot."""
+    import numpy as np
+
     w = int(math.ceil(course.mat_mm[0] / PIXEL_MM))
     h = int(math.ceil(course.mat_mm[1] / PIXEL_MM))
     img = np.full((h, w), WHITE, dtype=np.uint8)
@@ -184,36 +205,44 @@ def draw_base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
     return img, blurred
 
 
+def _shape(course: Course) -> tuple[int, int]:
+    """(rows, columns) of the course's images."""
+    return (int(math.ceil(course.mat_mm[1] / PIXEL_MM)), int(math.ceil(course.mat_mm[0] / PIXEL_MM)))
+
+
+def _array(image: Image, shape: tuple[int, int]) -> np.ndarray:
+    """``image`` as a numpy array (a read-only view of pixels read from the disk cache)."""
+    import numpy as np
+
+    if isinstance(image, bytes):
+        return np.frombuffer(image, dtype=np.uint8).reshape(shape)
+    return image
+
+
 def _base(course: Course, spot_mm: float) -> tuple[np.ndarray, np.ndarray]:
     """Unblurred and blurred images of the lines and grey markers (cached)."""
     img, blurred, _origin = _base_origin(course, spot_mm)
     assert img is not None  # asked for
-    return img, blurred
+    return _array(img, _shape(course)), _array(blurred, _shape(course))
 
 
-def _pixels(image: np.ndarray) -> bytes:
-    """``image.tobytes()``, without the copy when ``image`` is a whole, C-ordered view
-    of a ``bytes`` object (an image read from the disk cache)."""
-    owner: object = image
-    while isinstance(owner, np.ndarray) and owner.base is not None:
-        owner = owner.base
-    if isinstance(owner, bytes) and len(owner) == image.nbytes and image.flags.c_contiguous:
-        return owner
-    return image.tobytes()
+def _pixels(image: Image) -> bytes:
+    """The image's pixels as ``bytes``: read from the disk cache they already are."""
+    return image if isinstance(image, bytes) else image.tobytes()
 
 
 def _base_origin(course: Course, spot_mm: float, need_img: bool = True
-                 ) -> tuple[np.ndarray | None, np.ndarray, str]:
+                 ) -> tuple[Image | None, Image, str]:
     """Unblurred and blurred images of the lines and grey markers, and where they came
     from (cached per course in memory, and on disk between processes). Without
-    ``need_img`` the unblurred image may be ``None`` (not read from the disk cache)."""
+    ``need_img`` the unblurred image may be ``None`` (not read from the disk cache).
+    Read from the disk cache they are ``bytes`` (no numpy), drawn numpy arrays."""
     key = (id(course.line), round(spot_mm, 3))
     hit = _BASE.get(key)
     if hit is not None and (hit[1] is not None or not need_img):
         return hit[1], hit[2], "memory"
     name = disk_key(course, spot_mm)
-    shape = (int(math.ceil(course.mat_mm[1] / PIXEL_MM)), int(math.ceil(course.mat_mm[0] / PIXEL_MM)))
-    loaded: tuple[np.ndarray | None, np.ndarray] | None = raster_cache.load(name, shape, img=need_img)
+    loaded: tuple[Image | None, Image] | None = raster_cache.load(name, _shape(course), img=need_img)
     if loaded is not None:
         img, blurred = loaded
         origin = "disk cache"
@@ -233,11 +262,12 @@ def _kernel(spot_mm: float) -> int:
 def render(course: Course, spot_mm: float) -> Raster:
     """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot."""
     base, blurred, origin = _base_origin(course, spot_mm, need_img=bool(course.barcodes))
+    rows, cols = _shape(course)
     if not course.barcodes:
-        return Raster(_pixels(blurred), blurred.shape[1], blurred.shape[0], PIXEL_MM, origin)
+        return Raster(_pixels(blurred), cols, rows, PIXEL_MM, origin)
     assert base is not None  # asked for: the barcodes are painted on it
-    img = base.copy()
-    out = blurred.copy()
+    img = _array(base, (rows, cols)).copy()
+    out = _array(blurred, (rows, cols)).copy()
     k = _kernel(spot_mm)
     for bc in course.barcodes:
         bits = course.barcode_bits(bc)

@@ -11,12 +11,17 @@ for its parser tables; ``ETROBO_DSL_NO_CACHE=1`` turns caching off.
 Safety: the file name is a hash of everything the pixels depend on — the drawn
 geometry (mat, line, marks, grey markers), the pixel size, the blur kernel, the
 renderer's :data:`RENDERER_VERSION`, the source text of the drawing code and numpy's
-version — so a changed course or renderer never reads an old image. Files are written
+version file (:func:`etrobo_dsl.cachefile.library_stamp`: read, not imported) — so a changed course or renderer never reads an old image. Files are written
 to a temporary name and renamed into place (trial workers may race to write the same
 one). Nothing read back is trusted (:func:`load`): the file's size, its members, each
 image's shape and type (from its header, before decompressing, so a member claiming
 10^12 elements or a zip bomb costs nothing) and the SHA-256 of the pixels recorded
 beside them are checked; anything else is drawn again and rewritten.
+
+Reading needs no numpy (a warm ``sim`` run imports none): the images come back as the
+``bytes`` of their pixels, row by row, each ``.npy`` header parsed here and accepted
+only when it is exactly the one a C-ordered ``uint8`` image of the expected shape has.
+Drawing and saving (a cold cache) use numpy.
 """
 
 from __future__ import annotations
@@ -25,16 +30,19 @@ import hashlib
 import io
 import json
 import os
+import re
 import threading
 import zipfile
 import zlib
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
+from etrobo_dsl.cachefile import library_stamp
 from etrobo_dsl.fileio import cache_dir as _user_cache_dir
 from etrobo_dsl.fileio import read_cache_bytes
+
+if TYPE_CHECKING:
+    import numpy as np
 
 #: bump when the drawing changes in a way the hashed source text would not show
 RENDERER_VERSION = 1
@@ -70,7 +78,7 @@ def _code() -> str:
 def key(parts: Any) -> str:
     """The cache key of an image: ``parts`` (plain numbers, strings and tuples, whose
     ``repr`` is exact) plus the renderer version, the file layout, code and numpy version."""
-    text = repr((RENDERER_VERSION, LAYOUT, _code(), np.__version__, parts))
+    text = repr((RENDERER_VERSION, LAYOUT, _code(), library_stamp("numpy"), parts))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]
 
 
@@ -91,30 +99,38 @@ def _check(name: str, shape: tuple[int, ...], z: zipfile.ZipFile) -> bytes:
                        "members": members}, sort_keys=True).encode("utf-8")
 
 
-def _member(z: zipfile.ZipFile, member: str, shape: tuple[int, ...]) -> np.ndarray:
-    """One ``uint8`` image member, read only when its header says ``shape``; never more
-    bytes are decompressed than that shape holds (a zip bomb stops there), and all of
-    them are, so zipfile checks their CRC-32."""
-    size = int(np.prod(shape, dtype=np.int64))
+#: the one ``.npy`` header an image member may have: C-ordered ``uint8``, two dimensions
+#: (numpy writes the keys in this order and pads with spaces to a multiple of 64 bytes)
+_NPY_DICT = re.compile(rb"\{'descr': '\|u1', 'fortran_order': False, 'shape': \((\d{1,9}), (\d{1,9})\), \} *\n")
+
+
+def _member(z: zipfile.ZipFile, member: str, shape: tuple[int, int]) -> bytes:
+    """The pixels of one ``uint8`` image member, read only when its header says
+    ``shape``; never more bytes are decompressed than that shape holds (a zip bomb
+    stops there), and all of them are, so zipfile checks their CRC-32."""
+    size = shape[0] * shape[1]
     info = z.getinfo(member)
     if not size <= info.file_size <= size + _HEADER:  # the archive's claim, before reading
         raise ValueError(f"{member}: {info.file_size} bytes, expected about {size}")
     with z.open(info) as fh:
-        version = np.lib.format.read_magic(fh)
-        read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) else \
-            np.lib.format.read_array_header_2_0
-        got_shape, fortran, dtype = read_header(fh)
-        if tuple(got_shape) != shape or dtype != np.uint8 or fortran:
-            raise ValueError(f"{member}: {got_shape} {dtype}, expected {shape} uint8")
+        magic = fh.read(8)
+        if magic not in (b"\x93NUMPY\x01\x00", b"\x93NUMPY\x02\x00"):
+            raise ValueError(f"{member}: not an .npy image of format 1.0 or 2.0")
+        length = int.from_bytes(fh.read(2 if magic[6] == 1 else 4), "little")
+        header = fh.read(min(length, _HEADER))
+        found = _NPY_DICT.fullmatch(header) if length <= _HEADER else None
+        if found is None or (int(found[1]), int(found[2])) != shape:
+            raise ValueError(f"{member}: not a C-ordered uint8 image of shape {shape}")
         data = fh.read(size)
         if len(data) != size or fh.read(1):  # exactly the pixels; EOF checks the CRC
             raise ValueError(f"{member}: not {size} bytes of pixels")
-    return np.frombuffer(data, dtype=np.uint8).reshape(shape)  # read-only: callers copy to paint
+    return data
 
 
 def load(name: str, shape: tuple[int, int], *, img: bool = True
-         ) -> tuple[np.ndarray | None, np.ndarray] | None:
-    """The cached (unblurred, blurred) images under key ``name``, or ``None`` (then they
+         ) -> tuple[bytes | None, bytes] | None:
+    """The cached (unblurred, blurred) images' pixels under key ``name`` (``bytes``, row
+    by row: ``shape[0]`` rows of ``shape[1]``), or ``None`` (then they
     are drawn again) when there is none or it fails any check: a regular file of at most
     :data:`MAX_FILE_BYTES`, exactly the expected members, each ``uint8`` of ``shape``
     (read from its header before any pixel is decompressed, and never more bytes than
@@ -142,6 +158,8 @@ def load(name: str, shape: tuple[int, int], *, img: bool = True
 
 def _npy(image: np.ndarray) -> bytes:
     """``image`` as the bytes of an ``.npy`` file (``uint8``, C order)."""
+    import numpy as np
+
     buf = io.BytesIO()
     np.lib.format.write_array(buf, np.ascontiguousarray(image, np.uint8), allow_pickle=False)
     return buf.getvalue()

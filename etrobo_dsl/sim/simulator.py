@@ -30,14 +30,13 @@ from math import cos as _cos, floor as _floor, sin as _sin  # see physics.py
 from pathlib import Path
 from typing import Any, Iterable
 
-import numpy as np
-
 from etrobo_dsl.devices.port import Reading, Surface
 from etrobo_dsl.errors import CourseError, UsageError
 from etrobo_dsl.robot import RobotProfile, load_robot
 from etrobo_dsl.sim import differential
 from etrobo_dsl.sim.course import Course, load_course
 from etrobo_dsl.sim.geometry import Pose, point_in_polygon
+from etrobo_dsl.sim.noise import table as noise_table
 from etrobo_dsl.sim.physics import NOISE_MASK, NOISE_N, constants, constants2, step
 from etrobo_dsl.sim.randomize import Conditions, draw, parse_keys
 from etrobo_dsl.sim.raster import raster_for
@@ -133,7 +132,8 @@ class Simulator:
         self.scorer = Scorer(self.course)
         # noise table: deterministic per seed, cheap to read in the loop (65536 draws: the
         # sequence repeats after ~2 min of simulated time, longer than a run)
-        self._noise = np.random.default_rng(self.seed * 7919 + 1).standard_normal(NOISE_N).tolist()
+        # (kept on disk for the first seeds: etrobo_dsl/sim/noise.py)
+        self._noise = noise_table(self.seed, NOISE_N)
         self._ni = 0
         # state
         #: course distance of the start (``start``: a course distance, rear axle on the
@@ -167,7 +167,7 @@ class Simulator:
         self.stall_since = self.stall_last = -1.0  # the current blocked episode (physics)
         self.stall_what = ""
         self.recorder: TraceRecorder | None = None
-        self._samples: Any = None
+        self._samples: tuple[list[tuple[float, float]], list[float]] | None = None
         self._touch_until = -1.0
         self._every = 1
         self._light = self.black
@@ -256,14 +256,21 @@ class Simulator:
                      tuple(g.name for g in self.course.gates if g.name in self.scorer.gate_t))
 
     def course_distance_mm(self) -> float:
-        """Course distance ``s`` of the line point nearest the rear axle (ground truth)."""
+        """Course distance ``s`` of the line point nearest the rear axle (ground truth);
+        the first of equally near points, every 10 mm of the drawn line."""
         if self._samples is None:
-            self._samples = self.course.line.samples(10.0)
+            self._samples = self.course.line.points(10.0)
         pts, ss = self._samples
-        if not len(ss):
-            return 0.0
-        d = (pts[:, 0] - self.x) ** 2 + (pts[:, 1] - self.y) ** 2
-        return float(ss[int(d.argmin())])
+        x, y = self.x, self.y
+        best, best_d = -1, math.inf
+        for i, (px, py) in enumerate(pts):
+            dx, dy = px - x, py - y
+            d = dx * dx + dy * dy
+            if d < best_d:
+                best, best_d = i, d
+        if best < 0:  # no drawn line, or a pose that is not a number (numpy's argmin: the first)
+            return ss[0] if ss else 0.0
+        return ss[best]
 
     def pose_of(self, part: str) -> tuple[float, float]:
         """Course position of ``rear``, ``front``, ``rear-left``, ``rear-right``, ``sensor``, ``sonar``."""

@@ -193,7 +193,7 @@ def test_writers_racing_for_one_file_leave_a_good_one(cache: Path) -> None:
     assert results == [True] * 6
     loaded = raster_cache.load(name, img.shape)
     assert loaded is not None
-    assert np.array_equal(loaded[0], img) and np.array_equal(loaded[1], blurred)
+    assert loaded[0] == img.tobytes() and loaded[1] == blurred.tobytes()  # pixels as bytes
     assert [p.suffix for p in cache.iterdir()] == [".npz"]
 
 
