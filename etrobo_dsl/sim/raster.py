@@ -259,15 +259,49 @@ def _kernel(spot_mm: float) -> int:
     return max(1, int(round(spot_mm / PIXEL_MM)))
 
 
+#: a re-blurred barcode neighbourhood: (first row, first column, rows, columns, pixels)
+Patch = tuple[int, int, int, int, bytes]
+
+
+def _patch_key(course: Course, spot_mm: float) -> str:
+    """The disk cache key of the course's barcode patches: the drawn course's key and
+    every barcode's place, size and bits (the layout it encodes)."""
+    return raster_cache.key(("barcodes", disk_key(course, spot_mm), tuple(
+        ((bc.frame.x_mm, bc.frame.y_mm, bc.frame.heading_deg), bc.bit_mm, bc.width_mm,
+         course.barcode_bits(bc)) for bc in course.barcodes)))
+
+
+def _paste(pixels: bytes, width: int, patches: list[Patch]) -> bytes:
+    """``pixels`` (rows of ``width``) with each patch pasted in, row by row."""
+    out = bytearray(pixels)
+    for y0, x0, rows, cols, data in patches:
+        for r in range(rows):
+            at = (y0 + r) * width + x0
+            out[at:at + cols] = data[r * cols:(r + 1) * cols]
+    return bytes(out)
+
+
 def render(course: Course, spot_mm: float) -> Raster:
-    """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot."""
-    base, blurred, origin = _base_origin(course, spot_mm, need_img=bool(course.barcodes))
+    """Paint the course (lines, marks, grey markers, barcodes) and blur it by the spot.
+
+    A course with barcodes is the blurred lines and markers with each barcode's
+    re-blurred neighbourhood pasted in; those patches are kept on disk too, per layout
+    (:func:`etrobo_dsl.sim.raster_cache.load_patches`), so a warm run pastes them
+    without numpy."""
     rows, cols = _shape(course)
     if not course.barcodes:
+        _img, blurred, origin = _base_origin(course, spot_mm, need_img=False)
         return Raster(_pixels(blurred), cols, rows, PIXEL_MM, origin)
+    name = _patch_key(course, spot_mm)
+    patches = raster_cache.load_patches(name, (rows, cols))
+    if patches is not None:
+        _img, blurred, origin = _base_origin(course, spot_mm, need_img=False)
+        return Raster(_paste(_pixels(blurred), cols, patches), cols, rows, PIXEL_MM, origin)
+    base, blurred, origin = _base_origin(course, spot_mm, need_img=True)
     assert base is not None  # asked for: the barcodes are painted on it
     img = _array(base, (rows, cols)).copy()
     out = _array(blurred, (rows, cols)).copy()
+    patches = []
     k = _kernel(spot_mm)
     for bc in course.barcodes:
         bits = course.barcode_bits(bc)
@@ -293,5 +327,8 @@ def render(course: Course, spot_mm: float) -> Raster:
         cx0, cy0 = (m if x0 > 0 else 0), (m if y0 > 0 else 0)
         cx1 = win.shape[1] - (m if x1 < img.shape[1] else 0)
         cy1 = win.shape[0] - (m if y1 < img.shape[0] else 0)
-        out[y0 + cy0:y0 + cy1, x0 + cx0:x0 + cx1] = win[cy0:cy1, cx0:cx1]
+        core = win[cy0:cy1, cx0:cx1]
+        out[y0 + cy0:y0 + cy1, x0 + cx0:x0 + cx1] = core
+        patches.append((y0 + cy0, x0 + cx0, core.shape[0], core.shape[1], core.tobytes()))
+    raster_cache.save_patches(name, patches)
     return Raster(out.tobytes(), img.shape[1], img.shape[0], PIXEL_MM, origin)

@@ -37,7 +37,7 @@ import zlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from etrobo_dsl.cachefile import library_stamp
+from etrobo_dsl.cachefile import library_stamp, load_bytes, save_bytes
 from etrobo_dsl.fileio import cache_dir as _user_cache_dir
 from etrobo_dsl.fileio import read_cache_bytes
 
@@ -189,3 +189,55 @@ def save(name: str, img: np.ndarray, blurred: np.ndarray) -> bool:
             pass
         return False
     return True
+
+
+#: barcode patch files kept (one per layout seen; the oldest go first)
+MAX_PATCH_FILES = 16
+_PATCH_FORMAT = 1
+
+
+def load_patches(name: str, shape: tuple[int, int]) -> list[tuple[int, int, int, int, bytes]] | None:
+    """The barcode patches stored under key ``name`` for an image of ``shape``, or
+    ``None``: a checked file (:mod:`etrobo_dsl.cachefile`: key, size, SHA-256) whose
+    list of rectangles lies inside the image and accounts for every byte of pixels."""
+    folder = cache_dir()
+    if folder is None:
+        return None
+    body = load_bytes(folder / f"{name}.patch", _PATCH_FORMAT, name, MAX_FILE_BYTES)
+    if body is None:
+        return None
+    head, _, pixels = body.partition(b"\n")
+    try:
+        rects = json.loads(head)
+    except ValueError:
+        return None
+    if not isinstance(rects, list):
+        return None
+    out, at = [], 0
+    for r in rects:
+        if not (isinstance(r, list) and len(r) == 4 and all(type(v) is int and v >= 0 for v in r)):
+            return None
+        y0, x0, rows, cols = r
+        if y0 + rows > shape[0] or x0 + cols > shape[1]:
+            return None
+        out.append((y0, x0, rows, cols, pixels[at:at + rows * cols]))
+        at += rows * cols
+    return out if at == len(pixels) else None
+
+
+def save_patches(name: str, patches: list[tuple[int, int, int, int, bytes]]) -> bool:
+    """Store the patches under ``name``; keep at most :data:`MAX_PATCH_FILES` such files
+    (trials draw many layouts). ``False`` if not stored."""
+    folder = cache_dir()
+    if folder is None:
+        return False
+    head = json.dumps([list(p[:4]) for p in patches]).encode("utf-8")
+    done = save_bytes(folder / f"{name}.patch", _PATCH_FORMAT, name,
+                      head + b"\n" + b"".join(p[4] for p in patches))
+    try:
+        old = sorted(folder.glob("*.patch"), key=lambda f: f.stat().st_mtime_ns)
+        for f in old[:-MAX_PATCH_FILES]:
+            f.unlink()
+    except OSError:  # raced with another writer's pruning, or a read-only folder
+        pass
+    return done

@@ -303,3 +303,78 @@ def test_a_read_only_cache_is_used(cache: Path, monkeypatch: pytest.MonkeyPatch)
     # root writes anywhere: the folder is made "read-only" the way the code asks
     monkeypatch.setattr(os, "access", lambda p, mode: False if mode & os.W_OK else real_access(p, mode))
     assert R.raster_for(course, 8.0).origin == "disk cache"
+
+
+# -- barcode patches: a course with barcodes is pasted from the disk cache -------------
+
+
+def test_barcode_patches_are_pasted_without_drawing(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    course = load_course("barcode")
+    drawn = R.raster_for(course, 8.0)
+    assert len(list(cache.glob("*.patch"))) == 1
+    _new_process()
+
+    def refuse(*args: object) -> None:
+        raise AssertionError("blurred again, not read")
+
+    monkeypatch.setattr(R, "_box_blur", refuse)
+    again = R.raster_for(course, 8.0)
+    assert again.origin == "disk cache" and again.data == drawn.data
+    assert R._BASE[next(iter(R._BASE))][1] is None  # the unblurred image: not even read
+
+
+def test_a_damaged_or_out_of_bounds_patch_is_drawn_again(cache: Path) -> None:
+    course = load_course("barcode")
+    drawn = R.raster_for(course, 8.0)
+    path = next(cache.glob("*.patch"))
+    raw = bytearray(path.read_bytes())
+    raw[-5] ^= 0x10
+    path.write_bytes(bytes(raw))
+    _new_process()
+    assert R.raster_for(course, 8.0).data == drawn.data
+    assert path.read_bytes() != bytes(raw)  # rewritten
+    name = R._patch_key(course, 8.0)
+    shape = R._shape(course)
+    # checksums right, rectangles wrong: outside the image, or not every byte accounted for
+    for patches in ([(shape[0] - 1, 0, 2, 1, b"\0\0")], [(0, 0, 1, 2, b"\0\0\0")]):
+        assert raster_cache.save_patches(name, patches)
+        assert raster_cache.load_patches(name, shape) is None
+        _new_process()
+        assert R.raster_for(course, 8.0).data == drawn.data
+
+
+def test_patch_files_are_bounded(cache: Path) -> None:
+    import os
+
+    for i in range(raster_cache.MAX_PATCH_FILES + 3):
+        assert raster_cache.save_patches(f"{i:032x}", [(0, 0, 1, 1, b"\xff")])
+        os.utime(cache / f"{i:032x}.patch", (1000 + i, 1000 + i))  # distinct ages
+    kept = sorted(p.stem for p in cache.glob("*.patch"))
+    assert len(kept) == raster_cache.MAX_PATCH_FILES
+    assert f"{0:032x}" not in kept  # the oldest went first
+
+
+@pytest.mark.parametrize("header", [
+    {"descr": "|i1", "fortran_order": False},  # another type of the same size
+    {"descr": "|u1", "fortran_order": True},  # the same bytes read column by column
+    {"descr": "|u1", "fortran_order": False, "transposed": True},  # width and height swapped
+])
+def test_an_image_header_not_the_expected_one_is_refused(cache: Path, header: dict[str, object]) -> None:
+    import io
+    import zipfile
+
+    course = load_course("oval")
+    good = R.raster_for(course, 8.0).data
+    (path,) = _files(cache)
+    img, blurred = R._base(course, 8.0)
+    shape = img.shape[::-1] if header.pop("transposed", False) else img.shape
+    name = R.disk_key(course, 8.0)
+    with zipfile.ZipFile(path, "w") as z:  # a record that matches these very members
+        for member, image in (("img.npy", img), ("blurred.npy", blurred)):
+            buf = io.BytesIO()
+            np.lib.format.write_array_header_1_0(buf, {**header, "shape": shape})
+            z.writestr(member, buf.getvalue() + image.tobytes())
+        z.writestr("check.json", raster_cache._check(name, img.shape, z))
+    assert raster_cache.load(name, img.shape) is None
+    _new_process()
+    assert R.raster_for(course, 8.0).data == good
