@@ -11,8 +11,8 @@ median process wall time, the process's CPU time (user + system, from ``wait4``)
 run object's own split in wall time: ``setup_s`` (imports the run needs, lint, bind, the
 course) and ``run_wall_s`` (the closed loop); then the set-up in CPU time, phase by phase
 (imports, lint, bind, the simulator's construction), in a process of its own; then the
-library floors: ``python -c "import numpy, pymunk"`` (and rich) alone, over ``python -c
-pass``. Targets (issue 17), on the default
+library floors: ``python -c "import pymunk"`` (and numpy, which a warm run no
+longer imports, and rich) alone, over ``python -c pass``. Targets (issue 17), on the default
 ``strategies/r_course.etr``: the process ≤ 0.4 s wall on a quiet machine, set-up
 ≤ 150 ms. On a loaded machine wall time measures the neighbours too: compare the CPU
 column, which they inflate much less.
@@ -57,7 +57,8 @@ t4 = c()
 sim = Simulator(course=report.strategy.course or "R", robot=robot)
 t5 = c()
 print(json.dumps({"interpreter": t0, "imports": t1 - t0, "lint": t2 - t1, "bind": t3 - t2,
-                  "import sim (numpy, pymunk)": t4 - t3, "simulator": t5 - t4,
+                  "import sim": t4 - t3, "simulator (pymunk...)": t5 - t4,
+                  "numpy loaded": "numpy" in sys.modules,
                   "raster": sim.raster.origin}))
 """
 
@@ -109,13 +110,16 @@ def main() -> int:
                      if setup is not None and loop is not None else "")
             print(f"  {label:<17} process {wall:5.2f} s wall, {cpu:5.2f} s CPU{split}")
         phases: dict[str, list[float]] = {}
+        numpy_loaded = False
         for _ in range(args.repeat):
             _w, _c, out = run(["-c", SETUP_CPU, args.strategy], env, module=False)
+            numpy_loaded |= bool(json.loads(out)["numpy loaded"])
             for k, v in json.loads(out).items():
                 if isinstance(v, float):
                     phases.setdefault(k, []).append(v)
         floors = {}
-        for label, code in (("pass", "pass"), ("numpy, pymunk", "import numpy, pymunk"),
+        for label, code in (("pass", "pass"), ("pymunk", "import pymunk"),
+                            ("numpy", "import numpy"),
                             ("rich", "import rich.console, rich.markup, rich.table")):
             floors[label] = statistics.median(run(["-c", code], env, module=False)[1]
                                               for _ in range(args.repeat))
@@ -124,8 +128,10 @@ def main() -> int:
         print(f"  set-up, CPU time  {total * 1000:5.0f} ms = " + " + ".join(
             f"{k} {v * 1000:.0f}" for k, v in cpu_setup.items() if k != "interpreter")
             + f" ms (after the interpreter's own start, {cpu_setup['interpreter'] * 1000:.0f} ms)")
-        print(f"  library floors    python -c 'import numpy, pymunk' alone "
-              f"{(floors['numpy, pymunk'] - floors['pass']) * 1000:.0f} ms CPU, rich (the text "
+        print(f"  numpy imported by the set-up: {'yes' if numpy_loaded else 'no'}")
+        print(f"  library floors    python -c 'import pymunk' alone "
+              f"{(floors['pymunk'] - floors['pass']) * 1000:.0f} ms CPU, numpy (no longer "
+              f"needed warm) {(floors['numpy'] - floors['pass']) * 1000:.0f} ms, rich (the text "
               f"output's tables) {(floors['rich'] - floors['pass']) * 1000:.0f} ms, over the "
               f"interpreter's start ({floors['pass'] * 1000:.0f} ms)")
     wall, cpu, setup = rows["text"][0], rows["text"][1], total

@@ -5,7 +5,8 @@
 ``bench_sim_startup.py`` times the set-up in CPU time, which a loaded machine
 inflates by tens of percent; this counts instructions instead. One process under
 ``valgrind --tool=callgrind`` per stop: the interpreter alone (``pass``), the library
-floor (``import numpy, pymunk`` and nothing else), then the set-up of
+floor (``import pymunk`` and nothing else; numpy's import beside it, which a warm run
+no longer needs), then the set-up of
 ``etrobo_dsl.simulate.simulate`` stopped after each phase: imports, the checked
 strategy (lint, or the lint result cache), the robot profile and binding, the
 simulator's import and construction. A phase's count is the difference between
@@ -48,7 +49,7 @@ if stop >= 4:
 if stop >= 5:
     sim = Simulator(course=report.strategy.course or "R", robot=robot)
 """
-PHASES = ("imports", "lint", "bind", "import sim (numpy, pymunk...)", "simulator")
+PHASES = ("imports", "lint", "bind", "import sim", "simulator (pymunk...)")
 
 
 def count(argv: list[str], env: dict[str, str]) -> int:
@@ -80,11 +81,13 @@ def main(argv: list[str] | None = None) -> int:
         subprocess.run([sys.executable, "-c", CHILD, root, strategy, "5"], env=env, cwd=ROOT,
                        check=True, timeout=600)  # bytecode and caches
         base = count(["-c", "pass"], env)
-        floor = count(["-c", "import numpy, pymunk"], env)
+        floor = count(["-c", "import pymunk"], env)
+        numpy_floor = count(["-c", "import numpy"], env)
         stops = [count(["-c", CHILD, root, strategy, str(n)], env) for n in range(6)]
     print(f"setup_instructions: {root}, {args.strategy} (millions of instructions)")
     print(f"  interpreter start {base / 1e6:8.1f}")
-    print(f"  floor: import numpy, pymunk alone {(floor - base) / 1e6:8.1f}")
+    print(f"  floor: import pymunk alone {(floor - base) / 1e6:8.1f}")
+    print(f"  (import numpy alone {(numpy_floor - base) / 1e6:8.1f}: a warm run needs none)")
     for name, a, b in zip(PHASES, stops, stops[1:]):
         print(f"  {name:<32}{(b - a) / 1e6:8.1f}")
     print(f"  set-up in all {(stops[-1] - stops[0]) / 1e6:8.1f}")
