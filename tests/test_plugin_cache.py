@@ -57,7 +57,7 @@ def test_entry_points_are_kept_until_a_distribution_changes(site: Path, monkeypa
 
 def test_a_kept_entry_point_loads_its_object(site: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     (site / "stroll_pkg.py").write_text("class ns:\n    @staticmethod\n    def primitives():\n        return []\n")
-    _install(site, "stroll", "stroll_pkg:ns.primitives")
+    _install(site, "stroll", "stroll_pkg:ns.primitives [fast]")  # extras are not part of the name
     catalog.entry_points(group=GROUP)  # asked and kept
     monkeypatch.setattr(metadata, "entry_points", None)  # would fail if asked again
     (entry,) = [e for e in catalog.entry_points(group=GROUP) if e.name == "stroll"]

@@ -68,8 +68,8 @@ class _Entry:
         self.name, self.value, self.group = name, value, group
 
     def load(self) -> Any:
-        """The object ``module:attr.attr`` names (as ``EntryPoint.load`` does)."""
-        module, _, attrs = self.value.partition(":")
+        """The object ``module:attr.attr [extras]`` names (as ``EntryPoint.load`` does)."""
+        module, _, attrs = self.value.split("[", 1)[0].partition(":")
         obj: Any = importlib.import_module(module.strip())
         for attr in filter(None, attrs.strip().split(".")):
             obj = getattr(obj, attr)
