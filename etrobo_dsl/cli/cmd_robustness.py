@@ -91,36 +91,71 @@ def check_plot_path(plot: str) -> None:
 
 
 class Prober:
-    """Runs the trials of one probe (one item at one value) and judges them.
+    """Runs the trials of probes (an item at a value each) and judges them.
 
     A probe is remembered by what it runs (the strategy's text, the overrides, the
     robot values): every item's probe at its current value is the one nominal run, and
-    no setting runs twice. A probe's trials stop as soon as its first trials decide
-    the verdict (:func:`etrobo_dsl.trials.robustness.verdict`)."""
+    no setting runs twice. :meth:`many` runs the probes of a round side by side on the
+    engine (:class:`etrobo_dsl.trials.probes.ProbeRunner`); a probe's trials stop as
+    soon as its first trials decide the verdict
+    (:func:`etrobo_dsl.trials.robustness.verdict`)."""
 
     def __init__(self, args: argparse.Namespace, path: Path, sets: list[tuple[str, str]],
-                 randomize: tuple[str, ...], engine: Any, tmp: Path) -> None:
+                 randomize: tuple[str, ...], engine: Any, tmp: Path, runner: Any = None) -> None:
         self.args, self.path, self.sets, self.randomize = args, path, sets, randomize
-        self.engine, self.tmp = engine, tmp
+        self.engine, self.tmp, self.runner = engine, tmp, runner
         self.source = path.read_text(encoding="utf-8")
-        self.resume = bool(args.resume)
         self.seen: dict[tuple[Any, ...], Any] = {}
-        self.trials_run = 0
+
+    @property
+    def trials_run(self) -> int:
+        return self.runner.ran if self.runner is not None else 0
 
     def __call__(self, item: Any, value: float) -> Any:
-        from etrobo_dsl.trials.robustness import Probe, format_value
+        return self.many([(item, value)])[0]
 
-        setting = self._setting(item, value)
-        key = (hashlib.sha256(setting[0].encode()).hexdigest(), tuple(setting[1]), setting[2])
-        if key not in self.seen:
-            self.seen[key] = self._run(item, value, *setting)
-            p = self.seen[key]
-            verdict = "out of the argument's range" if p.out_of_range else (
-                f"{'pass' if p.passed else 'fail'} ({p.rate:.0%} of {p.trials})")
-            print(f"etrobo-dsl: {escape_controls(item.name)} = {format_value(value, item.unit)}: "
-                  f"{verdict}", file=sys.stderr)
-        p = self.seen[key]
-        return Probe(value, p.passed, p.rate, p.reason, p.trials, p.out_of_range)
+    def many(self, asks: Any) -> list[Any]:
+        """The probes of ``asks`` ((item, value) pairs), in their order; the settings
+        not seen before run together."""
+        from etrobo_dsl.trials.robustness import Probe, decisive, judge, verdict
+
+        keys, new, planned, fresh = [], [], [], set()
+        for item, value in asks:
+            setting = self._setting(item, value)
+            key = (hashlib.sha256(setting[0].encode()).hexdigest(), tuple(setting[1]), setting[2])
+            keys.append(key)
+            if key in self.seen or key in new:
+                continue
+            ready = self._prepare(item, value, *setting)
+            fresh.add(key)
+            if isinstance(ready, Probe):
+                self.seen[key] = ready
+            else:
+                new.append(key)
+                planned.append((item, value, ready))
+        if planned:
+            n, target = self.args.trials, self.args.target
+            for key, (item, value, trials), first in zip(
+                    new, planned, self.runner.run([t for _i, _v, t in planned])):
+                k = decisive(first, n, target)
+                passed, worst, reason = judge(first[:k], target)
+                decided = verdict(first[:k], n, target)
+                self.seen[key] = Probe(value, passed if decided is None else decided, worst, reason, k)
+        for (item, value), key in zip(asks, keys):
+            if key in fresh:
+                fresh.discard(key)
+                self._say(item, value, self.seen[key])
+        return [Probe(value, self.seen[key].passed, self.seen[key].rate, self.seen[key].reason,
+                      self.seen[key].trials, self.seen[key].out_of_range)
+                for (_item, value), key in zip(asks, keys)]
+
+    def _say(self, item: Any, value: float, p: Any) -> None:
+        from etrobo_dsl.trials.robustness import format_value
+
+        verdict = "out of the argument's range" if p.out_of_range else (
+            f"{'pass' if p.passed else 'fail'} ({p.rate:.0%} of {p.trials})")
+        print(f"etrobo-dsl: {escape_controls(item.name)} = {format_value(value, item.unit)}: "
+              f"{verdict}", file=sys.stderr)
 
     def _setting(self, item: Any, value: float) -> tuple[str, list[tuple[str, str]], tuple[Any, ...]]:
         """(the strategy text, the overrides, the robot values) of ``item`` at ``value``."""
@@ -138,21 +173,25 @@ class Prober:
             source = rewrite_literal(self.source, item.span, text)
         return source, sets, robot
 
-    def _run(self, item: Any, value: float, source: str, sets: list[tuple[str, str]],
-             robot: tuple[Any, ...]) -> Any:
-        from etrobo_dsl.trials.robustness import Probe, check_rewrite, decisive, judge, verdict
-        from etrobo_dsl.trials.runner import check_strategy, run_trials
-        from etrobo_dsl.trials.spec import make_trials
+    def _prepare(self, item: Any, value: float, source: str, sets: list[tuple[str, str]],
+                 robot: tuple[Any, ...]) -> Any:
+        """The setting's trials, or its probe when the linter refuses the setting."""
+        from etrobo_dsl.trials.robustness import Probe, check_rewrite
+        from etrobo_dsl.trials.runner import check_strategy
+        from etrobo_dsl.trials.spec import keep_lint, make_trials
 
         strategy = self.path
         if source != self.source:
             problem = check_rewrite(source, str(self.path), item, value)
             if problem is not None:
                 return Probe(value, False, 0.0, f"not a valid strategy: {problem}")
-            strategy = self.tmp / self.path.name
+            # a folder per text: the settings of a round are on disk side by side
+            folder = self.tmp / hashlib.sha256(source.encode()).hexdigest()[:16]
+            folder.mkdir(exist_ok=True)
+            strategy = folder / self.path.name
             strategy.write_text(source, encoding="utf-8")
         try:
-            check_strategy(strategy, [f"{k}={v}" for k, v in sets])
+            report = check_strategy(strategy, [f"{k}={v}" for k, v in sets])
         except StrategyError as exc:
             from etrobo_dsl.diagnostics import Diagnostic
 
@@ -163,24 +202,12 @@ class Prober:
                 return Probe(value, False, 0.0, "lint: " + exc.message.splitlines()[0],
                              out_of_range=True)
             return Probe(value, False, 0.0, "lint: " + exc.message.splitlines()[0])
-        n, target = self.args.trials, self.args.target
-        trials = make_trials(strategy, n, base_seed=self.args.seed, course=self.args.course,
-                             overrides=sets, randomize=self.randomize, robot_values=robot)
-        report = run_trials(trials, executor=self.engine, out=self.args.out, resume=self.resume,
-                            until=lambda first: verdict(first, n, target) is not None,
-                            keep_records=True)
-        self.resume = True  # later probes append to the same --out
-        self.trials_run += report.ran
-        have = {r["key"]: r for r in report.records}
-        first = []
-        for t in trials:
-            if t.key not in have:
-                break
-            first.append(have[t.key])
-        k = decisive(first, n, target)
-        passed, worst, reason = judge(first[:k], target)
-        decided = verdict(first[:k], n, target)
-        return Probe(value, passed if decided is None else decided, worst, reason, k)
+        trials = make_trials(strategy, self.args.trials, base_seed=self.args.seed,
+                             course=self.args.course, overrides=sets, randomize=self.randomize,
+                             robot_values=robot)
+        if self.args.course is None:  # the trials' own lint would be this one again
+            keep_lint(str(strategy), trials[0], report)
+        return trials
 
 
 def run(args: argparse.Namespace) -> int:
@@ -189,7 +216,8 @@ def run(args: argparse.Namespace) -> int:
     from etrobo_dsl.trials.executor import make_executor
     from etrobo_dsl.trials.interrupt import stop_on_signals
     from etrobo_dsl.trials.robot_items import robot_items
-    from etrobo_dsl.trials.robustness import collect_items, find_window, format_report, select, window_json
+    from etrobo_dsl.trials.probes import ProbeRunner
+    from etrobo_dsl.trials.robustness import collect_items, find_windows, format_report, select, window_json
 
     if not 0 < args.target <= 1:
         raise UsageError(f"--target {args.target}: expected a rate above 0 and at most 1")
@@ -217,14 +245,16 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{path}: no param, numeric literal or robot value to probe",
                          hint="drop --no-literals or --no-robot")
     explained, warnings = explain(lint.strategy, path.read_text(encoding="utf-8"), items, str(path))
-    rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:
             with make_executor(args.engine, workers=args.workers, scheduler=args.scheduler) as engine:
-                prober = Prober(args, path, sets, randomize, engine, Path(tmp))
-                for item in items:
-                    window = find_window(item, prober, knife, args.search_limit)
-                    rows.append(window_json(window, knife, explained.get(item.name)))
+                with ProbeRunner(engine, args.trials, args.target, args.out, args.resume) as runner:
+                    prober = Prober(args, path, sets, randomize, engine, Path(tmp), runner)
+                    # a round probes every edge under way: items side by side keep the
+                    # workers busy while a probe's last trials run
+                    windows = find_windows(items, prober.many, knife, args.search_limit,
+                                           width=2 * engine.workers)
+                rows = [window_json(w, knife, explained.get(w.item.name)) for w in windows]
                 print(f"etrobo-dsl: {len(items)} items, {len(prober.seen)} settings probed, "
                       f"{prober.trials_run} trials run", file=sys.stderr)
         except KeyboardInterrupt:

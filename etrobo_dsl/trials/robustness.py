@@ -18,7 +18,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterator, Mapping, Sequence
+from typing import Any, Callable, Generator, Iterator, Mapping, Sequence
 
 from etrobo_dsl.errors import UsageError
 from etrobo_dsl.ir import Number, RunMachine, Section, Span, Strategy
@@ -257,12 +257,18 @@ def decisive(records: Sequence[Mapping[str, Any]], n: int, target: float) -> int
 
 
 ProbeFn = Callable[[Item, float], Probe]
+#: probes several (item, value) settings at once; the probes in the same order
+ProbesFn = Callable[[Sequence[tuple[Item, float]]], Sequence[Probe]]
+#: a search: yields the values to probe, is sent each one's probe, returns its answer
+EdgeSteps = Generator[float, Probe, tuple[float, str, bool]]
 
 
-def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolution: float,
-                bound: float | None, window: Window,
-                limit: float = SEARCH_LIMIT) -> tuple[float, str, bool]:
-    """(the last passing value, the reason beyond it, whether it is the range's end)."""
+def edge_steps(item: Item, direction: int, step: float, resolution: float,
+               bound: float | None, limit: float = SEARCH_LIMIT) -> EdgeSteps:
+    """The search of one edge as a generator: it yields each value to probe and is sent
+    that value's probe; it returns (the last passing value, the reason beyond it,
+    whether it is the range's end). Each value depends only on the probes before it,
+    so two edges (or items) searched side by side probe the values they would alone."""
     good = item.value
     bad: float | None = None
     reason = ""
@@ -271,8 +277,7 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
         value = item.value + direction * step * k
         if bound is not None and (value - bound) * direction >= 0:
             value = bound
-        p = probe(item, value)
-        window.probes.append(p)
+        p = yield value
         if not p.passed:
             bad, reason, bad_is_end = value, p.reason, p.out_of_range
             break
@@ -284,8 +289,7 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
         return good, f"still clears at {format_value(good, item.unit)} (search limit)", True
     while abs(bad - good) > resolution:
         mid = (good + bad) / 2
-        p = probe(item, mid)
-        window.probes.append(p)
+        p = yield mid
         if p.passed:
             good = mid
         else:
@@ -295,21 +299,80 @@ def search_edge(item: Item, probe: ProbeFn, direction: int, step: float, resolut
     return good, reason, False
 
 
-def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE,
-                limit: float = SEARCH_LIMIT) -> Window:
+#: a window's search: yields the values to probe together, is sent their probes
+WindowSteps = Generator[list[float], list[Probe], Window]
+
+
+def window_steps(item: Item, knife: Mapping[str, float] = KNIFE_EDGE,
+                 limit: float = SEARCH_LIMIT) -> WindowSteps:
+    """The search of ``item``'s window as a generator: first its current value, then
+    both edges side by side (each round yields the edges' next values and is sent their
+    probes); returns the window, its probes listed below-edge first as one at a time."""
     window = Window(item)
-    window.current = probe(item, item.value)
+    [window.current] = yield [item.value]
     if not window.current.passed:
         return window  # no window: it already fails where it stands
     step = threshold(item, knife)
-    for direction in (-1, 1):
-        bound = item.low if direction < 0 else item.high
-        edge, reason, at_bound = search_edge(item, probe, direction, step, step / 2, bound, window, limit)
-        if direction < 0:
-            window.low, window.low_reason, window.low_bound = edge, reason, at_bound
-        else:
-            window.high, window.high_reason, window.high_bound = edge, reason, at_bound
+    searches = {d: edge_steps(item, d, step, step / 2, item.low if d < 0 else item.high, limit)
+                for d in (-1, 1)}
+    pending = {d: next(s) for d, s in searches.items()}
+    probes: dict[int, list[Probe]] = {-1: [], 1: []}
+    while pending:
+        sides = list(pending)
+        got = yield [pending[d] for d in sides]
+        for d, p in zip(sides, got):
+            probes[d].append(p)
+            try:
+                pending[d] = searches[d].send(p)
+            except StopIteration as stop:
+                del pending[d]
+                edge, reason, at_bound = stop.value
+                if d < 0:
+                    window.low, window.low_reason, window.low_bound = edge, reason, at_bound
+                else:
+                    window.high, window.high_reason, window.high_bound = edge, reason, at_bound
+    window.probes = probes[-1] + probes[1]
     return window
+
+
+def find_window(item: Item, probe: ProbeFn, knife: Mapping[str, float] = KNIFE_EDGE,
+                limit: float = SEARCH_LIMIT) -> Window:
+    """``item``'s window, probing one value at a time."""
+    return find_windows([item], lambda asks: [probe(it, v) for it, v in asks], knife, limit, 1)[0]
+
+
+def find_windows(items: Sequence[Item], probes: ProbesFn, knife: Mapping[str, float] = KNIFE_EDGE,
+                 limit: float = SEARCH_LIMIT, width: int = 1) -> list[Window]:
+    """The windows of ``items`` (in their order), ``width`` items searched side by side:
+    each round asks ``probes`` for the next value of every edge under way, so an engine
+    can keep all its workers busy; a finished item's place goes to the next item. The
+    windows are those :func:`find_window` finds one value at a time."""
+    windows: list[Window | None] = [None] * len(items)
+    todo = iter(enumerate(items))
+    active: dict[int, tuple[WindowSteps, list[float]]] = {}
+
+    def start() -> None:
+        while len(active) < max(1, width):
+            nxt = next(todo, None)
+            if nxt is None:
+                return
+            steps = window_steps(nxt[1], knife, limit)
+            active[nxt[0]] = (steps, next(steps))
+
+    start()
+    while active:
+        order = list(active)
+        asks = [(items[i], v) for i in order for v in active[i][1]]
+        got = iter(probes(asks))
+        for i in order:
+            steps, values = active[i]
+            try:
+                active[i] = (steps, steps.send([next(got) for _ in values]))
+            except StopIteration as stop:
+                windows[i] = stop.value
+                del active[i]
+        start()
+    return [w for w in windows if w is not None]
 
 
 def knife_edge(window: Window, knife: Mapping[str, float] = KNIFE_EDGE) -> bool:

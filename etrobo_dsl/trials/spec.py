@@ -273,11 +273,22 @@ def linted(path: str, trial: Trial) -> Any:
         same = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12] == trial.strategy_sha
     except OSError:
         same = False
-    if same and trial.strategy_sha:
-        if len(_LINTED) >= _LINTED_MAX:
-            _LINTED.pop(next(iter(_LINTED)))
-        _LINTED[key] = report
+    if same:
+        keep_lint(path, trial, report)
     return report
+
+
+def keep_lint(path: str, trial: Trial, report: Any) -> None:
+    """Remember ``report`` as the lint of ``trial``'s setting at ``path`` (what
+    :func:`linted` would make): a caller that has just linted the same file with the
+    same overrides and course (and checked its SHA) saves the trials the same lint; a
+    pool forked afterwards inherits it."""
+    if not trial.strategy_sha:
+        return
+    key = (path, trial.strategy_sha, trial.overrides, trial.course)
+    if key not in _LINTED and len(_LINTED) >= _LINTED_MAX:
+        _LINTED.pop(next(iter(_LINTED)))
+    _LINTED[key] = report
 
 
 def simulate_trial(trial: Trial) -> dict[str, Any]:
