@@ -3,6 +3,7 @@ results file read once for ``--resume``."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import random
 from pathlib import Path
@@ -13,9 +14,10 @@ from hypothesis import strategies as st
 
 from etrobo_dsl.trials.executor import Executor, LocalExecutor
 from etrobo_dsl.trials.probes import ProbeRunner, index_results
-from etrobo_dsl.trials.robustness import Item, Probe, decisive, find_window, find_windows
+from etrobo_dsl.trials.robustness import Item, Probe, collect_items, decisive, find_window, find_windows
 from etrobo_dsl.trials.spec import Trial, error_record, execute, make_trials
 
+from test_robustness import STRATEGY
 from test_robustness_search import _record
 
 
@@ -139,3 +141,27 @@ def test_resume_reads_the_file_once_and_runs_only_what_is_missing(tmp_path: Path
         firsts = again.run(probes)
     assert [[r["trial"] for r in f] for f in firsts] == [[0, 1, 2]] * 3
     assert again.ran == 1 + 3  # the errored trial of a, and c's three
+
+
+def test_a_setting_linted_by_the_report_is_not_linted_again_by_its_trials(
+        tmp_path: Path, monkeypatch: Any) -> None:
+    import etrobo_dsl.simulate as simulate
+    from etrobo_dsl.cli.cmd_robustness import Prober
+    from etrobo_dsl.lang import load_text
+    from etrobo_dsl.trials import spec
+
+    path = tmp_path / "lap.etr"
+    path.write_text(STRATEGY.replace("LIMIT", "0"), encoding="utf-8")
+    (tmp_path / "tmp").mkdir()
+    args = argparse.Namespace(trials=2, seed=0, course=None, target=0.9)
+    prober = Prober(args, path, [], (), None, tmp_path / "tmp", None)
+    strategy = load_text(path.read_text(), str(path)).strategy
+    item = next(it for it in collect_items(strategy, str(path)) if it.kind == "literal" and it.value == 0)
+    trials = prober._prepare(item, 5.0, *prober._setting(item, 5.0))  # lap_end + 5 mm
+    assert [t.index for t in trials] == [0, 1] and trials[0].strategy != str(path)
+    calls: list[str] = []
+    original = simulate.load_checked
+    monkeypatch.setattr(simulate, "load_checked", lambda *a, **k: calls.append("lint") or original(*a, **k))
+    report = spec.linted(trials[1].strategy, trials[1])
+    assert calls == [] and report.strategy is not None
+    assert "5 mm" in report.source  # the rewritten setting's lint, not the strategy's
