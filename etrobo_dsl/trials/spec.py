@@ -273,8 +273,8 @@ def linted(path: str, trial: Trial) -> Any:
         same = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12] == trial.strategy_sha
     except OSError:
         same = False
-    if same:
-        keep_lint(path, trial, report)
+    if same and trial.strategy_sha:
+        _remember(key, report)
     return report
 
 
@@ -282,10 +282,16 @@ def keep_lint(path: str, trial: Trial, report: Any) -> None:
     """Remember ``report`` as the lint of ``trial``'s setting at ``path`` (what
     :func:`linted` would make): a caller that has just linted the same file with the
     same overrides and course (and checked its SHA) saves the trials the same lint; a
-    pool forked afterwards inherits it."""
-    if not trial.strategy_sha:
+    pool forked afterwards inherits it. Kept only when the report's text is the one
+    the trial names (its SHA-256 is ``strategy_sha``)."""
+    text = getattr(report, "source", None)
+    if not trial.strategy_sha or not isinstance(text, str) or \
+            hashlib.sha256(text.encode("utf-8")).hexdigest()[:12] != trial.strategy_sha:
         return
-    key = (path, trial.strategy_sha, trial.overrides, trial.course)
+    _remember((path, trial.strategy_sha, trial.overrides, trial.course), report)
+
+
+def _remember(key: tuple[str, str, tuple[tuple[str, str], ...], str | None], report: Any) -> None:
     if key not in _LINTED and len(_LINTED) >= _LINTED_MAX:
         _LINTED.pop(next(iter(_LINTED)))
     _LINTED[key] = report

@@ -165,3 +165,15 @@ def test_a_setting_linted_by_the_report_is_not_linted_again_by_its_trials(
     report = spec.linted(trials[1].strategy, trials[1])
     assert calls == [] and report.strategy is not None
     assert "5 mm" in report.source  # the rewritten setting's lint, not the strategy's
+
+
+def test_a_lint_of_another_text_is_not_kept_for_a_trial(tmp_path: Path) -> None:
+    from etrobo_dsl.trials import spec
+    from etrobo_dsl.trials.runner import check_strategy
+
+    path, other = tmp_path / "a.etr", tmp_path / "b.etr"
+    path.write_text(STRATEGY.replace("LIMIT", "0"), encoding="utf-8")
+    other.write_text(STRATEGY.replace("LIMIT", "5"), encoding="utf-8")
+    trial = make_trials(path, 1)[0]
+    spec.keep_lint(str(path), trial, check_strategy(other))
+    assert spec.linted(str(path), trial).source == path.read_text(encoding="utf-8")
