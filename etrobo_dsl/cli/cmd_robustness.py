@@ -217,6 +217,14 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{path}: no param, numeric literal or robot value to probe",
                          hint="drop --no-literals or --no-robot")
     explained, warnings = explain(lint.strategy, path.read_text(encoding="utf-8"), items, str(path))
+    if any(it.kind == "robot" for it in items):  # the profile's own narrow comments
+        from etrobo_dsl.locate import strategy_robot
+        from etrobo_dsl.trials.robot_items import explain_robot, profile_path, profile_text
+
+        robot = strategy_robot(lint.strategy, str(path), None)
+        by_robot, robot_warnings = explain_robot(profile_text(robot), items, profile_path(robot))
+        explained.update(by_robot)
+        warnings += robot_warnings
     rows = []
     with stop_on_signals(), tempfile.TemporaryDirectory(prefix="etrobo-robustness-") as tmp:
         try:

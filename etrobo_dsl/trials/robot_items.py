@@ -7,13 +7,18 @@ section (the device backends' ports and periods) is not simulated and is left ou
 so is a value of 0 (a relative step of it is no step). Each becomes an item named
 ``robot:SECTION.KEY`` probed by a relative step on both sides, within ±``span`` of its
 value (the search limit); only the simulated robot moves, the program keeps the profile.
+
+An assumption whose window cannot have the knife-edge margin says why on its own line,
+as a strategy's literal does (:mod:`etrobo_dsl.lang.narrow`, the same scanner):
+``tread_mm: 150  # assumption  # etrobo: narrow[tread_mm] REASON``; NAME is the key
+(``tread_mm``) or its dotted name (``geometry.tread_mm``).
 """
 
 from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Sequence
 
 import yaml
 
@@ -47,7 +52,7 @@ def _comment(lines: list[str], line: int, column: int) -> str:
     return rest[1:] if rest.startswith("#") else ""
 
 
-def _walk(node: Any, lines: list[str], prefix: str, marked: bool) -> Iterator[tuple[str, float]]:
+def _walk(node: Any, lines: list[str], prefix: str, marked: bool) -> Iterator[tuple[str, float, int]]:
     if not isinstance(node, yaml.MappingNode):
         return
     for key, value in node.value:
@@ -64,16 +69,58 @@ def _walk(node: Any, lines: list[str], prefix: str, marked: bool) -> Iterator[tu
             if marked or _WORD in note:
                 number = float(yaml.safe_load(value.value))
                 if number != 0:
-                    yield name, number
+                    yield name, number, value.end_mark.line + 1
 
 
 def assumptions(text: str) -> list[tuple[str, float]]:
     """(dotted key, value) of every number ``text`` (a profile) marks as an assumption."""
+    return [(name, number) for name, number, _ in _located(text)]
+
+
+def _located(text: str) -> list[tuple[str, float, int]]:
+    """(dotted key, value, 1-based line) of every assumption of ``text``."""
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as exc:
         raise CourseError(f"malformed robot profile: not valid YAML: {exc}") from None
     return list(_walk(root, text.splitlines(), "", False))
+
+
+def profile_path(name_or_path: str) -> str:
+    """Where the profile's text is, for a warning's FILE:LINE."""
+    if is_path(name_or_path):
+        return name_or_path
+    return str(resources.files("etrobo_dsl") / "data" / "robots" / f"{name_or_path}.yaml")
+
+
+def explain_robot(text: str, items: Sequence[Item], path: str = "") -> tuple[dict[str, str], list[str]]:
+    """(item name -> reason, warnings): the robot items among ``items`` that a
+    ``# etrobo: narrow[NAME] REASON`` comment of the profile ``text`` explains, and a
+    warning (``PATH:LINE``) for each malformed comment or one that names no assumption
+    on its line."""
+    from etrobo_dsl.lang.narrow import find_explanations
+
+    found, warnings = find_explanations(text, path)
+    if not found:
+        return {}, warnings
+    by_line: dict[int, list[str]] = {}
+    for name, _, line in _located(text):
+        by_line.setdefault(line, []).append(name)
+    wanted = {it.name for it in items if it.kind == "robot"}
+    explained: dict[str, str] = {}
+    for ex in found:
+        here = by_line.get(ex.line, [])
+        for name in ex.names:
+            hits = [key for key in here if name in (key, key.rsplit(".", 1)[-1])]
+            if not hits:
+                known = ", ".join(here) or "none"
+                at = f"{path}:{ex.line}" if path else f"line {ex.line}"
+                warnings.append(f"{at}: '# etrobo: narrow[{name}]' names no assumption on its line "
+                                f"(assumptions here: {known})")
+            for key in hits:
+                if PREFIX + key in wanted:
+                    explained[PREFIX + key] = ex.reason
+    return explained, warnings
 
 
 def robot_items(strategy: Any, path: str, robot: str | None = None,
