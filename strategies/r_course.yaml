@@ -215,10 +215,19 @@ machines:
       # skewed for the Shinkansen's curve (trials -n 20 --randomize all, seeds 0-2).
       # Too little back-up and the front wheel leaves the far edge (edge 4) in this
       # circle, too much and the rear-right wheel leaves leg 1's inner side (edge 1): the
-      # seed's back-up window (docs/courses.md, Figure L)
+      # seed's back-up window (docs/courses.md, Figure L).
+      # The circle ends on its length (325 mm of rear-axle travel, the 67 deg it turned when
+      # it ended on the heading), not on the heading: the heading is the encoders'
+      # difference over the profile's tread, so a robot whose real tread is 10 % smaller
+      # turned 10 % too far (74 deg) and came off Figure L too skewed for the r 200 curve;
+      # the circle's radius follows the front wheel's angle, not the tread (simulated:
+      # 277 mm at a tread of 135, 150 and 165 mm), so its length does not. The angle is
+      # only a backstop (docs/experiments.md, robot items)
       reacquire:
-        do: circle_turn(angle=67 deg, radius=290 mm, speed=30 %)
+        do: circle_turn(angle=85 deg, radius=290 mm, speed=30 %)
         transitions:
+          - when: distance >= 325 mm
+            goto: descend
           - when: done
             goto: descend
         req: [REQ01-12]
