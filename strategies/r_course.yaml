@@ -373,8 +373,11 @@ machines:
   # line, ~230 mm to its left, minus the back-up. With this robot's 150 mm tread the
   # seed's 455/100 encoder ratio is a 117 mm radius, i.e. a 55 deg front angle (67 deg
   # would make the inner wheel stand still), so the front angle follows the ratio; the
-  # outer (right) encoder ends each turn, at 430 deg: the steering keeps turning while it
-  # slews back, and 455 deg overturned the pair by ~10 deg (simulated, default seed).
+  # outer (right) encoder ends each turn, at 415 deg: the steering keeps turning while it
+  # slews back, and 455 deg overturned the pair by ~10 deg (simulated, default seed); a
+  # robot whose wheelbase is 10 % shorter turns tighter for the same encoder travel, and
+  # 430 deg overturned it out of the space (heading 187 deg where 180 is parallel), where
+  # 415 deg parks it (robustness: 415 clears 367..463 deg on the profile's robot)
   parallel_parking:
     params:
       back: 10 mm
@@ -391,7 +394,7 @@ machines:
       turn_in:
         do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: right_encoder >= 430 deg
+          - when: right_encoder >= 415 deg
             goto: back
         req: [REQ01-21]
       back:
@@ -403,7 +406,7 @@ machines:
       turn_out:
         do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: right_encoder >= 430 deg
+          - when: right_encoder >= 415 deg
             goto: parked
         req: [REQ01-21]
       parked:
