@@ -7,7 +7,7 @@ period_ms: 4                 # nxtOSEK 4 ms tasks
 geometry:
   wheel_diameter_mm: 81.6    # docs/facts.md: rear wheel 81.6 mm
   tread_mm: 150              # assumption (unpublished)
-  wheelbase_mm: 170          # assumption (unpublished)
+  wheelbase_mm: 170          # assumption (unpublished)  # etrobo: narrow[wheelbase_mm] a steered circle's radius is the wheelbase over tan(front angle), so R's circles tighten on a shorter robot: at 153 mm the r 200 curve after Figure L turns past the line and the robot stalls on Figure L's edge; measure yours (docs/robots.md)
   sensor_offset_mm: 60       # assumption: light sensor ahead of the front axle
   sonar_offset_mm: 80        # assumption: sonar ahead of the rear axle centre... front of robot
   mass_kg: 0.9               # assumption
