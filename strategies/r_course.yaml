@@ -216,13 +216,13 @@ machines:
       # Too little back-up and the front wheel leaves the far edge (edge 4) in this
       # circle, too much and the rear-right wheel leaves leg 1's inner side (edge 1): the
       # seed's back-up window (docs/courses.md, Figure L).
-      # The circle ends on its length (325 mm of rear-axle travel, the 67 deg it turned when
-      # it ended on the heading), not on the heading: the heading is the encoders'
-      # difference over the profile's tread, so a robot whose real tread is 10 % smaller
-      # turned 10 % too far (74 deg) and came off Figure L too skewed for the r 200 curve;
-      # the circle's radius follows the front wheel's angle, not the tread (simulated:
-      # 277 mm at a tread of 135, 150 and 165 mm), so its length does not. The angle is
-      # only a backstop (docs/experiments.md, robot items)
+      # The circle ends on its length (325 mm of travel, about what the 67 deg circle ran),
+      # not on the heading: the heading is the encoders' difference over the profile's
+      # tread, so on a robot whose tread is 10 % smaller the circle turned 11 % too far
+      # (150/135) and the robot came off Figure L too skewed for the r 200 curve; the
+      # circle's radius follows the front wheel's angle, not the tread, so its length does
+      # not (robustness: the tread's window 142.5..165 mm became 127.5..180 mm). The angle
+      # is only a backstop (docs/experiments.md, "R's robot items")
       reacquire:
         do: circle_turn(angle=85 deg, radius=290 mm, speed=30 %)
         transitions:
@@ -375,9 +375,9 @@ machines:
   # would make the inner wheel stand still), so the front angle follows the ratio; the
   # outer (right) encoder ends each turn, at 415 deg: the steering keeps turning while it
   # slews back, and 455 deg overturned the pair by ~10 deg (simulated, default seed); a
-  # robot whose wheelbase is 10 % shorter turns tighter for the same encoder travel, and
-  # 430 deg overturned it out of the space (heading 187 deg where 180 is parallel), where
-  # 415 deg parks it (robustness: 415 clears 367..463 deg on the profile's robot)
+  # robot with a 10 % shorter wheelbase turns tighter for the same encoder travel, and at
+  # 430 deg it did not stop inside the space (robustness, robot:geometry.wheelbase_mm);
+  # 415 deg parks it there and widens the tread's window (127.5..180 -> 120..180 mm)
   parallel_parking:
     params:
       back: 10 mm
