@@ -61,6 +61,13 @@ def test_an_explained_robot_window_shows_as_narrow() -> None:
     assert "  narrow (explained: turns scale with it) robot:geometry.tread_mm = 150: window" in text
     assert text.endswith("1 items, 0 knife-edge, 1 narrow (explained)")
 
+    def wide(it: Item, value: float) -> Probe:
+        return Probe(value, 120.0 <= value <= 180.0, 1.0, "")
+
+    stale = window_json(find_window(item, wide), explained="turns scale with it")
+    assert stale["stale_explanation"] and not stale["knife_edge"]
+    assert "warning: stale explanation" in format_report([stale], "t")
+
 
 def test_the_report_reads_the_profiles_comment(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     # a smaller real wheel covers less ground than the odometry counts: the lap ends
