@@ -12,6 +12,7 @@ from etrobo_dsl.cli.main import main
 from etrobo_dsl.trials.robot_items import explain_robot, profile_text, robot_items
 from etrobo_dsl.trials.robustness import Item, Probe, find_window, format_report, window_json
 
+from tests.trials.test_robustness_narrow import check_explained
 from tests.trials.test_robustness_search import _oval
 
 WHY = "the odometry counts the wheel: measure yours"
@@ -77,13 +78,7 @@ def test_the_report_reads_the_profiles_comment(tmp_path: Path, capsys: pytest.Ca
     out = tmp_path / "r.jsonl"
     argv = ["robustness", str(path), "-n", "2", "--workers", "2", "--items",
             "robot:geometry.wheel_diameter_mm", "--robot-span", "0.2", "--strict", "--out", str(out)]
-    assert main([*argv, "--format", "json"]) == 0
-    report = json.loads(capsys.readouterr().out)
-    row = report["items"][0]
-    assert row["narrow"] and row["explained"] == WHY and not row["knife_edge"]
-    assert row["margin"] < row["threshold"] and report["warnings"] == []
-    assert main([*argv, "--resume"]) == 0
-    shown = capsys.readouterr().out
+    shown = check_explained(argv, capsys, WHY)
     assert f"narrow (explained: {WHY}) robot:geometry.wheel_diameter_mm = 81.6: window" in shown
     # without the comment the same window is knife-edge and fails --strict
     _profile(tmp_path, "")

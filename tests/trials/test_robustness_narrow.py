@@ -71,6 +71,19 @@ def test_an_explained_narrow_window_is_not_knife_edge_and_a_stale_one_warns() ->
     assert "\x1b" not in shown  # the user's text reaches the terminal escaped
 
 
+def check_explained(argv: list[str], capsys: pytest.CaptureFixture[str], why: str) -> str:
+    """Run the one-item report ``argv`` (with --strict and --out) as JSON, check that its
+    item is narrow and explained by ``why``, and return the text of the same report
+    resumed from its trials."""
+    assert main([*argv, "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    row = report["items"][0]
+    assert row["narrow"] and row["explained"] == why and not row["knife_edge"]
+    assert row["margin"] < row["threshold"] and report["warnings"] == []
+    assert main([*argv, "--resume"]) == 0
+    return capsys.readouterr().out
+
+
 def _where(text: str) -> str:
     line = next(i for i, ln in enumerate(text.splitlines(), 1) if "lap_end + 50" in ln)
     return f"{line}:{text.splitlines()[line - 1].index('50 mm') + 1}"
@@ -89,13 +102,7 @@ def test_the_report_shows_an_explained_window_and_strict_passes(
     out = tmp_path / "r.jsonl"
     argv = ["robustness", str(path), "-n", "2", "--workers", "2", "--items", _where(text), "--strict",
             "--out", str(out)]
-    assert main([*argv, "--format", "json"]) == 0
-    report = json.loads(capsys.readouterr().out)
-    row = report["items"][0]
-    assert row["narrow"] and row["explained"] == WHY and not row["knife_edge"]
-    assert row["margin"] < row["threshold"] and report["warnings"] == []
-    assert main([*argv, "--resume"]) == 0
-    shown = capsys.readouterr().out
+    shown = check_explained(argv, capsys, WHY)
     assert f"narrow (explained: {WHY}) {path}:{_where(text)} = 50 mm: window" in shown
     assert shown.rstrip().endswith("1 items, 0 knife-edge, 1 narrow (explained)")
     if syntax == "etr":  # the same window without the explanation fails --strict
