@@ -215,10 +215,19 @@ machines:
       # skewed for the Shinkansen's curve (trials -n 20 --randomize all, seeds 0-2).
       # Too little back-up and the front wheel leaves the far edge (edge 4) in this
       # circle, too much and the rear-right wheel leaves leg 1's inner side (edge 1): the
-      # seed's back-up window (docs/courses.md, Figure L)
+      # seed's back-up window (docs/courses.md, Figure L).
+      # The circle ends on its length (325 mm of travel, about what the 67 deg circle ran),
+      # not on the heading: the heading is the encoders' difference over the profile's
+      # tread, so on a robot whose tread is 10 % smaller the circle turned 11 % too far
+      # (150/135) and the robot came off Figure L too skewed for the r 200 curve; the
+      # circle's radius follows the front wheel's angle, not the tread, so its length does
+      # not (robustness: the tread's window 142.5..165 mm became 127.5..180 mm). The angle
+      # is only a backstop (docs/experiments.md, "R's robot items")
       reacquire:
-        do: circle_turn(angle=67 deg, radius=290 mm, speed=30 %)
+        do: circle_turn(angle=85 deg, radius=290 mm, speed=30 %)
         transitions:
+          - when: distance >= 325 mm
+            goto: descend
           - when: done
             goto: descend
         req: [REQ01-12]
@@ -364,8 +373,11 @@ machines:
   # line, ~230 mm to its left, minus the back-up. With this robot's 150 mm tread the
   # seed's 455/100 encoder ratio is a 117 mm radius, i.e. a 55 deg front angle (67 deg
   # would make the inner wheel stand still), so the front angle follows the ratio; the
-  # outer (right) encoder ends each turn, at 430 deg: the steering keeps turning while it
-  # slews back, and 455 deg overturned the pair by ~10 deg (simulated, default seed).
+  # outer (right) encoder ends each turn, at 415 deg: the steering keeps turning while it
+  # slews back, and 455 deg overturned the pair by ~10 deg (simulated, default seed); a
+  # robot with a 10 % shorter wheelbase turns tighter for the same encoder travel, and at
+  # 430 deg it did not stop inside the space (robustness, robot:geometry.wheelbase_mm);
+  # 415 deg parks it there and widens the tread's window (127.5..180 -> 120..180 mm)
   parallel_parking:
     params:
       back: 10 mm
@@ -382,7 +394,7 @@ machines:
       turn_in:
         do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: right_encoder >= 430 deg
+          - when: right_encoder >= 415 deg
             goto: back
         req: [REQ01-21]
       back:
@@ -394,7 +406,7 @@ machines:
       turn_out:
         do: drive(steer=-55 deg, left=13 %, right=60 %)
         transitions:
-          - when: right_encoder >= 430 deg
+          - when: right_encoder >= 415 deg
             goto: parked
         req: [REQ01-21]
       parked:
