@@ -10,6 +10,7 @@ The build takes about 40 s of CPU.
 
 from __future__ import annotations
 
+import importlib.machinery
 import importlib.util
 import json
 import os
@@ -22,6 +23,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 TOOLS = ROOT / "tools"
+EXAMPLE = ROOT / "examples" / "04_custom_primitive"  # the tutorial's user primitive
 
 sys.path.insert(0, str(TOOLS))
 from build_compiled import compiler  # noqa: E402
@@ -55,6 +57,7 @@ def _copy(dest: Path) -> Path:
     shutil.copy(ROOT / "pyproject.toml", dest)  # mypyc type-checks with the project's mypy settings
     (dest / "check.py").write_text(CHECK.format(tools=str(TOOLS),
                                                 spike=str(ROOT / "strategies" / "spike_r_course.etr")))
+    shutil.copy(Path(__file__).with_name("user_primitive_run.py"), dest)
     return dest
 
 
@@ -63,7 +66,12 @@ def _records(copy: Path) -> dict:
     out = subprocess.run([sys.executable, str(copy / "check.py")], cwd=copy, env=env,
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    found = json.loads(out.stdout.strip().splitlines()[-1])
+    user = subprocess.run([sys.executable, str(copy / "user_primitive_run.py"), str(EXAMPLE)], cwd=copy,
+                          env=env, capture_output=True, text=True, timeout=600)
+    assert user.returncode == 0, user.stderr[-3000:]
+    found["user"] = json.loads(user.stdout.strip().splitlines()[-1])
+    return found
 
 
 @pytest.mark.skipif(_missing() is not None, reason=_missing() or "")
@@ -81,6 +89,15 @@ def test_compiled_build_gives_the_pure_records(tmp_path: Path) -> None:
     for key in sorted(b["records"]):
         assert a["records"][key] == b["records"][key], key
     assert a["spike"] == b["spike"]
+    # a user's Action and Detector, interpreted classes deriving from mechanisms.base,
+    # run on the compiled Tick as on the pure one (tests/sim/user_primitive_run.py)
+    ua, ub = a["user"], b["user"]
+    suffixes = tuple(importlib.machinery.EXTENSION_SUFFIXES)
+    assert ua.pop("tick_file").endswith(suffixes) and ub.pop("tick_file").endswith(".py")
+    assert ua.pop("base_file").endswith(".py") and ub.pop("base_file").endswith(".py")  # base stays interpreted
+    assert ua["end_reason"] == "plan_complete" and ua["counts"]["creep_done"] is True
+    assert ua["counts"]["updates"] > 1000 and ua["items"][0][0] == "ease_off"
+    assert ua == ub
 
 
 def test_the_build_tool_refuses_a_directory_without_the_package(tmp_path: Path) -> None:
