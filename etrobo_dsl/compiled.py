@@ -22,12 +22,13 @@ This file imports nothing from the package: ``setup.py`` reads ``MODULES`` from 
 from __future__ import annotations
 
 #: the modules compiled, as paths from the repository root (the Tick and Odometry every
-#: mechanism reads and writes; the physics step, the simulator's port, world queries,
-#: terrain, scoring and geometry; the front end and the controllers; the plan and machine
-#: runners and the strategy's compiled conditions; every detector and every running action
-#: but the user's: none is a base class outside this list)
+#: mechanism reads and writes, the Reading every device returns; the physics step, the
+#: simulator's port, world queries, terrain, scoring and geometry; the front end and the
+#: controllers; the plan and machine runners and the strategy's compiled conditions; every
+#: detector and every running action but the user's: none is a base class outside this list)
 MODULES = (
     "etrobo_dsl/mechanisms/tick.py",
+    "etrobo_dsl/devices/reading.py",
     "etrobo_dsl/sim/physics.py",
     "etrobo_dsl/sim/simulator.py",
     "etrobo_dsl/sim/world.py",

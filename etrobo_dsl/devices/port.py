@@ -12,25 +12,14 @@ library. The runtime sees nothing but this port.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal, Protocol, runtime_checkable
 
+# the snapshot lives in its own module (compiled in the optional compiled build)
+from etrobo_dsl.devices.reading import Reading
+
+__all__ = ["Device", "Reading", "Surface"]
+
 Surface = Literal["black", "white"]
-
-
-@dataclass(slots=True)
-class Reading:
-    """One snapshot of every sensor, taken at the start of a control period."""
-
-    t_s: float  # device clock since the run started
-    light_raw: float  # raw reflected-light value (scale per robot profile)
-    enc_left_deg: float  # rear-left wheel encoder, 1 count = 1 deg
-    enc_right_deg: float  # rear-right wheel encoder
-    steer_deg: float  # measured front steering angle (+ right)
-    sonar_cm: float  # 0..255, 255 = nothing; refreshed no faster than the sensor allows
-    gyro_dps: float  # yaw rate, + = turning right
-    battery_v: float  # battery voltage
-    touch: bool  # touch button pressed
 
 
 @runtime_checkable

@@ -1,0 +1,29 @@
+"""One sensor snapshot, :class:`Reading`: what a device's ``read()`` returns every period.
+
+Import it from :mod:`etrobo_dsl.devices.port`, which re-exports it beside the
+``Device`` protocol. It lives in a module of its own so that the optional compiled
+build (``etrobo_dsl/compiled.py``) can compile it: the simulator then fills it and the
+front end reads it as C doubles. A hardware adapter builds it as before, in either
+build (a float field given an int keeps the int in the pure build and stores it as a
+float in the compiled one; there a field given a value of another type is a
+``TypeError`` at once).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(slots=True)
+class Reading:
+    """One snapshot of every sensor, taken at the start of a control period."""
+
+    t_s: float  # device clock since the run started
+    light_raw: float  # raw reflected-light value (scale per robot profile)
+    enc_left_deg: float  # rear-left wheel encoder, 1 count = 1 deg
+    enc_right_deg: float  # rear-right wheel encoder
+    steer_deg: float  # measured front steering angle (+ right)
+    sonar_cm: float  # 0..255, 255 = nothing; refreshed no faster than the sensor allows
+    gyro_dps: float  # yaw rate, + = turning right
+    battery_v: float  # battery voltage
+    touch: bool  # touch button pressed
