@@ -13,10 +13,11 @@ overwrites at a landmark so the error does not accumulate.
 from __future__ import annotations
 
 import math
+from typing import Final
 
 from etrobo_dsl.mechanisms.base import Odometry
 
-_RAD = 180.0 / math.pi
+_RAD: Final = 180.0 / math.pi
 
 
 def wheel_distance_mm(encoder_deg: float, wheel_diameter_mm: float) -> float:

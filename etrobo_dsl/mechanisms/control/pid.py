@@ -8,16 +8,16 @@ means the robot drifted right onto the line, so it turns left (right wheel faste
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Final, Mapping
 
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Tick
 
 #: the integral term alone may not ask for more than this (% power): anti-windup
-INTEGRAL_LIMIT_PCT = 100.0
+INTEGRAL_LIMIT_PCT: Final = 100.0
 #: the derivative is low-pass filtered with this time constant: the light's noise (a few
 #: % of the span each period, docs/facts.md "flicker") would otherwise dominate kd * de/dt
-DERIVATIVE_TAU_S = 0.02
+DERIVATIVE_TAU_S: Final = 0.02
 
 
 class PID:

@@ -16,8 +16,9 @@ Signs: steering + = right, heading + = turned right, powers + = forward.
 from __future__ import annotations
 
 import math
+from typing import Final
 
-_RAD = 180.0 / math.pi
+_RAD: Final = 180.0 / math.pi
 
 
 def heading_change_deg(d_left_mm: float, d_right_mm: float, tread_mm: float) -> float:

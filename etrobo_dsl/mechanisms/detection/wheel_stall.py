@@ -8,13 +8,13 @@ changed for ``for`` seconds while at least one rear wheel is driven with
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Final, Mapping
 
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Detector, Tick
 
 #: smallest encoder change that counts as motion (1 count = 1 deg, docs/facts.md)
-COUNT_DEG = 1.0
+COUNT_DEG: Final = 1.0
 
 
 class WheelStall(Detector):

@@ -25,7 +25,7 @@ by the wheel ratio throughout (unequal motors at full power would skew it).
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Final, Mapping
 
 from etrobo_dsl.mechanisms.args import num
 from etrobo_dsl.mechanisms.base import Action, Tick
@@ -35,12 +35,12 @@ from etrobo_dsl.mechanisms.running.common import Geometry, finish, hold_heading
 SETTLE, SURGE, SQUARE, CLIMB = 0, 1, 2, 3
 PHASES = ("settle", "surge", "square", "climb")
 #: a brief stop before the surge (one would do; a few periods make it period-independent)
-SETTLE_S = 0.02
+SETTLE_S: Final = 0.02
 #: rear-wheel travel after the stall that puts them on top of the step: past the edge
 #: by about a wheel radius (81.6 mm wheel, docs/facts.md)
-ON_TOP_MM = 50.0
+ON_TOP_MM: Final = 50.0
 #: encoders still this long at climb power: a wheel is against the edge again
-REBLOCK_S = 0.04
+REBLOCK_S: Final = 0.04
 
 
 class ClimbStep(Action):

@@ -3,7 +3,7 @@ the fixed-command turn."""
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Final, Mapping
 
 from etrobo_dsl.mechanisms.args import robot_value
 from etrobo_dsl.mechanisms.base import Action, Tick
@@ -13,8 +13,8 @@ from etrobo_dsl.mechanisms.detection.distance import travel_mm
 __all__ = ["Geometry", "HeadingTurn", "finish", "hold_heading", "travel_mm"]
 
 #: heading hold: front angle (deg) per degree of heading error, and its clamp
-HOLD_GAIN = 4.0
-HOLD_MAX_DEG = 30.0
+HOLD_GAIN: Final = 4.0
+HOLD_MAX_DEG: Final = 30.0
 
 
 class Geometry:

@@ -15,7 +15,8 @@ arc short. Done when the end of the route is reached.
 from __future__ import annotations
 
 import math
-from typing import Mapping, Sequence
+from math import pow as fpow  # x ** 2 is pow(x, 2.0): the same libm call, native when compiled
+from typing import Final, Mapping, Sequence
 
 from etrobo_dsl.mechanisms.args import MechanismError, num, value_arg
 from etrobo_dsl.mechanisms.base import Action, Tick
@@ -23,8 +24,8 @@ from etrobo_dsl.mechanisms.control.steering import wheels_for_steer
 from etrobo_dsl.mechanisms.running.common import Geometry, finish
 from etrobo_dsl.mechanisms.running.route import CELL_MM, Leg, Route
 
-SAMPLE_MM = 10.0
-LOOKAHEAD_MM = 120.0
+SAMPLE_MM: Final = 10.0
+LOOKAHEAD_MM: Final = 120.0
 
 
 def path_points(legs: Sequence[Leg], x: float, y: float, heading_deg: float,
@@ -94,12 +95,12 @@ class FollowRoute(Action):
         last = len(pts) - 1
         i = self._i
         # advance to the nearest point ahead (the path never doubles back on itself)
-        while i < last and ((pts[i + 1][0] - x) ** 2 + (pts[i + 1][1] - y) ** 2
-                            <= (pts[i][0] - x) ** 2 + (pts[i][1] - y) ** 2):
+        while i < last and (fpow(pts[i + 1][0] - x, 2.0) + fpow(pts[i + 1][1] - y, 2.0)
+                            <= fpow(pts[i][0] - x, 2.0) + fpow(pts[i][1] - y, 2.0)):
             i += 1
         self._i = i
         ex, ey = pts[last]
-        if i >= last or (i >= last - 2 and (ex - x) ** 2 + (ey - y) ** 2 < SAMPLE_MM ** 2):
+        if i >= last or (i >= last - 2 and fpow(ex - x, 2.0) + fpow(ey - y, 2.0) < fpow(SAMPLE_MM, 2.0)):
             finish(self, tick)
             return
         j = min(last, i + int(LOOKAHEAD_MM / SAMPLE_MM))

@@ -45,48 +45,49 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Iterator, Mapping, Sequence
+from math import pow as fpow  # x ** 2 is pow(x, 2.0): the same libm call, native when compiled
+from typing import Final, Iterator, Mapping, Sequence
 
 from etrobo_dsl.mechanisms.args import MechanismError, num, robot_value, value_arg
 from etrobo_dsl.mechanisms.base import Action, Tick
 from etrobo_dsl.mechanisms.running.common import Geometry, finish
 
 #: docs/facts.md: area II is a 4 x 4 grid of 260 mm cells
-GRID_SIZE = 4
-CELL_MM = 260.0
+GRID_SIZE: Final = 4
+CELL_MM: Final = 260.0
 #: assumption: obstacle footprint (the simulator's grid obstacles are squares this wide)
-OBSTACLE_MM = 100.0
+OBSTACLE_MM: Final = 100.0
 #: clearance kept between the robot's body and an obstacle
-MARGIN_MM = 20.0
+MARGIN_MM: Final = 20.0
 #: half the robot's width (rear wheels outside the tread), assumption
-HALF_WIDTH_MM = 95.0
+HALF_WIDTH_MM: Final = 95.0
 #: the route starts this far before the entry side (start follow_route there)
-APPROACH_CELLS = 2.0
+APPROACH_CELLS: Final = 2.0
 #: the body behind the rear axle (wheels and frame), in cells
-REAR_CELLS = 0.25
+REAR_CELLS: Final = 0.25
 #: S-bend shape: arc radius (cells) and largest arc angle (deg)
-BEND_RADIUS_CELLS = 0.45
-BEND_ANGLE_DEG = 60.0
+BEND_RADIUS_CELLS: Final = 0.45
+BEND_ANGLE_DEG: Final = 60.0
 #: beside the grid: the exit bend's largest arc angle (deg); 90 deg drives across the
 #: far side and turns onto the exit line, from a lane beside the grid to the exit line
-EXIT_BEND_ANGLE_DEG = 90.0
+EXIT_BEND_ANGLE_DEG: Final = 90.0
 #: lateral positions the planner chooses from, across the grid (cells; 65 mm): finer
 #: than the rows, so the robot can pass an obstacle with only the side-step it needs
-LANE_STEP_CELLS = 0.25
+LANE_STEP_CELLS: Final = 0.25
 #: spacing of the poses checked along a bend (cells; 26 mm: the 20 mm margin covers
 #: what the body sweeps between two of them)
-POSE_STEP_CELLS = 0.1
+POSE_STEP_CELLS: Final = 0.1
 #: the largest sideways move between two columns (cells)
-MAX_SIDESTEP_CELLS = 1.5
+MAX_SIDESTEP_CELLS: Final = 1.5
 #: resolution of the planner's bend placement (cells; 26 mm)
-STEP_CELLS = 0.1
+STEP_CELLS: Final = 0.1
 #: the route runs this far past the last column before it ends
-EXIT_CELLS = 1.5
+EXIT_CELLS: Final = 1.5
 #: the exit line leaves the far side one cell to the side of its middle (L course)
-EXIT_OFFSET_CELLS = 1.0
+EXIT_OFFSET_CELLS: Final = 1.0
 #: a wheel on the start board keeps this far inside the board's side (mm): the
 #: route's tracking error, not a measured number
-BOARD_MARGIN_MM = 8.0
+BOARD_MARGIN_MM: Final = 8.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,7 +132,7 @@ class Route:
 
 def passable(a: tuple[float, float], b: tuple[float, float]) -> bool:
     """Seed: two obstacles at grid distance >= sqrt(5) can be passed between."""
-    return (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 >= 5.0 - 1e-9
+    return fpow(a[0] - b[0], 2.0) + fpow(a[1] - b[1], 2.0) >= 5.0 - 1e-9
 
 
 @lru_cache(maxsize=1024)  # pure; the route search asks for the same few shapes
@@ -201,7 +202,7 @@ class _Plan:
         clear = (OBSTACLE_MM / 2.0 * math.sqrt(2.0) + MARGIN_MM) / CELL_MM
         self.clear2 = clear * clear
         body = math.hypot(max(overhang, rear), self.hw)
-        self.reach = (body + clear) ** 2
+        self.reach = fpow(body + clear, 2.0)
         # the bounding circle's radius, a little more: the box test only ever says "maybe"
         self._reach_r = math.sqrt(self.reach) + 1e-6
         self.side = self.hw + clear  # closest lateral distance that passes an obstacle
@@ -273,7 +274,7 @@ class _Plan:
             ax, ay = dx * c + dy * s, -dx * s + dy * c  # obstacle in the body frame
             px = -rear if ax < -rear else (front if ax > front else ax)
             py = -hw if ay < -hw else (hw if ay > hw else ay)
-            if (ax - px) ** 2 + (ay - py) ** 2 < self.clear2:
+            if fpow(ax - px, 2.0) + fpow(ay - py, 2.0) < self.clear2:
                 return True
         return False
 
@@ -365,13 +366,11 @@ class _Plan:
                 return j
         return None
 
-    def bend_clear(self, earliest: float, x0: float, y0: float, y1: float, until: float,
+    def bend_clear(self, x0: float, y0: float, y1: float, until: float,
                    angle: float = BEND_ANGLE_DEG) -> bool:
-        """The straight along y0 from ``earliest`` to x0, the S-bend (arcs of at most
-        ``angle``) from there to lateral y1, and the straight after it along y1 up to
-        x = ``until`` are clear."""
-        if not self.straight_clear(earliest, x0, y0):
-            return False
+        """The S-bend (arcs of at most ``angle``) from (x0, y0) to lateral y1 and the
+        straight after it along y1 up to x = ``until`` are clear (the straight before
+        it is :meth:`place`'s to check, once per start)."""
         key = (x0, y0, y1, angle)
         clear = self._bend.get(key)
         if clear is None:
@@ -390,7 +389,7 @@ class _Plan:
         while x <= limit:
             if not self.straight_clear(earliest, x, y0):
                 return None  # blocked before the bend: starting later cannot help
-            if self.bend_clear(earliest, x, y0, y1, limit, angle):
+            if self.bend_clear(x, y0, y1, limit, angle):
                 return x
             x += STEP_CELLS
         return None
