@@ -41,7 +41,11 @@ class LineTrace(Action):
 
     def step(self, tick: Tick) -> None:
         thr = tick.threshold if self.threshold is None else self.threshold
-        left, right = self.controller.wheels(tick, self.edge_sign, thr, self.speed)
+        c = self.controller
+        if isinstance(c, PID):  # the built-in controllers (advanced_pid derives from it):
+            left, right = c.wheels(tick, self.edge_sign, thr, self.speed)  # a C call when compiled
+        else:  # a user's controller
+            left, right = c.wheels(tick, self.edge_sign, thr, self.speed)
         tick.left_pct = left
         tick.right_pct = right
         g = self.geo
