@@ -286,7 +286,10 @@ class _Plan:
         box (kept per shape with each pose's cosine and sine), so only the obstacles
         whose bounding circle can reach that box are asked about, the board only for
         poses before its end, and first the pose that blocked this shape last."""
-        shape = self._shape(y0, y1, angle)
+        return self._bend_blocked(x0, y0, self._shape(y0, y1, angle))
+
+    def _bend_blocked(self, x0: float, y0: float, shape: _Shape) -> bool:
+        """:meth:`bend_blocked` for the bend's shape, already looked up."""
         r = self._reach_r
         lo_x, hi_x = x0 + shape.lo_x - r, x0 + shape.hi_x + r
         lo_y, hi_y = y0 + shape.lo_y - r, y0 + shape.hi_y + r
@@ -371,25 +374,53 @@ class _Plan:
         """The S-bend (arcs of at most ``angle``) from (x0, y0) to lateral y1 and the
         straight after it along y1 up to x = ``until`` are clear (the straight before
         it is :meth:`place`'s to check, once per start)."""
+        return self._bend_clear(x0, y0, y1, until, angle, self._shape(y0, y1, angle))
+
+    def _bend_clear(self, x0: float, y0: float, y1: float, until: float, angle: float,
+                    shape: _Shape) -> bool:
+        """:meth:`bend_clear` for the bend's shape, already looked up."""
         key = (x0, y0, y1, angle)
         clear = self._bend.get(key)
         if clear is None:
-            clear = self._bend[key] = not self.bend_blocked(x0, y0, y1, angle) and not (
+            clear = self._bend[key] = not self._bend_blocked(x0, y0, shape) and not (
                 self.room is not None and any(self.outside(x0 + dx, y0 + dy, h)
                                               for dx, dy, h in self.bend_poses(y1 - y0, angle)))
         if not clear:
             return False
-        end = x0 + self._shape(y0, y1, angle).forward
+        end = x0 + shape.forward
         return end >= until or self.straight_clear(end, until, y1)
 
     def place(self, earliest: float, y0: float, y1: float, limit: float,
               angle: float = BEND_ANGLE_DEG) -> float | None:
-        """The earliest clear start for a bend y0 -> y1 at or after ``earliest``."""
+        """The earliest clear start for a bend y0 -> y1 at or after ``earliest``.
+
+        The straight along y0 from ``earliest`` to each start is checked as
+        :meth:`straight_clear` does, with the obstacles it could reach found once: those
+        beside the lane (lateral excess e below the clearance) not behind ``earliest``,
+        each with its reach m past the body's ends; a start x is blocked when one of
+        them lies before x + front + m (the same expressions as :meth:`blocker`)."""
+        if earliest > limit:
+            return None
+        if self.off_board(earliest, y0, 0.0):
+            return None  # a lane off the middle while a wheel is still on the board
+        hw, c2, front = self.hw, self.clear2, self.front
+        behind = earliest - self.rear
+        ahead: list[tuple[float, float]] = []
+        for ox, oy in self.centres:
+            e = abs(oy - y0) - hw
+            e = e if e > 0.0 else 0.0
+            if e * e >= c2:
+                continue
+            m = math.sqrt(c2 - e * e)
+            if behind - m < ox:
+                ahead.append((ox, m))
+        shape = self._shape(y0, y1, angle)
         x = earliest
         while x <= limit:
-            if not self.straight_clear(earliest, x, y0):
-                return None  # blocked before the bend: starting later cannot help
-            if self.bend_clear(x, y0, y1, limit, angle):
+            for ox, m in ahead:
+                if ox < x + front + m:
+                    return None  # blocked before the bend: starting later cannot help
+            if self._bend_clear(x, y0, y1, limit, angle, shape):
                 return x
             x += STEP_CELLS
         return None
