@@ -342,9 +342,10 @@ machines:
             goto: plan
         req: [REQ01-05]
       # from the barcode board (L.yaml: 300 mm wide, 150 mm before the grid) no wheel may leave its
-      # side; room_left: L.yaml's mat is empty 700 mm beside the grid (docs/mechanisms.md, plan_route)
+      # side; room_left: L.yaml's mat is empty 700 mm beside the grid; back_out: a layout with no
+      # forward route may reverse its quarter circle, 184 mm (docs/mechanisms.md, plan_route)
       plan:
-        do: plan_route(layout=layout, board_width=300 mm, board_gap=150 mm, room_left=400 mm) -> route
+        do: plan_route(layout=layout, board_width=300 mm, board_gap=150 mm, room_left=400 mm, back_out=200 mm) -> route
         transitions:
           - when: done
             goto: drive

@@ -3,12 +3,13 @@ which beside it, which have no route and why.
 
     python tools/area2_layouts.py                 # the L strategy's plan_route call
     python tools/area2_layouts.py --room-left 0   # without the mat beside the grid
+    python tools/area2_layouts.py --back-out 0    # without the back-out manoeuvre
     python tools/area2_layouts.py --sim listed    # and simulate the L strategy on the
                                                   # layouts listed (or: --sim all)
 
 The defaults are ``strategies/l_course.etr``'s call: the barcode board 300 mm wide,
-its far end 150 mm before the grid, 400 mm of mat beside the grid's left side, the
-robot ``nxtrike``. A layout with no route is explained from the search itself: the
+its far end 150 mm before the grid, 400 mm of mat beside the grid's left side, a
+back-out of up to 200 mm where no forward route exists, the robot ``nxtrike``. A layout with no route is explained from the search itself: the
 last column some route gets past, and why every way past the next one is refused.
 ``--sim`` runs the strategy on each layout (the course's layout replaced), under
 nominal conditions or, with ``--seeds N --randomize KEYS``, at seeds 0..N-1 with those
@@ -42,7 +43,7 @@ def planner(args: argparse.Namespace) -> PlanRoute:
     from etrobo_dsl.robot import load_robot
 
     call = {"layout": (1, 3, 0, 2), "board_width": args.board_width, "board_gap": args.board_gap,
-            "room_left": args.room_left, "room_right": args.room_right}
+            "room_left": args.room_left, "room_right": args.room_right, "back_out": args.back_out}
     return PlanRoute(call, robot_constants(load_robot(args.robot).data))
 
 
@@ -96,12 +97,30 @@ def why_not(layout: tuple[int, ...], act: PlanRoute, room: tuple[float, float] |
     return "a route exists"
 
 
+def why_no_back_out(layout: tuple[int, ...], act: PlanRoute, room: tuple[float, float] | None) -> str:
+    """How many back-out manoeuvres were refused, and why."""
+    from etrobo_dsl.mechanisms.running import route_backout
+
+    angle = EXIT_BEND_ANGLE_DEG if room is not None else BEND_ANGLE_DEG
+    plan = _Plan(layout, act.overhang_mm / CELL_MM, act.approach_mm / CELL_MM, act.board,
+                 act.rear_mm / CELL_MM, room, angle)
+    why: dict[str, int] = {}
+    exit_y = plan.n / 2.0 + (1.0 if act.exit_side == "right" else -1.0)
+    if route_backout.back_out(plan, exit_y, act.back_out_mm / CELL_MM, why) is not None:
+        return "a back-out exists"
+    text = {"obstacle": "touch an obstacle", "mat": "leave the mat declared beside the grid",
+            "board": "back a wheel onto the board", "no way on": "end where no forward route goes on"}
+    return "; ".join(f"{n} {text[k]}" for k, n in sorted(why.items())) or "no lane to back out from"
+
+
 def classify(act: PlanRoute) -> dict[tuple[int, ...], str]:
     out = {}
     for layout in LAYOUTS:
         route = plan_route(layout, act.exit_side, act.overhang_mm, act.approach_mm, act.board,
-                           act.rear_mm, *act.room_mm)
-        out[layout] = "no route" if route.corrected else ("beside" if route.beside else "inside")
+                           act.rear_mm, *act.room_mm, act.back_out_mm)
+        out[layout] = ("no route" if route.corrected
+                       else "back-out" if any(leg.kind == "back_arc" for leg in route.legs)
+                       else "beside" if route.beside else "inside")
     return out
 
 
@@ -123,6 +142,8 @@ def main() -> int:
     ap.add_argument("--board-gap", type=float, default=150.0, help="mm")
     ap.add_argument("--room-left", type=float, default=400.0, help="mm beside the grid's left side")
     ap.add_argument("--room-right", type=float, default=0.0, help="mm beside its right side")
+    ap.add_argument("--back-out", type=float, default=200.0,
+                    help="mm the robot may reverse where no forward route exists (0: never)")
     ap.add_argument("--robot", default="nxtrike")
     ap.add_argument("--sim", choices=("listed", "all"), help="simulate the L strategy on these layouts")
     ap.add_argument("--seeds", type=int, default=1, help="runs per layout (seeds 0..N-1)")
@@ -136,8 +157,9 @@ def main() -> int:
     board = (f"board {args.board_width:g} mm wide, {args.board_gap:g} mm before the grid"
              if args.board_width > 0 else "no board")
     print(f"plan_route over all {len(LAYOUTS)} layouts ({board}; mat beside the grid: "
-          f"left {args.room_left:g} mm, right {args.room_right:g} mm; robot {args.robot}):")
-    for kind in ("inside", "beside", "no route"):
+          f"left {args.room_left:g} mm, right {args.room_right:g} mm; back-out {args.back_out:g} mm; "
+          f"robot {args.robot}):")
+    for kind in ("inside", "beside", "back-out", "no route"):
         print(f"  {kind:<9} {sum(v == kind for v in kinds.values()):>3}/{len(LAYOUTS)}")
     print(f"  routable  {sum(v != 'no route' for v in kinds.values()):>3}/{len(LAYOUTS)}"
           f"  ({time.perf_counter() - t0:.1f} s)")
@@ -146,9 +168,13 @@ def main() -> int:
     for layout in listed:
         inside = why_not(layout, act, None)
         print(f"  {layout}  {kinds[layout]}\n      inside the grid: {inside}")
-        if kinds[layout] == "no route" and max(room) > 0:
+        if kinds[layout] != "beside" and max(room) > 0:
             beside = why_not(layout, act, room)
             print(f"      beside it: {'the same' if beside == inside else beside}")
+        if kinds[layout] == "no route" and act.back_out_mm > 0:
+            print(f"      backing out, inside the grid: {why_no_back_out(layout, act, None)}")
+            if max(room) > 0:
+                print(f"      backing out, beside it: {why_no_back_out(layout, act, room)}")
     if args.sim:
         keys = ",".join(k for k in args.randomize.split(",") if k.strip() and k.strip() != "layout")
         todo = LAYOUTS if args.sim == "all" else listed

@@ -119,7 +119,10 @@ ACTIONS: tuple[Primitive, ...] = (
            doc="free mat beside the area's left side the body may reach onto when no "
                "route exists inside the area (0: none)"),
          P("room_right", Dim.LENGTH, 0.0, min=0.0,
-           doc="the same beside its right side")),
+           doc="the same beside its right side"),
+         P("back_out", Dim.LENGTH, 0.0, min=0.0,
+           doc="how far the robot may reverse to back out of a dead end when no forward "
+               "route exists (0: never)")),
         "Plan the path through the 4 x 4 grid: the sqrt(5) rule, first two columns "
         "trusted, column 1 corrected for an impossible layout; produces the route.",
         completes=True, produces="route", technology="route planning"),

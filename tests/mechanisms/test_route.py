@@ -293,3 +293,76 @@ def test_bend_check_answers_as_every_pose_does(layout: tuple[int, ...], board: B
             assert plan.bend_blocked(x0, y0, y1, angle) == every, (x0, y0, y1)
             blocked += every
     assert 0 < blocked < 5 * 75  # both answers were asked for
+
+
+# (0, 1, 2, 3) from the L board: no forward route (tools/area2_layouts.py), one that
+# backs out of the dead end before column 1 and passes beside the grid's left side
+BACK_OUT_MM = 200.0  # strategies/l_course.etr: back_out
+
+
+def _pieces_path(route: object) -> list[tuple[float, float, float, float]]:
+    """(x, y, heading, way) along the route in mm; way -1 while reversing."""
+    from etrobo_dsl.mechanisms.running.follow_route import pieces
+
+    out = []
+    for way, pts in pieces(route.legs, -APPROACH_CELLS * CELL_MM, 2.0 * CELL_MM, 0.0):  # type: ignore[attr-defined]
+        for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+            h = math.atan2(y1 - y0, x1 - x0) + (math.pi if way < 0 else 0.0)
+            out.append((x1, y1, h, way))
+    return out
+
+
+def test_a_layout_without_a_forward_route_backs_out() -> None:
+    layout = (0, 1, 2, 3)
+    assert plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM).corrected
+    route = plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM,
+                       back_out_mm=BACK_OUT_MM)
+    assert not route.corrected and route.layout == layout
+    assert [leg.kind for leg in route.legs].count("back_arc") == 1
+    path = _pieces_path(route)
+    back = [p for p in path if p[3] < 0]
+    assert back and sum(math.dist(a[:2], b[:2]) for a, b in zip(back, back[1:])) <= BACK_OUT_MM
+    lateral = []
+    for x, y, h, _ in path:
+        assert not _body_hits(x, y, h, layout)
+        assert not _wheels_off_board(x, y, h, L_BOARD)
+        lateral += _body_corners_lateral(x, y, h)
+    # the wheels never back onto the board: reversing starts past its end
+    assert min(x for x, _, _, _ in back) - 75.0 > -L_BOARD.gap_mm
+    assert min(lateral) >= -ROOM_MM - 1.0 and max(lateral) <= 4 * CELL_MM + 1.0
+    assert path[-1][0] <= (4 + EXIT_CELLS) * CELL_MM + 2.0
+    assert path[-1][1] == pytest.approx(3.0 * CELL_MM, abs=2.0)
+
+
+def test_the_back_out_is_bounded_and_only_where_no_forward_route_exists() -> None:
+    layout = (0, 1, 2, 3)
+    # the reverse quarter circle is 184 mm: a shorter back-out is none
+    assert plan_route(layout, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM,
+                      back_out_mm=150.0).corrected
+    for lay in [(1, 3, 0, 2), (2, 1, 0, 0), (0, 0, 0, 0)]:
+        forward = plan_route(lay, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM)
+        assert not forward.corrected
+        assert plan_route(lay, "right", OVERHANG_MM, board=L_BOARD, room_left_mm=ROOM_MM,
+                          back_out_mm=BACK_OUT_MM) == forward
+
+
+def test_routes_that_exist_are_unchanged_by_the_back_out() -> None:
+    """Every forward route of a sample (every 5th layout, both exits, with and without
+    the L board and the mat beside the grid; 410 routes) planned with ``back_out``
+    hashes as it did before the back-out existed (pinned from that code)."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    count = 0
+    for lay in LAYOUTS[::5]:
+        for exit_side in ("right", "left"):
+            for board in (None, L_BOARD):
+                for room in (0.0, ROOM_MM):
+                    route = plan_route(lay, exit_side, OVERHANG_MM, board=board, room_left_mm=room,
+                                       back_out_mm=BACK_OUT_MM)
+                    if route.corrected:
+                        continue
+                    digest.update(repr((lay, exit_side, board, room, route.legs, route.lanes)).encode())
+                    count += 1
+    assert count == 410
+    assert digest.hexdigest() == "fad1e7aa21acba9cff18ad4195970d559d84489792ed038fb1b0679d462857a5"

@@ -32,6 +32,9 @@ The seed's rules [interpreted, docs/facts.md "The seed's experiments"]:
   ``EXIT_BEND_ANGLE_DEG`` (across the far side, then onto the exit line); every pose
   keeps the body's corners on the declared mat (a side without room keeps its lanes
   inside the grid); ``Route.beside`` says so;
+* when no forward route exists and the strategy allows it (``back_out_mm``), a route
+  that backs out of the dead end past column 0 and crosses to its other side
+  (:mod:`route_backout`), inside the grid and then beside it;
 * the first two columns are trusted (read first, least odometry drift); when no route
   exists the layout is taken as misread and column 1 is corrected first (the seed), by
   the fewest bit flips, then columns 3 and 2; ``Route.corrected`` says so.
@@ -464,9 +467,12 @@ class _Plan:
         self._memo[key] = result
         return result
 
-    def legs(self, bends: Sequence[_Bend], cell_mm: float) -> tuple[Leg, ...]:
+    def legs(self, bends: Sequence[_Bend], cell_mm: float, from_x: float | None = None,
+             to_x: float | None = None) -> tuple[Leg, ...]:
+        """The legs of ``bends`` from ``from_x`` (default: the route's start) to
+        ``to_x`` (default: past the last column, on the exit line)."""
         legs: list[Leg] = []
-        x = -self.approach
+        x = -self.approach if from_x is None else from_x
         for start, y0, y1, max_angle in bends:
             if start > x + 1e-9:
                 legs.append(Leg("straight", (start - x) * cell_mm))
@@ -478,7 +484,7 @@ class _Plan:
                 legs.append(Leg("straight", straight * cell_mm))
             legs.append(Leg("arc", angle_deg=-sign * angle, radius_mm=r))
             x = start + forward
-        end = self.n + EXIT_CELLS
+        end = self.n + EXIT_CELLS if to_x is None else to_x
         if end > x:
             legs.append(Leg("straight", (end - x) * cell_mm))
         return tuple(legs)
@@ -498,6 +504,25 @@ def _best(layout: Sequence[int], exit_y: float, overhang: float, approach: float
     return Route(plan.legs(found[2], CELL_MM), found[1], tuple(layout))
 
 
+def _backed(layout: tuple[int, ...], exit_y: float, overhang: float, approach: float,
+            board: Board | None, rear: float, room: tuple[float, float], limit: float) -> Route | None:
+    """A route with a back-out (:func:`route_backout.back_out`), inside the grid first,
+    then, with room declared, beside it."""
+    from etrobo_dsl.mechanisms.running import route_backout
+
+    sides: list[tuple[float, float] | None] = [None]
+    if max(room) > 0.0:
+        sides.append(room)
+    for side in sides:
+        plan = _Plan(layout, overhang, approach, board, rear, side,
+                     BEND_ANGLE_DEG if side is None else EXIT_BEND_ANGLE_DEG)
+        got = route_backout.back_out(plan, exit_y, limit)
+        if got is not None:
+            found, move, lead = got
+            return Route(route_backout.legs(plan, found, move, lead, CELL_MM), found[1], layout)
+    return None
+
+
 def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
     """Alternative layouts: column 1 first (seed), then 3, then 2; fewest bit flips first."""
     out: list[tuple[int, ...]] = []
@@ -513,7 +538,7 @@ def _corrections(layout: tuple[int, ...]) -> list[tuple[int, ...]]:
 #: routes this process has planned, by every argument of :func:`plan_route` (a
 #: Route is immutable): a trials worker meets the same layouts again and again, 256
 #: on a 4 x 4 grid, and a search takes tens of milliseconds
-_PLANNED: dict[tuple[tuple[int, ...], str, float, float, Board | None, float, float, float], Route] = {}
+_PLANNED: dict[tuple[tuple[int, ...], str, float, float, Board | None, float, float, float, float], Route] = {}
 #: most routes kept (a few hundred bytes each)
 _PLANNED_MAX = 1024
 
@@ -521,18 +546,20 @@ _PLANNED_MAX = 1024
 def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: float = 250.0,
                approach_mm: float = APPROACH_CELLS * CELL_MM, board: Board | None = None,
                rear_mm: float = REAR_CELLS * CELL_MM, room_left_mm: float = 0.0,
-               room_right_mm: float = 0.0) -> Route:
+               room_right_mm: float = 0.0, back_out_mm: float = 0.0) -> Route:
     """The route through the grid for ``layout`` (a row per column), starting
     ``approach_mm`` before the entry side, on ``board`` when given; the body reaches
     ``overhang_mm`` ahead of the axle and ``rear_mm`` behind it; when no route exists
-    inside the grid it may reach ``room_left_mm``/``room_right_mm`` beyond its sides.
-    Planned once per process for the same arguments."""
+    inside the grid it may reach ``room_left_mm``/``room_right_mm`` beyond its sides;
+    when no forward route exists at all, it may reverse up to ``back_out_mm`` once
+    (:mod:`route_backout`). Planned once per process for the same arguments."""
     lay = tuple(int(v) for v in layout)
     key = (lay, exit_side, float(overhang_mm), float(approach_mm), board, float(rear_mm),
-           float(room_left_mm), float(room_right_mm))
+           float(room_left_mm), float(room_right_mm), float(back_out_mm))
     known = _PLANNED.get(key)
     if known is None:
-        known = _search(lay, exit_side, overhang_mm, approach_mm, board, rear_mm, room_left_mm, room_right_mm)
+        known = _search(lay, exit_side, overhang_mm, approach_mm, board, rear_mm, room_left_mm,
+                        room_right_mm, back_out_mm)
         if len(_PLANNED) >= _PLANNED_MAX:
             _PLANNED.pop(next(iter(_PLANNED)))
         _PLANNED[key] = known
@@ -540,7 +567,8 @@ def plan_route(layout: Sequence[int], exit_side: str = "right", overhang_mm: flo
 
 
 def _search(lay: tuple[int, ...], exit_side: str, overhang_mm: float, approach_mm: float,
-            board: Board | None, rear_mm: float, room_left_mm: float, room_right_mm: float) -> Route:
+            board: Board | None, rear_mm: float, room_left_mm: float, room_right_mm: float,
+            back_out_mm: float = 0.0) -> Route:
     """:func:`plan_route`'s search (not cached)."""
     n = len(lay)
     exit_y = n / 2.0 + (EXIT_OFFSET_CELLS if exit_side == "right" else -EXIT_OFFSET_CELLS)
@@ -551,6 +579,10 @@ def _search(lay: tuple[int, ...], exit_side: str, overhang_mm: float, approach_m
     route = _best(lay, exit_y, overhang, approach, board, rear, room)
     if route is not None:
         return route
+    if back_out_mm > 0.0:
+        route = _backed(lay, exit_y, overhang, approach, board, rear, room, back_out_mm / CELL_MM)
+        if route is not None:
+            return route
     for alt in _corrections(lay):
         route = _best(alt, exit_y, overhang, approach, board, rear, room)
         if route is not None:
@@ -561,9 +593,10 @@ def _search(lay: tuple[int, ...], exit_side: str, overhang_mm: float, approach_m
 
 class PlanRoute(Action):
     """``plan_route(layout, exit_side, approach, board_width, board_gap, room_left,
-    room_right) -> route``; completes at once."""
+    room_right, back_out) -> route``; completes at once."""
 
-    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board", "rear_mm", "room_mm")
+    __slots__ = ("args", "exit_side", "overhang_mm", "approach_mm", "board", "rear_mm", "room_mm",
+                 "back_out_mm")
 
     def __init__(self, args: Mapping[str, object], robot: Mapping[str, float]) -> None:
         self.args = args  # the layout is produced by an earlier state: read it at start
@@ -578,6 +611,7 @@ class PlanRoute(Action):
         self.board = (Board(width, num(args, "board_gap", 0.0), geo.third_wheel, geo.tread)
                       if width > 0.0 else None)
         self.room_mm = (num(args, "room_left", 0.0), num(args, "room_right", 0.0))
+        self.back_out_mm = num(args, "back_out", 0.0)
 
     def start(self, tick: Tick) -> None:
         layout = value_arg(self.args, "layout")
@@ -585,7 +619,7 @@ class PlanRoute(Action):
             raise MechanismError(f"plan_route: no layout to plan from (got {layout!r})",
                                  hint="read the barcode first: read_barcode() -> layout")
         self.result = plan_route(layout, self.exit_side, self.overhang_mm, self.approach_mm,
-                                 self.board, self.rear_mm, *self.room_mm)
+                                 self.board, self.rear_mm, *self.room_mm, self.back_out_mm)
         finish(self, tick)
 
     def step(self, tick: Tick) -> None:
