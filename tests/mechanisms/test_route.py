@@ -265,14 +265,18 @@ def test_the_layout_report_says_why_a_layout_has_no_route() -> None:
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
     act = tool.planner(tool.argparse.Namespace(board_width=300.0, board_gap=150.0, room_left=ROOM_MM,
-                                               room_right=0.0, robot="nxtrike"))
+                                               room_right=0.0, robot="nxtrike", back_out=BACK_OUT_MM))
     why = tool.why_not((1, 2, 3, 1), act, None)
     assert why.startswith("gets past column 0 on lanes 3.25, 3.5; at column 1:")
     assert "between the obstacles of columns 0 and 1: closer than sqrt(5)" in why
     assert tool.why_not((1, 3, 0, 2), act, None) == "a route exists"
     # the strategy declares the room the report assumes
     text = (path.parents[1] / "strategies" / "l_course.etr").read_text(encoding="utf-8")
-    assert "board_width=300 mm, board_gap=150 mm, room_left=400 mm" in text
+    assert "board_width=300 mm, board_gap=150 mm, room_left=400 mm, back_out=200 mm" in text
+    # and says why a layout cannot back out either
+    why = tool.why_no_back_out((1, 2, 3, 1), act, None)
+    assert "touch an obstacle" in why and "back a wheel onto the board" in why
+    assert tool.why_no_back_out((0, 1, 2, 3), act, (ROOM_MM / CELL_MM, 0.0)) == "a back-out exists"
 
 
 @pytest.mark.parametrize("angle", [60.0, 90.0])  # BEND_ANGLE_DEG, EXIT_BEND_ANGLE_DEG
