@@ -21,7 +21,7 @@ import math
 from typing import TYPE_CHECKING, Iterator
 
 if TYPE_CHECKING:
-    from etrobo_dsl.mechanisms.running.route import _Found, _Plan
+    from etrobo_dsl.mechanisms.running.route import Leg, _Bend, _Found, _Plan
 
 #: spacing of the poses checked along the manoeuvre (cells; as the bends')
 POSE_STEP_CELLS = 0.1
@@ -81,7 +81,7 @@ def _refused(plan: "_Plan", poses: Iterator[tuple[float, float, float]]) -> str:
     return ""
 
 
-def _ways_in(plan: "_Plan", start: float) -> Iterator[tuple[float, float, tuple]]:
+def _ways_in(plan: "_Plan", start: float) -> Iterator[tuple[float, float, tuple["_Bend", ...]]]:
     """The lanes the robot can reach from the route's start: (lane, where the body is
     on it, the S-bend there, as the forward search places it), its earliest place."""
     from etrobo_dsl.mechanisms.running.route import BEND_ANGLE_DEG, MAX_SIDESTEP_CELLS, STEP_CELLS, bend_shape
@@ -135,7 +135,7 @@ def back_out(plan: "_Plan", exit_y: float, limit: float, why: dict[str, int] | N
 
 
 def legs(plan: "_Plan", found: "_Found", move: tuple[float, float, float, float], lead: int,
-         cell_mm: float) -> tuple:
+         cell_mm: float) -> tuple["Leg", ...]:
     """The route's legs: the first ``lead`` bends of ``found`` and the straight to the
     back-out point, the manoeuvre (reverse quarter circle, straight across, forward
     quarter circle), then the forward route's bends from there to the exit line."""
