@@ -95,7 +95,7 @@ def _ways_in(plan: "_Plan", start: float) -> Iterator[tuple[float, float, tuple[
             continue
         x0 = x_s
         while x0 <= 0.5 and plan.straight_clear(x_s, x0, start):
-            if plan.bend_clear(x_s, x0, start, y_f, x0):
+            if plan.bend_clear(x0, start, y_f, x0):  # the straight before: the loop's test
                 yield y_f, x0 + bend_shape(y_f - start)[2], ((x0, start, y_f, BEND_ANGLE_DEG),)
                 break
             x0 += STEP_CELLS
