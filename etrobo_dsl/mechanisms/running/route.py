@@ -253,9 +253,14 @@ class _Plan:
         inside the grid and a bend's corners may swing past its edge, as without room."""
         if self.room is None:
             return False
-        c, s = math.cos(h), math.sin(h)
         lo = -self.room[0] - 1e-9 if self.room[0] > 0.0 else -math.inf
         hi = self.n + self.room[1] + 1e-9 if self.room[1] > 0.0 else math.inf
+        return self.corner_beyond(y, h, lo, hi)
+
+    def corner_beyond(self, y: float, h: float, lo: float, hi: float) -> bool:
+        """Does a corner of the body with its rear axle at lateral ``y``, heading ``h``,
+        lie outside lateral ``lo`` .. ``hi``?"""
+        c, s = math.cos(h), math.sin(h)
         for a in (-self.rear, self.front):
             for l in (-self.hw, self.hw):
                 if not lo <= y + a * s + l * c <= hi:

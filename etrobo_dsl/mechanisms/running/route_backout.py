@@ -69,12 +69,11 @@ def _on_board_outline(plan: "_Plan", x: float, y: float, h: float) -> bool:
 def _refused(plan: "_Plan", poses: Iterator[tuple[float, float, float]]) -> str:
     """Why a pose of the manoeuvre is refused ("" if none is)."""
     lo, hi = (-plan.room[0], plan.n + plan.room[1]) if plan.room is not None else (0.0, float(plan.n))
+    lo, hi = lo - 1e-9, hi + 1e-9
     for x, y, h in poses:
         if plan.hits(x, y, h):
             return "obstacle"
-        c, s = math.cos(h), math.sin(h)
-        if any(not lo - 1e-9 <= y + a * s + l * c <= hi + 1e-9
-               for a in (-plan.rear, plan.front) for l in (-plan.hw, plan.hw)):
+        if plan.corner_beyond(y, h, lo, hi):
             return "mat"
         if _on_board_outline(plan, x, y, h):
             return "board"
