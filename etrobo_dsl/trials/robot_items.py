@@ -38,10 +38,7 @@ _WORD = "assumption"
 def profile_text(name_or_path: str) -> str:
     """The text of a shipped profile (by name) or of a profile file (by path); the
     profile has been loaded (and so checked) before this is called."""
-    if is_path(name_or_path):
-        return Path(name_or_path).read_text(encoding="utf-8")
-    res = resources.files("etrobo_dsl") / "data" / "robots" / f"{name_or_path}.yaml"
-    return res.read_text(encoding="utf-8")
+    return Path(profile_path(name_or_path)).read_text(encoding="utf-8")
 
 
 def _comment(lines: list[str], line: int, column: int) -> str:
@@ -98,7 +95,7 @@ def explain_robot(text: str, items: Sequence[Item], path: str = "") -> tuple[dic
     ``# etrobo: narrow[NAME] REASON`` comment of the profile ``text`` explains, and a
     warning (``PATH:LINE``) for each malformed comment or one that names no assumption
     on its line."""
-    from etrobo_dsl.lang.narrow import find_explanations
+    from etrobo_dsl.lang.narrow import _at, find_explanations
 
     found, warnings = find_explanations(text, path)
     if not found:
@@ -114,8 +111,7 @@ def explain_robot(text: str, items: Sequence[Item], path: str = "") -> tuple[dic
             hits = [key for key in here if name in (key, key.rsplit(".", 1)[-1])]
             if not hits:
                 known = ", ".join(here) or "none"
-                at = f"{path}:{ex.line}" if path else f"line {ex.line}"
-                warnings.append(f"{at}: '# etrobo: narrow[{name}]' names no assumption on its line "
+                warnings.append(f"{_at(path, ex.line)}: '# etrobo: narrow[{name}]' names no assumption on its line "
                                 f"(assumptions here: {known})")
             for key in hits:
                 if PREFIX + key in wanted:

@@ -397,7 +397,7 @@ def window_json(window: Window, knife: Mapping[str, float] = KNIFE_EDGE,
     passes = bool(window.current and window.current.passed)
     return {
         "item": it.name, "kind": it.kind, "value": it.value, "unit": it.unit,
-        "passes_now": bool(window.current and window.current.passed),
+        "passes_now": passes,
         "rate_now": window.current.rate if window.current else None,
         "trials_now": window.current.trials if window.current else 0,
         "reason_now": window.current.reason if window.current else "",
